@@ -1,0 +1,136 @@
+cmake_minimum_required(VERSION 3.16)
+
+# Dropped into a VTK source tree as a remote module, VTK's own module build adds this directory
+# for the umbrella module MatrixTree::MatrixTree; the three real modules are found by VTK's scan.
+if (NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR AND COMMAND vtk_module_add_module)
+  vtk_module_add_module(MatrixTree::MatrixTree HEADER_ONLY)
+  return ()
+endif ()
+
+# VTK's MPI target needs the C language.
+project(MatrixTree VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if (NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif ()
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+option(MATRIXTREE_BUILD_TESTING "Build the tests" ON)
+option(MATRIXTREE_BUILD_BENCHMARKS "Build the benchmark programs (needs Google Benchmark)" ON)
+option(MATRIXTREE_WRAP_PYTHON "Wrap the modules for Python as the package `matrixtree`" ON)
+
+#------------------------------------------------------------------------------
+# Dependencies
+set(matrixtree_vtk_components
+  CommonCore CommonDataModel CommonExecutionModel CommonSystem
+  FiltersCore FiltersGeneral FiltersSources FiltersGeometry FiltersModeling FiltersVerdict
+  IOCore IOLegacy IOXML IOImage IOGeometry IOPLY
+  ImagingCore RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle)
+find_package(VTK 9.1 REQUIRED COMPONENTS ${matrixtree_vtk_components})
+string(REPLACE ";" " " matrixtree_vtk_public_components "${matrixtree_vtk_components}")
+find_package(OpenCL REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(TetGen REQUIRED) # cmake/FindTetGen.cmake
+
+# Compile every file that includes the shared host/device headers without contracting a*b+c into
+# fma: the OpenCL side disables contraction too, so both sides round the same way (DESIGN 4).
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+#------------------------------------------------------------------------------
+# The VTK modules: MatrixTree::Core (Module/), MatrixTree::Filters (Filters/),
+# MatrixTree::Rendering (Rendering/). The umbrella MatrixTree::MatrixTree is described by the
+# root vtk.module; a standalone build cannot add the top directory as a module subdirectory, so
+# it becomes an interface target over the DEPENDS that file lists.
+set(BUILD_SHARED_LIBS ON) # vtk_module_build of VTK 9.1 has no argument for it
+set(matrixtree_cmake_destination "${CMAKE_INSTALL_LIBDIR}/cmake/MatrixTree")
+
+vtk_module_find_modules(matrixtree_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Module"
+  "${CMAKE_CURRENT_SOURCE_DIR}/Filters" "${CMAKE_CURRENT_SOURCE_DIR}/Rendering")
+vtk_module_scan(
+  MODULE_FILES ${matrixtree_module_files}
+  REQUEST_MODULES MatrixTree::Core MatrixTree::Filters MatrixTree::Rendering
+  PROVIDES_MODULES matrixtree_modules
+  ENABLE_TESTS OFF)
+vtk_module_build(
+  MODULES ${matrixtree_modules}
+  INSTALL_EXPORT MatrixTree
+  PACKAGE MatrixTree
+  CMAKE_DESTINATION "${matrixtree_cmake_destination}"
+  HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/MatrixTree"
+  LIBRARY_NAME_SUFFIX ""
+  VERSION "${PROJECT_VERSION}"
+  SOVERSION "${PROJECT_VERSION_MAJOR}")
+
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/vtk.module" matrixtree_umbrella_lines)
+set(matrixtree_umbrella_depends)
+set(matrixtree_in_depends OFF)
+foreach (line IN LISTS matrixtree_umbrella_lines)
+  string(STRIP "${line}" line)
+  if (line MATCHES "^[A-Z_]+$")
+    set(matrixtree_in_depends OFF)
+    if (line STREQUAL "DEPENDS")
+      set(matrixtree_in_depends ON)
+    endif ()
+  elseif (matrixtree_in_depends AND line)
+    list(APPEND matrixtree_umbrella_depends "${line}")
+  endif ()
+endforeach ()
+add_library(MatrixTree INTERFACE)
+add_library(MatrixTree::MatrixTree ALIAS MatrixTree)
+target_link_libraries(MatrixTree INTERFACE ${matrixtree_umbrella_depends})
+install(TARGETS MatrixTree EXPORT MatrixTree)
+
+#------------------------------------------------------------------------------
+# Python: the package `matrixtree`
+if (MATRIXTREE_WRAP_PYTHON)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+  vtk_module_python_default_destination(matrixtree_python_destination)
+  set(MATRIXTREE_PYTHON_DESTINATION "${matrixtree_python_destination}")
+  vtk_module_wrap_python(
+    MODULES ${matrixtree_modules}
+    PYTHON_PACKAGE "matrixtree"
+    CMAKE_DESTINATION "${matrixtree_cmake_destination}"
+    LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+    MODULE_DESTINATION "${matrixtree_python_destination}"
+    BUILD_STATIC OFF
+    INSTALL_HEADERS OFF)
+  add_subdirectory(Wrapping/Python)
+endif ()
+
+#------------------------------------------------------------------------------
+# CMake package for downstream projects: find_package(MatrixTree)
+include(CMakePackageConfigHelpers)
+# vtk_module_build exports and installs MatrixTree-targets.cmake (namespace MatrixTree::) and
+# MatrixTree-vtk-module-properties.cmake; the umbrella target above joins that export set.
+vtk_module_export_find_packages(
+  CMAKE_DESTINATION "${matrixtree_cmake_destination}"
+  FILE_NAME "MatrixTree-vtk-module-find-packages.cmake"
+  MODULES ${matrixtree_modules})
+configure_package_config_file(cmake/MatrixTreeConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/MatrixTreeConfig.cmake"
+  INSTALL_DESTINATION "${matrixtree_cmake_destination}")
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/MatrixTreeConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES
+  "${CMAKE_CURRENT_BINARY_DIR}/MatrixTreeConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/MatrixTreeConfigVersion.cmake"
+  cmake/FindTetGen.cmake
+  DESTINATION "${matrixtree_cmake_destination}")
+
+#------------------------------------------------------------------------------
+add_subdirectory(Apps)
+
+if (MATRIXTREE_BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(Testing)
+endif ()

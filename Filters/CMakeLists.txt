@@ -1,0 +1,6 @@
+set(classes
+  vtkTetGenMesher)
+
+vtk_module_add_module(MatrixTree::Filters
+  CLASSES ${classes})
+vtk_module_link(MatrixTree::Filters PRIVATE TetGen::TetGen)

@@ -1,0 +1,28 @@
+include(MatrixTreeEmbed)
+
+vtk_module_find_package(PACKAGE OpenCL)
+
+set(classes
+  vtkMatrixTreeOpenCLContext)
+
+# Shared host/device headers: compiled into host code (mtShared.h) and embedded as text for
+# OpenCL programs (mtSharedKernelSource()).
+set(shared_kernel_headers
+  Kernels/mtSharedPrelude.h
+  Kernels/mtSharedReal.h
+  Kernels/mtSharedLevel.h
+  Kernels/mtSharedOverlap.h)
+
+set(embedded_sources)
+set(embedded_headers)
+matrixtree_embed_sources(embedded_sources embedded_headers ${shared_kernel_headers})
+
+vtk_module_add_module(MatrixTree::Core
+  HEADER_DIRECTORIES
+  CLASSES ${classes}
+  SOURCES mtOpenCL.cxx mtExactPredicates.cxx ${embedded_sources}
+  NOWRAP_HEADERS mtOpenCL.h mtShared.h mtExactPredicates.h ${shared_kernel_headers}
+  PRIVATE_HEADERS ${embedded_headers})
+vtk_module_link(MatrixTree::Core
+  PUBLIC OpenCL::OpenCL
+  PRIVATE Eigen3::Eigen TetGen::TetGen)

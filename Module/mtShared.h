@@ -1,0 +1,36 @@
+/**
+ * @file mtShared.h
+ * @brief Host view of the shared host/device headers (DESIGN.md section 4).
+ *
+ * The headers in Kernels/ are written in the common subset of C++ and OpenCL C. OpenCL programs
+ * get them concatenated, prelude first, and pick float or double with -DMT_USE_DOUBLE. The host
+ * includes the precision-dependent ones twice, in mt::f32 and mt::f64, so one host binary has
+ * both precisions of the very same functions the kernels run.
+ *
+ * Not wrapped for Python; include it only from C++ sources.
+ */
+#ifndef mtShared_h
+#define mtShared_h
+
+#include "Kernels/mtSharedPrelude.h"
+
+// clang-format off
+namespace mt
+{
+namespace f32
+{
+typedef float mt_real;
+#include "Kernels/mtSharedLevel.h"
+#include "Kernels/mtSharedOverlap.h"
+} // namespace f32
+
+namespace f64
+{
+typedef double mt_real;
+#include "Kernels/mtSharedLevel.h"
+#include "Kernels/mtSharedOverlap.h"
+} // namespace f64
+} // namespace mt
+// clang-format on
+
+#endif

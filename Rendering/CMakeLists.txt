@@ -1,0 +1,5 @@
+set(classes
+  vtkMatrixTreeImageComparison)
+
+vtk_module_add_module(MatrixTree::Rendering
+  CLASSES ${classes})
