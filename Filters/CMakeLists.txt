@@ -2,5 +2,6 @@ set(classes
   vtkTetGenMesher)
 
 vtk_module_add_module(MatrixTree::Filters
-  CLASSES ${classes})
+  CLASSES ${classes}
+  SOURCES mtTetGenTerminate.cxx)
 vtk_module_link(MatrixTree::Filters PRIVATE TetGen::TetGen)

@@ -200,6 +200,24 @@ vtkMatrixTreeOpenCLContext* vtkMatrixTreeOpenCLContext::GetDefault()
 }
 
 //------------------------------------------------------------------------------
+int vtkMatrixTreeOpenCLContext::FindDeviceIndex(const std::string& selection)
+{
+  if (Lowercase(selection) == "none")
+  {
+    return -1;
+  }
+  try
+  {
+    std::string error;
+    return ChooseDevice(mtOpenCLDevice::Enumerate(), selection, error);
+  }
+  catch (const std::exception&)
+  {
+    return -1;
+  }
+}
+
+//------------------------------------------------------------------------------
 int vtkMatrixTreeOpenCLContext::GetNumberOfDevices()
 {
   try

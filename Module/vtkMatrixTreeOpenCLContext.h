@@ -61,6 +61,12 @@ public:
   /** One line describing device `index`: type, name, platform, version, fp64, memory. */
   static std::string GetDeviceDescription(int index);
 
+  /**
+   * The device index that a MATRIXTREE_OPENCL_DEVICE value names (see the class comment), or
+   * -1 when it names none (or is `none`, or no platform exists).
+   */
+  static int FindDeviceIndex(const std::string& selection);
+
   /** Whether GetDefault() is usable: a shorthand for scripts and tests. */
   static bool IsOpenCLUsable();
 

@@ -1,1 +1,133 @@
+#------------------------------------------------------------------------------
+# Tests: GoogleTest executables discovered by ctest, Python tests run with the Python VTK uses,
+# rendering tests under xvfb-run, and a downstream find_package(MatrixTree) build.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+include(MatrixTreeEmbed)
 
+set(MATRIXTREE_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/Testing/Temporary")
+set(MATRIXTREE_BASELINE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/Baselines")
+file(MAKE_DIRECTORY "${MATRIXTREE_TEST_OUTPUT_DIR}")
+
+# The scene generators (Filters) and the test helpers every test links.
+add_library(mtTestSupport STATIC Cxx/mtTestSupport.cxx)
+target_include_directories(mtTestSupport PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
+target_link_libraries(mtTestSupport PUBLIC MatrixTree::Core MatrixTree::Filters GTest::gtest
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersSources VTK::FiltersGeneral
+  VTK::FiltersGeometry)
+target_compile_definitions(mtTestSupport PUBLIC
+  "MATRIXTREE_TEST_OUTPUT_DIR=\"${MATRIXTREE_TEST_OUTPUT_DIR}\""
+  "MATRIXTREE_BASELINE_DIR=\"${MATRIXTREE_BASELINE_DIR}\"")
+
+#[==[
+matrixtree_add_gtest(<name> SOURCES <file>... [LIBRARIES <lib>...] [KERNELS <file.cl>...]
+                     [RENDERING] [TIMEOUT <seconds>])
+
+One GoogleTest executable whose tests ctest discovers. KERNELS are embedded as C strings
+(`<basename>Source`). RENDERING runs discovery and every test under xvfb-run and registers
+VTK's OpenGL factories.
+#]==]
+function (matrixtree_add_gtest name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "RENDERING" "TIMEOUT;FILTER" "SOURCES;LIBRARIES;KERNELS")
+  set(embedded_sources)
+  set(embedded_headers)
+  if (arg_KERNELS)
+    matrixtree_embed_sources(embedded_sources embedded_headers ${arg_KERNELS})
+  endif ()
+  add_executable(${name} ${arg_SOURCES} ${embedded_sources})
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
+  target_link_libraries(${name} PRIVATE mtTestSupport GTest::gtest_main ${arg_LIBRARIES})
+  if (NOT arg_TIMEOUT)
+    set(arg_TIMEOUT 600)
+  endif ()
+  set(labels unit)
+  if (arg_RENDERING)
+    vtk_module_autoinit(TARGETS ${name} MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle
+      VTK::RenderingFreeType)
+    set_property(TARGET ${name} PROPERTY CROSSCOMPILING_EMULATOR
+      xvfb-run -a -s "-screen 0 1280x1024x24")
+    set(labels rendering)
+  endif ()
+  set(filter)
+  if (arg_FILTER)
+    set(filter TEST_FILTER "${arg_FILTER}")
+  endif ()
+  gtest_discover_tests(${name}
+    ${filter}
+    DISCOVERY_TIMEOUT 120
+    PROPERTIES TIMEOUT ${arg_TIMEOUT} LABELS ${labels})
+endfunction ()
+
+#------------------------------------------------------------------------------
+matrixtree_add_gtest(TestOpenCLRuntime SOURCES Cxx/TestOpenCLRuntime.cxx FILTER "-NoPlatform.*")
+matrixtree_add_gtest(TestSharedHeaders
+  SOURCES Cxx/TestSharedHeaders.cxx
+  KERNELS Cxx/Kernels/mtSharedHeadersTest.cl)
+matrixtree_add_gtest(TestTetGenMesher SOURCES Cxx/TestTetGenMesher.cxx)
+if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtkMatrixTreeTetSceneSource.h") # TEMPORARY
+matrixtree_add_gtest(TestSceneSources SOURCES Cxx/TestSceneSources.cxx)
+matrixtree_add_gtest(TestRenderingHarness
+  SOURCES Cxx/TestRenderingHarness.cxx
+  LIBRARIES MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::FiltersGeometry
+  RENDERING)
+endif ()
+
+# With no OpenCL platform at all (no ICD vendors), the runtime says why and host paths work.
+add_test(NAME NoOpenCLPlatform.HostPathsStillWork
+  COMMAND TestOpenCLRuntime --gtest_filter=NoPlatform.*)
+set_tests_properties(NoOpenCLPlatform.HostPathsStillWork PROPERTIES
+  ENVIRONMENT "OCL_ICD_VENDORS=${CMAKE_CURRENT_BINARY_DIR}/no-icd-vendors;MATRIXTREE_EXPECT_NO_OPENCL=1"
+  LABELS unit)
+file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/no-icd-vendors")
+
+# MATRIXTREE_OPENCL_DEVICE picks the default device (or disables OpenCL).
+foreach (selection IN ITEMS cpu none)
+  add_test(NAME OpenCLRuntime.EnvironmentVariable.${selection}
+    COMMAND TestOpenCLRuntime --gtest_filter=OpenCLRuntime.EnvironmentVariableChoosesTheDefaultDevice)
+  set_tests_properties(OpenCLRuntime.EnvironmentVariable.${selection} PROPERTIES
+    ENVIRONMENT "MATRIXTREE_OPENCL_DEVICE=${selection}" LABELS unit)
+endforeach ()
+
+#------------------------------------------------------------------------------
+# Python tests: /usr/bin/python3 (the Python VTK's wrapping was built for), build-tree package.
+if (MATRIXTREE_WRAP_PYTHON)
+  file(GLOB python_tests "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_*.py")
+  foreach (python_test IN LISTS python_tests)
+    get_filename_component(test_name "${python_test}" NAME_WE)
+    add_test(NAME Python.${test_name}
+      COMMAND "${Python3_EXECUTABLE}" -m unittest -v "${test_name}"
+      WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/Python")
+    set_tests_properties(Python.${test_name} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/${MATRIXTREE_PYTHON_DESTINATION};MATRIXTREE_TEST_OUTPUT_DIR=${MATRIXTREE_TEST_OUTPUT_DIR}"
+      LABELS python TIMEOUT 600)
+  endforeach ()
+endif ()
+
+#------------------------------------------------------------------------------
+# A downstream project: install into a scratch prefix, then configure, build and run a project
+# that only does find_package(MatrixTree) and links MatrixTree::Core.
+set(downstream_prefix "${CMAKE_BINARY_DIR}/Testing/downstream-install")
+add_test(NAME Downstream.Install
+  COMMAND "${CMAKE_COMMAND}" --install "${CMAKE_BINARY_DIR}" --prefix "${downstream_prefix}")
+add_test(NAME Downstream.Configure
+  COMMAND "${CMAKE_COMMAND}" -S "${CMAKE_CURRENT_SOURCE_DIR}/Downstream"
+    -B "${CMAKE_BINARY_DIR}/Testing/downstream-build"
+    "-DCMAKE_PREFIX_PATH=${downstream_prefix}" -DCMAKE_BUILD_TYPE=Release)
+add_test(NAME Downstream.Build
+  COMMAND "${CMAKE_COMMAND}" --build "${CMAKE_BINARY_DIR}/Testing/downstream-build")
+add_test(NAME Downstream.Run
+  COMMAND "${CMAKE_BINARY_DIR}/Testing/downstream-build/mtDownstream")
+add_test(NAME Downstream.PythonFromInstall
+  COMMAND "${Python3_EXECUTABLE}" -c
+    "import matrixtree, sys; m = matrixtree.vtkTetGenMesher(); sys.exit(0 if m.GetQualityMeshing() else 1)")
+set_tests_properties(Downstream.PythonFromInstall PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${downstream_prefix}/${MATRIXTREE_PYTHON_DESTINATION}")
+set_tests_properties(Downstream.Install PROPERTIES FIXTURES_SETUP downstream_installed)
+set_tests_properties(Downstream.Configure PROPERTIES
+  FIXTURES_REQUIRED downstream_installed FIXTURES_SETUP downstream_configured)
+set_tests_properties(Downstream.Build PROPERTIES
+  FIXTURES_REQUIRED downstream_configured FIXTURES_SETUP downstream_built)
+set_tests_properties(Downstream.Run PROPERTIES FIXTURES_REQUIRED downstream_built)
+set_tests_properties(Downstream.PythonFromInstall PROPERTIES FIXTURES_REQUIRED downstream_installed)
+set_tests_properties(Downstream.Install Downstream.Configure Downstream.Build Downstream.Run
+  Downstream.PythonFromInstall PROPERTIES LABELS downstream RESOURCE_LOCK downstream)
