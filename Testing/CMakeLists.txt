@@ -41,12 +41,14 @@ function (matrixtree_add_gtest name)
     set(arg_TIMEOUT 600)
   endif ()
   set(labels unit)
+  set(locks)
   if (arg_RENDERING)
     vtk_module_autoinit(TARGETS ${name} MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle
       VTK::RenderingFreeType)
     set_property(TARGET ${name} PROPERTY CROSSCOMPILING_EMULATOR
       xvfb-run -a -s "-screen 0 1280x1024x24")
     set(labels rendering)
+    set(locks RESOURCE_LOCK xvfb) # xvfb-run -a can race for a display number
   endif ()
   set(filter)
   if (arg_FILTER)
@@ -55,7 +57,7 @@ function (matrixtree_add_gtest name)
   gtest_discover_tests(${name}
     ${filter}
     DISCOVERY_TIMEOUT 120
-    PROPERTIES TIMEOUT ${arg_TIMEOUT} LABELS ${labels})
+    PROPERTIES TIMEOUT ${arg_TIMEOUT} LABELS ${labels} ${locks})
 endfunction ()
 
 #------------------------------------------------------------------------------

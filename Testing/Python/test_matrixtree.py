@@ -1,0 +1,121 @@
+"""The `matrixtree` package from /usr/bin/python3: something real from each module.
+
+Run by ctest with PYTHONPATH at the build tree's package.
+"""
+import os
+import unittest
+
+import numpy as np
+from vtkmodules.util import numpy_support
+from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkFiltersCore import vtkCleanPolyData, vtkTriangleFilter
+from vtkmodules.vtkFiltersSources import vtkCubeSource
+from vtkmodules.vtkIOImage import vtkPNGWriter
+
+import matrixtree
+from matrixtree import (vtkMatrixTreeImageComparison, vtkMatrixTreeOpenCLContext,
+                        vtkMatrixTreeSurfaceSceneSource, vtkMatrixTreeTetSceneSource,
+                        vtkTetGenMesher)
+
+OUTPUT = os.environ.get("MATRIXTREE_TEST_OUTPUT_DIR", ".")
+
+
+def tet_volumes(mesh):
+    """Signed volumes of the tetrahedra of an unstructured grid, with numpy."""
+    points = numpy_support.vtk_to_numpy(mesh.GetPoints().GetData())
+    cells = numpy_support.vtk_to_numpy(mesh.GetCells().GetConnectivityArray()).reshape(-1, 4)
+    p0, p1, p2, p3 = (points[cells[:, k]] for k in range(4))
+    return np.einsum("ij,ij->i", p1 - p0, np.cross(p2 - p0, p3 - p0)) / 6.0
+
+
+class CoreTest(unittest.TestCase):
+    def test_opencl_context_reports_a_usable_device(self):
+        context = vtkMatrixTreeOpenCLContext.GetDefault()
+        self.assertTrue(context.IsUsable(), context.GetErrorMessage())
+        self.assertGreaterEqual(vtkMatrixTreeOpenCLContext.GetNumberOfDevices(), 1)
+        self.assertIn(context.GetDeviceType(), ("GPU", "CPU", "ACCELERATOR", "OTHER"))
+        self.assertTrue(context.GetDeviceName())
+        self.assertIn(context.GetDeviceName(), context.GetDescription())
+        self.assertEqual(vtkMatrixTreeOpenCLContext.FindDeviceIndex("no-such-device"), -1)
+
+    def test_package_has_a_version(self):
+        self.assertRegex(matrixtree.__version__, r"^\d+\.\d+\.\d+$")
+
+
+class FiltersTest(unittest.TestCase):
+    def test_tetgen_fills_the_unit_cube_exactly(self):
+        cube = vtkCubeSource()
+        merged = vtkCleanPolyData()
+        merged.SetInputConnection(cube.GetOutputPort())
+        triangles = vtkTriangleFilter()
+        triangles.SetInputConnection(merged.GetOutputPort())
+        mesher = vtkTetGenMesher()
+        mesher.SetInputConnection(triangles.GetOutputPort())
+        mesher.SetMaximumVolume(1e-3)
+        mesher.Update()
+        volumes = tet_volumes(mesher.GetOutput())
+        self.assertGreater(len(volumes), 1000)
+        self.assertTrue((volumes > 0).all())
+        self.assertAlmostEqual(volumes.sum(), 1.0, delta=1e-12)
+
+    def test_channel_scene_carries_the_analytic_field(self):
+        scene = vtkMatrixTreeTetSceneSource()
+        scene.SetSceneToChannel()
+        scene.SetTargetNumberOfCells(5000)
+        scene.Update()
+        mesh = scene.GetOutput()
+        self.assertGreater(mesh.GetNumberOfCells(), 1000)
+        self.assertTrue((tet_volumes(mesh) > 0).all())
+        velocity = numpy_support.vtk_to_numpy(mesh.GetPointData().GetArray("velocity"))
+        pressure = numpy_support.vtk_to_numpy(mesh.GetPointData().GetArray("pressure"))
+        for i in range(0, mesh.GetNumberOfPoints(), max(1, mesh.GetNumberOfPoints() // 50)):
+            x = mesh.GetPoint(i)
+            u = [0.0, 0.0, 0.0]
+            vtkMatrixTreeTetSceneSource.EvaluateChannelVelocity(x, u)
+            np.testing.assert_allclose(velocity[i], u, rtol=0, atol=1e-12)
+            self.assertAlmostEqual(
+                pressure[i], vtkMatrixTreeTetSceneSource.EvaluateChannelPressure(x), delta=1e-12)
+
+    def test_planar_surface_scene_has_zero_z_extent(self):
+        scene = vtkMatrixTreeSurfaceSceneSource()
+        scene.SetSceneToPlane()
+        scene.SetTargetNumberOfCells(2000)
+        scene.Update()
+        bounds = scene.GetOutput().GetBounds()
+        self.assertEqual(bounds[4], 0.0)
+        self.assertEqual(bounds[5], 0.0)
+        self.assertGreater(scene.GetOutput().GetNumberOfCells(), 500)
+
+
+class RenderingTest(unittest.TestCase):
+    @staticmethod
+    def image(values):
+        image = vtkImageData()
+        image.SetDimensions(values.shape[1], values.shape[0], 1)
+        array = numpy_support.numpy_to_vtk(values.reshape(-1, 3), deep=True)
+        image.GetPointData().SetScalars(array)
+        return image
+
+    def test_image_comparison_passes_equal_and_fails_different_images(self):
+        rng = np.random.default_rng(7)
+        values = rng.integers(0, 256, size=(64, 80, 3), dtype=np.uint8)
+        baseline_file = os.path.join(OUTPUT, "python_baseline.png")
+        writer = vtkPNGWriter()
+        writer.SetFileName(baseline_file)
+        writer.SetInputData(self.image(values))
+        writer.Write()
+
+        comparison = vtkMatrixTreeImageComparison()
+        comparison.SetBaselineFileName(baseline_file)
+        comparison.SetOutputDirectory(OUTPUT)
+        self.assertTrue(comparison.CompareImage(self.image(values)), comparison.GetLastMessage())
+        self.assertEqual(comparison.GetLastError(), 0.0)
+
+        changed = values.copy()
+        changed[10:50, 20:60] = 255 - changed[10:50, 20:60]
+        self.assertFalse(comparison.CompareImage(self.image(changed)))
+        self.assertGreater(comparison.GetLastError(), comparison.GetThreshold())
+
+
+if __name__ == "__main__":
+    unittest.main()
