@@ -1,7 +1,4 @@
 # The command-line tool: the main job (demo), device listing; later locate, probe, render, bench.
-if (NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtkMatrixTreeTetSceneSource.h") # TEMPORARY
-  return ()
-endif ()
 add_executable(matrixtree matrixtree.cxx)
 target_link_libraries(matrixtree PRIVATE
   MatrixTree::Core MatrixTree::Filters MatrixTree::Rendering

@@ -27,14 +27,15 @@ namespace
 {
 void Usage(std::ostream& os)
 {
-  os << "usage: matrixtree <command> [options]\n"
-        "commands:\n"
-        "  demo [--cells N] [--far]  generate the default scene (the CFD-like channel around a\n"
-        "                            cylinder, about N tetrahedra, default 200000), print its size\n"
-        "                            and quality statistics and the OpenCL device found;\n"
-        "                            --far translates it to 1e6 with cells of 1e-3\n"
-        "  devices                   list the OpenCL devices and the default choice\n"
-        "  help                      this text\n";
+  os
+    << "usage: matrixtree <command> [options]\n"
+       "commands:\n"
+       "  demo [--cells N] [--far]  generate the default scene (the CFD-like channel around a\n"
+       "                            cylinder, about N tetrahedra, default 200000), print its size\n"
+       "                            and quality statistics and the OpenCL device found;\n"
+       "                            --far translates it to 1e6 with cells of 1e-3\n"
+       "  devices                   list the OpenCL devices and the default choice\n"
+       "  help                      this text\n";
 }
 
 void PrintDevices()
@@ -94,8 +95,8 @@ int Demo(const std::vector<std::string>& args)
       const long long value = std::strtoll(args[++i].c_str(), &end, 10);
       if (!end || *end != '\0' || value < 100 || value > 4000000)
       {
-        std::cerr << "matrixtree demo: --cells needs an integer in [100, 4000000], got '"
-                  << args[i] << "'\n";
+        std::cerr << "matrixtree demo: --cells needs an integer in [100, 4000000], got '" << args[i]
+                  << "'\n";
         return 2;
       }
       cells = static_cast<vtkIdType>(value);
@@ -132,16 +133,25 @@ int Demo(const std::vector<std::string>& args)
   double bounds[6];
   mesh->GetBounds(bounds);
   std::printf("\nDefault scene: %s%s (target %lld tetrahedra), generated in %.2f s\n",
-    scene->GetSceneAsString(), far ? ", far from the origin" : "", static_cast<long long>(cells),
+    scene->GetSceneAsString(),
+    far ? ", far from the origin" : "",
+    static_cast<long long>(cells),
     timer->GetElapsedTime());
-  std::printf("  points      %lld\n  tetrahedra  %lld\n", static_cast<long long>(mesh->GetNumberOfPoints()),
+  std::printf("  points      %lld\n  tetrahedra  %lld\n",
+    static_cast<long long>(mesh->GetNumberOfPoints()),
     static_cast<long long>(mesh->GetNumberOfCells()));
-  std::printf("  bounds      [%.9g, %.9g] x [%.9g, %.9g] x [%.9g, %.9g]\n", bounds[0], bounds[1],
-    bounds[2], bounds[3], bounds[4], bounds[5]);
+  std::printf("  bounds      [%.9g, %.9g] x [%.9g, %.9g] x [%.9g, %.9g]\n",
+    bounds[0],
+    bounds[1],
+    bounds[2],
+    bounds[3],
+    bounds[4],
+    bounds[5]);
   std::printf("  point data ");
   for (int a = 0; a < mesh->GetPointData()->GetNumberOfArrays(); ++a)
   {
-    std::printf(" %s(%d)", mesh->GetPointData()->GetArrayName(a),
+    std::printf(" %s(%d)",
+      mesh->GetPointData()->GetArrayName(a),
       mesh->GetPointData()->GetArray(a)->GetNumberOfComponents());
   }
   std::printf("\n\nQuality (vtkMeshQuality over all tetrahedra)\n");

@@ -1,4 +1,6 @@
 set(classes
+  vtkMatrixTreeSurfaceSceneSource
+  vtkMatrixTreeTetSceneSource
   vtkTetGenMesher)
 
 vtk_module_add_module(MatrixTree::Filters

@@ -10,23 +10,31 @@
  *    volume is 1 (TetGen keeps the boundary).
  *  - CHANNEL: a CFD-like channel around a cylinder, in units of the cylinder diameter: the box
  *    [0,20]x[0,8]x[0,4] minus a cylinder of radius 0.5 whose axis runs along z through
- *    (5, 4). The cylinder wall is a regular polygon of N_theta sides, with a vertex at the angle
- *    -45 degrees. Around it lies a structured, graded boundary layer of N_theta x M x N_z
- *    hexahedra between r = 0.5 and r = 0.65, each split into 6 tetrahedra along its
- *    (theta, r, z) index diagonal (Kuhn), with the first layer so thin that the cells' aspect
- *    ratio reaches about 1e4. The rest of the channel is meshed by TetGen over a surface that
- *    keeps the boundary layer's outer triangles (PreserveSurface), so the two parts conform.
- *    Point data: "velocity" (3 components) and "pressure", from EvaluateChannelVelocity() and
- *    EvaluateChannelPressure() at each point in channel units.
- *  - SLIVERS: the Delaunay tetrahedralization (no quality refinement) of a cubic lattice of
- *    points in [0,1]^3 whose interior points are jittered by a seeded random offset: a mesh
- *    full of sliver tetrahedra (about a third have a dihedral angle below 5 degrees).
+ *    (5, 4). The cylinder wall is a regular polygon of N_theta sides (a multiple of 4, at least
+ *    8), with a vertex at the angle -45 degrees. Around it lies a structured, graded boundary
+ *    layer of N_theta x M x N_z hexahedra between r = 0.5 and r = 0.65 (M from 6 layers for
+ *    small targets to 16, thicknesses growing geometrically by a factor from about 5 down to
+ *    about 2 at 1e6 cells), each split into 6 tetrahedra along its (theta, r, z) index
+ *    diagonal (Kuhn), conforming across neighbours and around the periodic seam. The wall
+ *    layer's thickness is 1e-4 times the larger of the tangential and axial spacings (1.1e-5
+ *    at 1e6 cells), so the cells' aspect ratio reaches about 1e4 (longest edge over shortest
+ *    altitude: measured 1.1e4 to 1.2e4). The rest of the channel is meshed by TetGen, with
+ *    quality, over a surface that contains the boundary layer's outer triangles (split along
+ *    the same diagonals) and that TetGen keeps as it is (PreserveSurface), so the two parts
+ *    share those faces and their points exactly. Point data: "velocity" (3 components) and
+ *    "pressure", from EvaluateChannelVelocity() and EvaluateChannelPressure() at each point in
+ *    channel units.
+ *  - SLIVERS: the Delaunay tetrahedralization (no quality refinement) of a lattice of points in
+ *    [0,1]^3 whose interior points are jittered by a seeded uniform offset of up to 2% of the
+ *    spacing per axis, so that its nearly cospherical groups of points give sliver tetrahedra:
+ *    measured 13% to 16% of the cells with a dihedral angle below 5 degrees, about 5% below
+ *    1 degree (UNIT_CUBE, a quality mesh, had none below 5 degrees up to 1e6 cells).
  *
  * TargetNumberOfCells sets the size. Measured ratios of the number of cells produced to the
- * target (Release, TetGen 1.5): UNIT_CUBE 0.85-1.35 and SLIVERS 0.85-1.15 for targets from 100
- * to 1e6; CHANNEL 0.8-1.2 for targets from 2000 to 1e6 (below about 2000 the channel stays at
- * its coarsest mesh of about 1500 cells). The boundary layer holds about 20% of the channel's
- * cells.
+ * target: UNIT_CUBE 0.73 to 1.08 for targets from 30 to 2e6 (22 cells for a target of 10);
+ * SLIVERS 0.8 to 1.2 for targets from 10 to 2e6; CHANNEL 0.86 to 1.0 for targets from 500 to
+ * 2e6 and 1.6 at 300 (below that the channel stays at its coarsest mesh of 400 to 460 cells).
+ * The boundary layer holds about 20% of the channel's cells from 1e5 on, up to a third at 1000.
  *
  * FarFromOrigin gives "the same meshes translated to 1e6 with cells of 1e-3": after generating,
  * the mesh is scaled about the center of its bounds so that the mean edge length (over the six

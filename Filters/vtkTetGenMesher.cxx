@@ -95,8 +95,9 @@ void vtkTetGenMesher::SetInsertedPointsData(vtkDataObject* points)
 }
 
 //------------------------------------------------------------------------------
-int vtkTetGenMesher::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+int vtkTetGenMesher::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
 {
   vtkPolyData* surface = vtkPolyData::GetData(inputVector[0]);
   vtkPointSet* inserted = vtkPointSet::GetData(inputVector[1]);
@@ -124,7 +125,8 @@ int vtkTetGenMesher::RequestData(
   if (surface->GetVerts()->GetNumberOfCells() > 0 || surface->GetLines()->GetNumberOfCells() > 0)
   {
     // Cell ids of polydata count verts, then lines, then polys, then strips: cell 0 is one.
-    vtkErrorMacro("The input surface has vertex or line cells (cell 0 is a " << (surface->GetVerts()->GetNumberOfCells() > 0 ? "vertex" : "line")
+    vtkErrorMacro("The input surface has vertex or line cells (cell 0 is a "
+      << (surface->GetVerts()->GetNumberOfCells() > 0 ? "vertex" : "line")
       << "); only polygons and triangle strips bound a volume.");
     return 0;
   }
@@ -166,9 +168,9 @@ int vtkTetGenMesher::RequestData(
   // Degenerate polygons: too few corners, a repeated corner, or zero area.
   double bounds[6];
   surface->GetBounds(bounds);
-  const double diagonal = std::sqrt(vtkMath::Distance2BetweenPoints(
-    std::array<double, 3>{ bounds[0], bounds[2], bounds[4] }.data(),
-    std::array<double, 3>{ bounds[1], bounds[3], bounds[5] }.data()));
+  const double diagonal = std::sqrt(
+    vtkMath::Distance2BetweenPoints(std::array<double, 3>{ bounds[0], bounds[2], bounds[4] }.data(),
+      std::array<double, 3>{ bounds[1], bounds[3], bounds[5] }.data()));
   for (std::size_t f = 0; f < facets.Polygons.size(); ++f)
   {
     const std::vector<vtkIdType>& polygon = facets.Polygons[f];
@@ -186,8 +188,8 @@ int vtkTetGenMesher::RequestData(
       const vtkIdType b = polygon[(k + 1) % polygon.size()];
       if (a == b || a < 0 || a >= numPoints)
       {
-        vtkErrorMacro("Input cell " << cellId << " has an invalid or repeated point id " << a
-                                    << ".");
+        vtkErrorMacro(
+          "Input cell " << cellId << " has an invalid or repeated point id " << a << ".");
         return 0;
       }
       double pa[3], pb[3];
@@ -320,9 +322,8 @@ int vtkTetGenMesher::RequestData(
   }
   catch (int code)
   {
-    vtkErrorMacro("TetGen failed with switches '" << this->LastSwitches << "': "
-                                                  << TetGenErrorText(code) << " (TetGen error "
-                                                  << code << ").");
+    vtkErrorMacro("TetGen failed with switches '"
+      << this->LastSwitches << "': " << TetGenErrorText(code) << " (TetGen error " << code << ").");
     return 0;
   }
   catch (const std::bad_alloc&)
@@ -332,16 +333,16 @@ int vtkTetGenMesher::RequestData(
   }
   catch (...)
   {
-    vtkErrorMacro("TetGen failed with an unknown exception (switches '" << this->LastSwitches
-                                                                       << "').");
+    vtkErrorMacro(
+      "TetGen failed with an unknown exception (switches '" << this->LastSwitches << "').");
     return 0;
   }
   this->UpdateProgress(0.9);
 
   if (out.numberoftetrahedra <= 0 || out.numberofcorners != 4)
   {
-    vtkErrorMacro("TetGen produced no linear tetrahedra (switches '" << this->LastSwitches
-                                                                    << "').");
+    vtkErrorMacro(
+      "TetGen produced no linear tetrahedra (switches '" << this->LastSwitches << "').");
     return 0;
   }
 
@@ -366,7 +367,9 @@ int vtkTetGenMesher::RequestData(
       ids[k] = out.tetrahedronlist[4 * t + k];
     }
     const int orientation = mtTetrahedronOrientation(out.pointlist + 3 * ids[0],
-      out.pointlist + 3 * ids[1], out.pointlist + 3 * ids[2], out.pointlist + 3 * ids[3]);
+      out.pointlist + 3 * ids[1],
+      out.pointlist + 3 * ids[2],
+      out.pointlist + 3 * ids[3]);
     if (orientation == 0)
     {
       vtkErrorMacro("TetGen produced a flat tetrahedron (" << t << "); refusing the mesh.");

@@ -36,8 +36,7 @@ double mtOrient3d(const double a[3], const double b[3], const double c[3], const
   const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
   const double cdxady = cdx * ady, adxcdy = adx * cdy;
   const double adxbdy = adx * bdy, bdxady = bdx * ady;
-  const double det =
-    adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
   const double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
     (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) +
     (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
@@ -69,8 +68,10 @@ double mtOrient2d(const double a[2], const double b[2], const double c[2])
 }
 
 //------------------------------------------------------------------------------
-int mtTetrahedronOrientation(
-  const double p0[3], const double p1[3], const double p2[3], const double p3[3])
+int mtTetrahedronOrientation(const double p0[3],
+  const double p1[3],
+  const double p2[3],
+  const double p3[3])
 {
   // det[p1-p0, p2-p0, p3-p0] = -orient3d(p0, p1, p2, p3).
   const double o = mtOrient3d(p0, p1, p2, p3);

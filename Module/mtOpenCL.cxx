@@ -96,10 +96,9 @@ mtOpenCLError::mtOpenCLError(const std::string& what, cl_int code)
 std::string mtOpenCLDeviceInfo::Describe() const
 {
   std::ostringstream os;
-  os << "[" << this->Index << "] " << this->Type << " " << this->Name << " ("
-     << this->PlatformName << ", " << this->Version << ", fp64 "
-     << (this->SupportsFloat64 ? "yes" : "no") << ", " << this->ComputeUnits
-     << " compute units, " << (this->GlobalMemorySize >> 20) << " MiB)";
+  os << "[" << this->Index << "] " << this->Type << " " << this->Name << " (" << this->PlatformName
+     << ", " << this->Version << ", fp64 " << (this->SupportsFloat64 ? "yes" : "no") << ", "
+     << this->ComputeUnits << " compute units, " << (this->GlobalMemorySize >> 20) << " MiB)";
   return os.str();
 }
 
@@ -184,8 +183,9 @@ mtOpenCLDevice::mtOpenCLDevice(const cl::Platform& platform, const cl::Device& d
   this->DeviceInfo.Index = index;
   try
   {
-    cl_context_properties properties[] = { CL_CONTEXT_PLATFORM,
-      reinterpret_cast<cl_context_properties>(platform()), 0 };
+    cl_context_properties properties[] = {
+      CL_CONTEXT_PLATFORM, reinterpret_cast<cl_context_properties>(platform()), 0
+    };
     this->CLContext = cl::Context(device, properties);
     this->CLQueue = cl::CommandQueue(this->CLContext, device);
   }
@@ -198,8 +198,9 @@ mtOpenCLDevice::mtOpenCLDevice(const cl::Platform& platform, const cl::Device& d
 }
 
 //------------------------------------------------------------------------------
-cl::Program mtOpenCLDevice::GetProgram(
-  const std::string& name, const std::vector<std::string>& sources, const std::string& options)
+cl::Program mtOpenCLDevice::GetProgram(const std::string& name,
+  const std::vector<std::string>& sources,
+  const std::string& options)
 {
   const std::string key = name + "|" + options;
   std::lock_guard<std::mutex> lock(this->CacheMutex);
@@ -244,8 +245,7 @@ cl::Program mtOpenCLDevice::GetProgram(
     {
     }
     throw mtOpenCLError("building OpenCL program '" + name + "' with options '" + options +
-        "' on " + this->DeviceInfo.Name + " failed in " + e.what() + "; build log:\n" + log +
-        "\n",
+        "' on " + this->DeviceInfo.Name + " failed in " + e.what() + "; build log:\n" + log + "\n",
       e.err());
   }
   const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
@@ -257,7 +257,9 @@ cl::Program mtOpenCLDevice::GetProgram(
 
 //------------------------------------------------------------------------------
 cl::Program mtOpenCLDevice::GetSharedProgram(const std::string& name,
-  const std::string& kernelSource, bool useFloat64, const std::string& extraOptions)
+  const std::string& kernelSource,
+  bool useFloat64,
+  const std::string& extraOptions)
 {
   if (useFloat64 && !this->DeviceInfo.SupportsFloat64)
   {
@@ -292,7 +294,8 @@ double mtOpenCLDevice::GetCompileSeconds() const
 //------------------------------------------------------------------------------
 const std::string& mtSharedKernelSource()
 {
-  static const std::string text = [] {
+  static const std::string text = []
+  {
     const std::pair<const char*, const char*> parts[] = {
       { "mtSharedPrelude.h", mtSharedPreludeSource },
       { "mtSharedReal.h", mtSharedRealSource },

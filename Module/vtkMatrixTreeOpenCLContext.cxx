@@ -29,14 +29,17 @@ ContextRegistry& Registry()
 
 std::string Lowercase(std::string text)
 {
-  std::transform(text.begin(), text.end(), text.begin(),
+  std::transform(text.begin(),
+    text.end(),
+    text.begin(),
     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return text;
 }
 
 // The device index that `selection` (MATRIXTREE_OPENCL_DEVICE) names, or -1 with `error` set.
 int ChooseDevice(const std::vector<std::pair<cl::Platform, cl::Device>>& devices,
-  const std::string& selection, std::string& error)
+  const std::string& selection,
+  std::string& error)
 {
   std::vector<mtOpenCLDeviceInfo> infos;
   for (std::size_t i = 0; i < devices.size(); ++i)
@@ -56,7 +59,8 @@ int ChooseDevice(const std::vector<std::pair<cl::Platform, cl::Device>>& devices
   }
 
   const std::string wanted = Lowercase(selection);
-  auto firstOfType = [&](const char* type) {
+  auto firstOfType = [&](const char* type)
+  {
     for (const mtOpenCLDeviceInfo& info : infos)
     {
       if (info.Type == type)
@@ -78,12 +82,12 @@ int ChooseDevice(const std::vector<std::pair<cl::Platform, cl::Device>>& devices
   if (wanted == "gpu" || wanted == "cpu" || wanted == "accelerator")
   {
     const int index = firstOfType(wanted == "gpu" ? "GPU"
-        : wanted == "cpu"                                    ? "CPU"
-                                                             : "ACCELERATOR");
+        : wanted == "cpu"                         ? "CPU"
+                                                  : "ACCELERATOR");
     if (index < 0)
     {
-      error = "MATRIXTREE_OPENCL_DEVICE=" + selection + " but no such device; available:" +
-        available;
+      error =
+        "MATRIXTREE_OPENCL_DEVICE=" + selection + " but no such device; available:" + available;
     }
     return index;
   }
@@ -92,8 +96,7 @@ int ChooseDevice(const std::vector<std::pair<cl::Platform, cl::Device>>& devices
     const int index = std::atoi(wanted.c_str());
     if (index >= static_cast<int>(devices.size()))
     {
-      error = "MATRIXTREE_OPENCL_DEVICE=" + selection + " is out of range; available:" +
-        available;
+      error = "MATRIXTREE_OPENCL_DEVICE=" + selection + " is out of range; available:" + available;
       return -1;
     }
     return index;
@@ -115,8 +118,8 @@ vtkMatrixTreeOpenCLContext::vtkMatrixTreeOpenCLContext() = default;
 vtkMatrixTreeOpenCLContext::~vtkMatrixTreeOpenCLContext() = default;
 
 //------------------------------------------------------------------------------
-vtkMatrixTreeOpenCLContext* vtkMatrixTreeOpenCLContext::Create(
-  int index, const std::string& selection)
+vtkMatrixTreeOpenCLContext* vtkMatrixTreeOpenCLContext::Create(int index,
+  const std::string& selection)
 {
   auto* context = new vtkMatrixTreeOpenCLContext;
   context->InitializeObjectBase();

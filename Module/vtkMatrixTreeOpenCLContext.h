@@ -96,7 +96,10 @@ public:
 
 #ifndef __VTK_WRAP__
   /** The device, context, queue and program cache; null when not usable. */
-  mtOpenCLDevice* GetDevice() const { return this->Device.get(); }
+  mtOpenCLDevice* GetDevice() const
+  {
+    return this->Device.get();
+  }
 #endif
 
 protected:

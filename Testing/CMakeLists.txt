@@ -43,6 +43,8 @@ function (matrixtree_add_gtest name)
   set(labels unit)
   set(locks)
   if (arg_RENDERING)
+    target_link_libraries(${name} PRIVATE VTK::RenderingOpenGL2 VTK::InteractionStyle
+      VTK::RenderingFreeType)
     vtk_module_autoinit(TARGETS ${name} MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle
       VTK::RenderingFreeType)
     set_property(TARGET ${name} PROPERTY CROSSCOMPILING_EMULATOR
@@ -66,13 +68,11 @@ matrixtree_add_gtest(TestSharedHeaders
   SOURCES Cxx/TestSharedHeaders.cxx
   KERNELS Cxx/Kernels/mtSharedHeadersTest.cl)
 matrixtree_add_gtest(TestTetGenMesher SOURCES Cxx/TestTetGenMesher.cxx)
-if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtkMatrixTreeTetSceneSource.h") # TEMPORARY
 matrixtree_add_gtest(TestSceneSources SOURCES Cxx/TestSceneSources.cxx)
 matrixtree_add_gtest(TestRenderingHarness
   SOURCES Cxx/TestRenderingHarness.cxx
   LIBRARIES MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::FiltersGeometry
   RENDERING)
-endif ()
 
 # With no OpenCL platform at all (no ICD vendors), the runtime says why and host paths work.
 add_test(NAME NoOpenCLPlatform.HostPathsStillWork

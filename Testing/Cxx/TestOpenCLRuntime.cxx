@@ -32,7 +32,9 @@ std::string Environment(const char* name)
 
 std::string Lower(std::string text)
 {
-  std::transform(text.begin(), text.end(), text.begin(),
+  std::transform(text.begin(),
+    text.end(),
+    text.begin(),
     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return text;
 }
@@ -48,7 +50,7 @@ __kernel void mtSquare(__global const mt_real* in, __global mt_real* out, const 
 }
 )CL";
 
-template <typename Real>
+template<typename Real>
 void RunSquareKernel(bool useFloat64)
 {
   mtOpenCLDevice* device = vtkMatrixTreeOpenCLContext::GetDefault()->GetDevice();
@@ -61,8 +63,8 @@ void RunSquareKernel(bool useFloat64)
   }
   cl::Program program = device->GetSharedProgram("mtTestSquare", SquareSource, useFloat64);
   cl::Kernel kernel(program, "mtSquare");
-  cl::Buffer input(device->Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(Real) * n,
-    in.data());
+  cl::Buffer input(
+    device->Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(Real) * n, in.data());
   cl::Buffer output(device->Context(), CL_MEM_WRITE_ONLY, sizeof(Real) * n);
   kernel.setArg(0, input);
   kernel.setArg(1, output);
@@ -221,8 +223,9 @@ TEST(OpenCLRuntime, BuildFailureCarriesTheLogAndTheErrorName)
     EXPECT_NE(std::string::npos, what.find("undeclared_name")) << what; // from the build log
   }
   // A failed build is not cached as a success: it fails again, and good programs still build.
-  EXPECT_THROW(device->GetProgram("mtBroken",
-                 { "__kernel void mtBroken(__global int* x) { x[0] = undeclared_name; }" }, ""),
+  EXPECT_THROW(
+    device->GetProgram(
+      "mtBroken", { "__kernel void mtBroken(__global int* x) { x[0] = undeclared_name; }" }, ""),
     mtOpenCLError);
   EXPECT_NO_THROW(RunSquareKernel<float>(false));
 }

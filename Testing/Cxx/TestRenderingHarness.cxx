@@ -47,10 +47,13 @@ struct DefaultSceneView
     this->Window->SetMultiSamples(0);
     this->Window->SetSize(400, 240);
     this->Window->AddRenderer(this->Renderer);
+    // Look down on the channel (20 x 8 x 4, cylinder at x = 5) from upstream and above.
+    this->Surface->Update();
     vtkCamera* camera = this->Renderer->GetActiveCamera();
-    camera->SetFocalPoint(8.0, 4.0, 2.0);
-    camera->SetPosition(2.0, -10.0, 14.0);
+    camera->SetFocalPoint(10.0, 4.0, 2.0);
+    camera->SetPosition(-2.0, -14.0, 22.0);
     camera->SetViewUp(0.0, 0.0, 1.0);
+    camera->SetViewAngle(30.0);
     this->Renderer->ResetCameraClippingRange();
   }
 };

@@ -57,26 +57,28 @@ mtOpenCLDevice& Device()
   return *context->GetDevice();
 }
 
-template <typename Api>
+template<typename Api>
 cl::Program Program()
 {
   return Device().GetSharedProgram("mtSharedHeadersTest", mtSharedHeadersTestSource, Api::IsDouble);
 }
 
-template <typename T>
+template<typename T>
 cl::Buffer Upload(const std::vector<T>& data)
 {
-  return cl::Buffer(Device().Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
-    sizeof(T) * data.size(), const_cast<T*>(data.data()));
+  return cl::Buffer(Device().Context(),
+    CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+    sizeof(T) * data.size(),
+    const_cast<T*>(data.data()));
 }
 
-template <typename T>
+template<typename T>
 cl::Buffer Output(std::size_t count)
 {
   return cl::Buffer(Device().Context(), CL_MEM_WRITE_ONLY, sizeof(T) * count);
 }
 
-template <typename T>
+template<typename T>
 std::vector<T> Download(const cl::Buffer& buffer, std::size_t count)
 {
   std::vector<T> data(count);
@@ -85,7 +87,7 @@ std::vector<T> Download(const cl::Buffer& buffer, std::size_t count)
 }
 
 // Bitwise equality, so that -0.0 vs 0.0 or different NaNs count as differences.
-template <typename T>
+template<typename T>
 std::size_t CountBitDifferences(const std::vector<T>& a, const std::vector<T>& b)
 {
   std::size_t differences = 0;
@@ -99,7 +101,7 @@ std::size_t CountBitDifferences(const std::vector<T>& a, const std::vector<T>& b
 //------------------------------------------------------------------------------
 // Random levels of a tree: power-of-two root cells, 1-8 root cells per axis, octree-like or
 // kd-like depths; a coarser (ancestor) level and the next finer level of the same tree.
-template <typename Api>
+template<typename Api>
 struct LevelCases
 {
   std::vector<typename Api::Level> Levels, Coarse, Fine;
@@ -107,7 +109,7 @@ struct LevelCases
   std::vector<int> Nodes, Which;
 };
 
-template <typename Api>
+template<typename Api>
 typename Api::Level MakeLevel(const int rootDims[3], int rootExponent, const int depth[3])
 {
   typename Api::Level level;
@@ -122,7 +124,7 @@ typename Api::Level MakeLevel(const int rootDims[3], int rootExponent, const int
   return level;
 }
 
-template <typename Api>
+template<typename Api>
 LevelCases<Api> GenerateLevelCases(std::mt19937_64& rng)
 {
   using Real = typename Api::Real;
@@ -181,7 +183,7 @@ LevelCases<Api> GenerateLevelCases(std::mt19937_64& rng)
   return cases;
 }
 
-template <typename Api>
+template<typename Api>
 void CompareLevelArithmetic()
 {
   using Real = typename Api::Real;
@@ -248,8 +250,8 @@ void CompareLevelArithmetic()
   cl::Program program = Program<Api>();
   cl::Kernel kernel(program, "mtTestLevel");
   cl::Buffer levels = Upload(cases.Levels), coarse = Upload(cases.Coarse),
-             fine = Upload(cases.Fine), points = Upload(cases.Points),
-             nodes = Upload(cases.Nodes), which = Upload(cases.Which);
+             fine = Upload(cases.Fine), points = Upload(cases.Points), nodes = Upload(cases.Nodes),
+             which = Upload(cases.Which);
   cl::Buffer outIndex = Output<int>(index.size()), outBounds = Output<Real>(bounds.size()),
              outFamily = Output<int>(family.size()), outLinear = Output<cl_long>(linear.size());
   int arg = 0;
@@ -330,7 +332,8 @@ bool TetrahedronMeetsBox(const LongPoint tet[4], const long double lo[3], const 
   {
     center[a] = (lo[a] + hi[a]) / 2;
   }
-  auto volume = [](const LongPoint& p, const LongPoint& q, const LongPoint& r, const LongPoint& s) {
+  auto volume = [](const LongPoint& p, const LongPoint& q, const LongPoint& r, const LongPoint& s)
+  {
     const long double u[3] = { q[0] - p[0], q[1] - p[1], q[2] - p[2] };
     const long double v[3] = { r[0] - p[0], r[1] - p[1], r[2] - p[2] };
     const long double w[3] = { s[0] - p[0], s[1] - p[1], s[2] - p[2] };
@@ -339,7 +342,8 @@ bool TetrahedronMeetsBox(const LongPoint tet[4], const long double lo[3], const 
   };
   const long double whole = volume(tet[0], tet[1], tet[2], tet[3]);
   const long double parts[4] = { volume(center, tet[1], tet[2], tet[3]),
-    volume(tet[0], center, tet[2], tet[3]), volume(tet[0], tet[1], center, tet[3]),
+    volume(tet[0], center, tet[2], tet[3]),
+    volume(tet[0], tet[1], center, tet[3]),
     volume(tet[0], tet[1], tet[2], center) };
   for (long double part : parts)
   {
@@ -353,7 +357,7 @@ bool TetrahedronMeetsBox(const LongPoint tet[4], const long double lo[3], const 
 
 // -1: the oracle says disjoint even for the box enlarged by `eps` of its size; +1: it says they
 // meet even for the box shrunk by `eps`; 0: too close to call.
-template <typename Real>
+template<typename Real>
 int OracleClass(const Real box[6], const Real* vertices, int n, double eps)
 {
   LongPoint v[4];
@@ -373,9 +377,8 @@ int OracleClass(const Real box[6], const Real* vertices, int n, double eps)
     grownLo[a] = box[a] - pad;
     grownHi[a] = box[3 + a] + pad;
   }
-  auto meets = [&](const long double* lo, const long double* hi) {
-    return n == 3 ? TriangleMeetsBox(v, lo, hi) : TetrahedronMeetsBox(v, lo, hi);
-  };
+  auto meets = [&](const long double* lo, const long double* hi)
+  { return n == 3 ? TriangleMeetsBox(v, lo, hi) : TetrahedronMeetsBox(v, lo, hi); };
   if (meets(shrunkLo, shrunkHi))
   {
     return 1;
@@ -387,7 +390,7 @@ int OracleClass(const Real box[6], const Real* vertices, int n, double eps)
   return 0;
 }
 
-template <typename Api>
+template<typename Api>
 void CompareOverlapTests()
 {
   using Real = typename Api::Real;
@@ -498,7 +501,7 @@ void CompareOverlapTests()
   EXPECT_EQ(0u, CountBitDifferences(hostCross, Download<Real>(cross, hostCross.size())));
 }
 
-template <typename Api>
+template<typename Api>
 void CompareStructLayouts()
 {
   cl::Kernel kernel(Program<Api>(), "mtTestStructSizes");

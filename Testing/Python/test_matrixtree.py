@@ -97,8 +97,10 @@ class RenderingTest(unittest.TestCase):
         return image
 
     def test_image_comparison_passes_equal_and_fails_different_images(self):
-        rng = np.random.default_rng(7)
-        values = rng.integers(0, 256, size=(64, 80, 3), dtype=np.uint8)
+        # A smooth picture, as renders are (vtkImageDifference tolerates small shifts and
+        # averages neighbourhoods, so pixel noise would not be a fair test).
+        y, x = np.mgrid[0:64, 0:80]
+        values = np.stack([x * 3, y * 4, np.full_like(x, 60)], axis=-1).astype(np.uint8)
         baseline_file = os.path.join(OUTPUT, "python_baseline.png")
         writer = vtkPNGWriter()
         writer.SetFileName(baseline_file)
@@ -112,7 +114,7 @@ class RenderingTest(unittest.TestCase):
         self.assertEqual(comparison.GetLastError(), 0.0)
 
         changed = values.copy()
-        changed[10:50, 20:60] = 255 - changed[10:50, 20:60]
+        changed[10:40, 20:50] = (255, 0, 255)  # a patch of another colour
         self.assertFalse(comparison.CompareImage(self.image(changed)))
         self.assertGreater(comparison.GetLastError(), comparison.GetThreshold())
 
