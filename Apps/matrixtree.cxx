@@ -133,25 +133,17 @@ int Demo(const std::vector<std::string>& args)
   double bounds[6];
   mesh->GetBounds(bounds);
   std::printf("\nDefault scene: %s%s (target %lld tetrahedra), generated in %.2f s\n",
-    scene->GetSceneAsString(),
-    far ? ", far from the origin" : "",
-    static_cast<long long>(cells),
+    scene->GetSceneAsString(), far ? ", far from the origin" : "", static_cast<long long>(cells),
     timer->GetElapsedTime());
   std::printf("  points      %lld\n  tetrahedra  %lld\n",
     static_cast<long long>(mesh->GetNumberOfPoints()),
     static_cast<long long>(mesh->GetNumberOfCells()));
-  std::printf("  bounds      [%.9g, %.9g] x [%.9g, %.9g] x [%.9g, %.9g]\n",
-    bounds[0],
-    bounds[1],
-    bounds[2],
-    bounds[3],
-    bounds[4],
-    bounds[5]);
+  std::printf("  bounds      [%.9g, %.9g] x [%.9g, %.9g] x [%.9g, %.9g]\n", bounds[0], bounds[1],
+    bounds[2], bounds[3], bounds[4], bounds[5]);
   std::printf("  point data ");
   for (int a = 0; a < mesh->GetPointData()->GetNumberOfArrays(); ++a)
   {
-    std::printf(" %s(%d)",
-      mesh->GetPointData()->GetArrayName(a),
+    std::printf(" %s(%d)", mesh->GetPointData()->GetArrayName(a),
       mesh->GetPointData()->GetArray(a)->GetNumberOfComponents());
   }
   std::printf("\n\nQuality (vtkMeshQuality over all tetrahedra)\n");

@@ -5,5 +5,6 @@ set(classes
 
 vtk_module_add_module(MatrixTree::Filters
   CLASSES ${classes}
-  SOURCES mtTetGenTerminate.cxx)
+  SOURCES mtTetGenTerminate.cxx mtSceneMesh.cxx
+  PRIVATE_HEADERS mtSceneMesh.h)
 vtk_module_link(MatrixTree::Filters PRIVATE TetGen::TetGen)

@@ -4,6 +4,8 @@
 // points and one cell array of triangles, then the optional FarFromOrigin transform.
 #include "vtkMatrixTreeSurfaceSceneSource.h"
 
+#include "mtSceneMesh.h"
+
 #include "vtkCellArray.h"
 #include "vtkCleanPolyData.h"
 #include "vtkIdTypeArray.h"
@@ -42,18 +44,12 @@ constexpr double FarMeanEdgeLength = 1.0e-3;
 
 //------------------------------------------------------------------------------
 // Points (double) and triangles.
-struct TriangleMesh
+struct TriangleMesh : mtSceneMesh
 {
-  std::vector<double> Points;
-  std::vector<vtkIdType> Triangles;
-
-  vtkIdType GetNumberOfPoints() const { return static_cast<vtkIdType>(this->Points.size() / 3); }
-  vtkIdType GetNumberOfTriangles() const
+  TriangleMesh()
+    : mtSceneMesh(3)
   {
-    return static_cast<vtkIdType>(this->Triangles.size() / 3);
   }
-  double* GetPoint(vtkIdType i) { return this->Points.data() + 3 * i; }
-  const double* GetPoint(vtkIdType i) const { return this->Points.data() + 3 * i; }
 };
 
 // The triangles of `data` (which has no other cells) and its points.
@@ -66,12 +62,12 @@ TriangleMesh FromPolyData(vtkPolyData* data)
     data->GetPoint(i, mesh.GetPoint(i));
   }
   vtkCellArray* polys = data->GetPolys();
-  mesh.Triangles.reserve(3 * polys->GetNumberOfCells());
+  mesh.Cells.reserve(3 * polys->GetNumberOfCells());
   vtkIdType n;
   const vtkIdType* ids;
   for (polys->InitTraversal(); polys->GetNextCell(n, ids);)
   {
-    mesh.Triangles.insert(mesh.Triangles.end(), ids, ids + n);
+    mesh.Cells.insert(mesh.Cells.end(), ids, ids + n);
   }
   return mesh;
 }
@@ -80,11 +76,11 @@ TriangleMesh FromPolyData(vtkPolyData* data)
 double SignedVolume6(const TriangleMesh& mesh)
 {
   long double sum = 0.0L;
-  for (vtkIdType t = 0; t < mesh.GetNumberOfTriangles(); ++t)
+  for (vtkIdType t = 0; t < mesh.GetNumberOfCells(); ++t)
   {
-    const double* a = mesh.GetPoint(mesh.Triangles[3 * t]);
-    const double* b = mesh.GetPoint(mesh.Triangles[3 * t + 1]);
-    const double* c = mesh.GetPoint(mesh.Triangles[3 * t + 2]);
+    const double* a = mesh.GetPoint(mesh.Cells[3 * t]);
+    const double* b = mesh.GetPoint(mesh.Cells[3 * t + 1]);
+    const double* c = mesh.GetPoint(mesh.Cells[3 * t + 2]);
     double bxc[3];
     vtkMath::Cross(b, c, bxc);
     sum += vtkMath::Dot(a, bxc);
@@ -238,57 +234,20 @@ TriangleMesh Needles(vtkIdType target)
   center[0] = center[1] = 0.0;
   center[2] = z1;
   // Outward windings: sides (b_i, b_i+1, t_i+1), (b_i, t_i+1, t_i); caps fanned.
-  mesh.Triangles.reserve(12 * k);
+  mesh.Cells.reserve(12 * k);
   for (vtkIdType i = 0; i < k; ++i)
   {
     const vtkIdType next = (i + 1) % k;
-    mesh.Triangles.insert(mesh.Triangles.end(), { i, next, k + next });
-    mesh.Triangles.insert(mesh.Triangles.end(), { i, k + next, k + i });
-    mesh.Triangles.insert(mesh.Triangles.end(), { bottomCenter, next, i });
-    mesh.Triangles.insert(mesh.Triangles.end(), { topCenter, k + i, k + next });
+    mesh.Cells.insert(mesh.Cells.end(), { i, next, k + next });
+    mesh.Cells.insert(mesh.Cells.end(), { i, k + next, k + i });
+    mesh.Cells.insert(mesh.Cells.end(), { bottomCenter, next, i });
+    mesh.Cells.insert(mesh.Cells.end(), { topCenter, k + i, k + next });
   }
   return mesh;
 }
 
 //------------------------------------------------------------------------------
 // FarFromOrigin, in place.
-void MoveFarFromOrigin(TriangleMesh& mesh)
-{
-  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
-  double hi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
-  for (vtkIdType i = 0; i < mesh.GetNumberOfPoints(); ++i)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      lo[c] = std::min(lo[c], mesh.GetPoint(i)[c]);
-      hi[c] = std::max(hi[c], mesh.GetPoint(i)[c]);
-    }
-  }
-  long double sum = 0.0L;
-  for (vtkIdType t = 0; t < mesh.GetNumberOfTriangles(); ++t)
-  {
-    for (int e = 0; e < 3; ++e)
-    {
-      sum += std::sqrt(vtkMath::Distance2BetweenPoints(mesh.GetPoint(mesh.Triangles[3 * t + e]),
-        mesh.GetPoint(mesh.Triangles[3 * t + (e + 1) % 3])));
-    }
-  }
-  const double mean = static_cast<double>(sum / (3.0L * mesh.GetNumberOfTriangles()));
-  const double scale = FarMeanEdgeLength / mean;
-  double center[3];
-  for (int c = 0; c < 3; ++c)
-  {
-    center[c] = 0.5 * (lo[c] + hi[c]);
-  }
-  for (vtkIdType i = 0; i < mesh.GetNumberOfPoints(); ++i)
-  {
-    double* p = mesh.GetPoint(i);
-    for (int c = 0; c < 3; ++c)
-    {
-      p[c] = (p[c] - center[c]) * scale + FarCenter;
-    }
-  }
-}
 } // namespace
 
 //==============================================================================
@@ -316,9 +275,8 @@ const char* vtkMatrixTreeSurfaceSceneSource::GetSceneAsString()
 }
 
 //------------------------------------------------------------------------------
-int vtkMatrixTreeSurfaceSceneSource::RequestData(vtkInformation*,
-  vtkInformationVector**,
-  vtkInformationVector* outputVector)
+int vtkMatrixTreeSurfaceSceneSource::RequestData(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
   vtkPolyData* output = vtkPolyData::GetData(outputVector);
   output->Initialize();
@@ -342,7 +300,7 @@ int vtkMatrixTreeSurfaceSceneSource::RequestData(vtkInformation*,
       break;
   }
   this->UpdateProgress(0.7);
-  if (mesh.GetNumberOfTriangles() == 0 || mesh.Triangles.size() % 3 != 0)
+  if (mesh.GetNumberOfCells() == 0 || mesh.Cells.size() % 3 != 0)
   {
     vtkErrorMacro("Generating the " << this->GetSceneAsString() << " scene produced no triangles.");
     return 0;
@@ -351,38 +309,20 @@ int vtkMatrixTreeSurfaceSceneSource::RequestData(vtkInformation*,
   // Closed scenes face outward (the parametric torus's winding is inward, for one).
   if (this->Scene != PLANE && SignedVolume6(mesh) < 0.0)
   {
-    for (vtkIdType t = 0; t < mesh.GetNumberOfTriangles(); ++t)
+    for (vtkIdType t = 0; t < mesh.GetNumberOfCells(); ++t)
     {
-      std::swap(mesh.Triangles[3 * t + 1], mesh.Triangles[3 * t + 2]);
+      std::swap(mesh.Cells[3 * t + 1], mesh.Cells[3 * t + 2]);
     }
   }
   if (this->FarFromOrigin)
   {
-    MoveFarFromOrigin(mesh);
+    mesh.ComputeFarTransform(FarMeanEdgeLength, FarCenter)
+      .Apply(mesh.Points.data(), mesh.GetNumberOfPoints());
   }
   this->UpdateProgress(0.9);
 
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(mesh.GetNumberOfPoints());
-  for (vtkIdType i = 0; i < mesh.GetNumberOfPoints(); ++i)
-  {
-    points->SetPoint(i, mesh.GetPoint(i));
-  }
-  const vtkIdType numTriangles = mesh.GetNumberOfTriangles();
-  vtkNew<vtkIdTypeArray> offsets;
-  vtkNew<vtkIdTypeArray> connectivity;
-  offsets->SetNumberOfValues(numTriangles + 1);
-  for (vtkIdType t = 0; t <= numTriangles; ++t)
-  {
-    offsets->SetValue(t, 3 * t);
-  }
-  connectivity->SetNumberOfValues(3 * numTriangles);
-  std::copy(mesh.Triangles.begin(), mesh.Triangles.end(), connectivity->GetPointer(0));
-  vtkNew<vtkCellArray> polys;
-  polys->SetData(offsets, connectivity);
-  output->SetPoints(points);
-  output->SetPolys(polys);
+  output->SetPoints(mesh.NewPoints());
+  output->SetPolys(mesh.NewCells());
   this->UpdateProgress(1.0);
   return 1;
 }

@@ -19,6 +19,8 @@
 // has about 6.9 cells per lattice cube.
 #include "vtkMatrixTreeTetSceneSource.h"
 
+#include "mtSceneMesh.h"
+
 #include "mtExactPredicates.h"
 #include "vtkTetGenMesher.h"
 
@@ -81,14 +83,12 @@ constexpr double FarMeanEdgeLength = 1.0e-3;
 
 //------------------------------------------------------------------------------
 // Points and tetrahedra (4 ids each, positively oriented) in flat arrays.
-struct TetMesh
+struct TetMesh : mtSceneMesh
 {
-  std::vector<double> Points;
-  std::vector<vtkIdType> Tets;
-
-  vtkIdType GetNumberOfPoints() const { return static_cast<vtkIdType>(this->Points.size() / 3); }
-  vtkIdType GetNumberOfTets() const { return static_cast<vtkIdType>(this->Tets.size() / 4); }
-  const double* GetPoint(vtkIdType i) const { return this->Points.data() + 3 * i; }
+  TetMesh()
+    : mtSceneMesh(4)
+  {
+  }
 };
 
 //------------------------------------------------------------------------------
@@ -116,9 +116,8 @@ public:
     const double* pc = this->Points.data() + 3 * c;
     const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
     const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
-    const double n[3] = {
-      u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]
-    };
+    const double n[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+      u[0] * v[1] - u[1] * v[0] };
     if (n[0] * outward[0] + n[1] * outward[1] + n[2] * outward[2] < 0.0)
     {
       std::swap(b, c);
@@ -129,10 +128,8 @@ public:
   // The quad (a, b, c, d), split along its shorter diagonal.
   void AddQuad(vtkIdType a, vtkIdType b, vtkIdType c, vtkIdType d, const double outward[3])
   {
-    const double* p[4] = { this->Points.data() + 3 * a,
-      this->Points.data() + 3 * b,
-      this->Points.data() + 3 * c,
-      this->Points.data() + 3 * d };
+    const double* p[4] = { this->Points.data() + 3 * a, this->Points.data() + 3 * b,
+      this->Points.data() + 3 * c, this->Points.data() + 3 * d };
     double ac = 0.0;
     double bd = 0.0;
     for (int k = 0; k < 3; ++k)
@@ -202,10 +199,7 @@ int SegmentCount(double length, double spacing)
 
 //------------------------------------------------------------------------------
 // Runs `mesher` on `surface` (and `inserted`); on failure returns false and the mesher's error.
-bool RunTetGen(vtkTetGenMesher* mesher,
-  vtkPolyData* surface,
-  vtkPolyData* inserted,
-  TetMesh& mesh,
+bool RunTetGen(vtkTetGenMesher* mesher, vtkPolyData* surface, vtkPolyData* inserted, TetMesh& mesh,
   std::string& error)
 {
   struct Recorder
@@ -249,13 +243,13 @@ bool RunTetGen(vtkTetGenMesher* mesher,
     output->GetPoint(i, mesh.Points.data() + 3 * i);
   }
   const vtkIdType numCells = output->GetNumberOfCells();
-  mesh.Tets.resize(4 * numCells);
+  mesh.Cells.resize(4 * numCells);
   for (vtkIdType c = 0; c < numCells; ++c)
   {
     vtkIdType n;
     const vtkIdType* ids;
     output->GetCellPoints(c, n, ids);
-    std::copy(ids, ids + 4, mesh.Tets.data() + 4 * c);
+    std::copy(ids, ids + 4, mesh.Cells.data() + 4 * c);
   }
   mesher->SetInputData(nullptr);
   mesher->SetInsertedPointsData(nullptr);
@@ -294,9 +288,8 @@ vtkSmartPointer<vtkPolyData> UnitCubeSurface()
     }
   }
   vtkSmartPointer<vtkPolyData> surface = cube.GetPolyData();
-  const vtkIdType quads[6][4] = {
-    { 0, 4, 6, 2 }, { 1, 3, 7, 5 }, { 0, 1, 5, 4 }, { 2, 6, 7, 3 }, { 0, 2, 3, 1 }, { 4, 5, 7, 6 }
-  };
+  const vtkIdType quads[6][4] = { { 0, 4, 6, 2 }, { 1, 3, 7, 5 }, { 0, 1, 5, 4 }, { 2, 6, 7, 3 },
+    { 0, 2, 3, 1 }, { 4, 5, 7, 6 } };
   vtkNew<vtkCellArray> polys;
   for (const auto& quad : quads)
   {
@@ -309,9 +302,7 @@ vtkSmartPointer<vtkPolyData> UnitCubeSurface()
 //------------------------------------------------------------------------------
 // The surface of [0,1]^3 as the triangulated faces of an n^3 lattice, and the lattice's interior
 // points, each moved by a seeded uniform offset of up to SliverJitter lattice spacings per axis.
-void SliverInput(const int n[3],
-  int seed,
-  vtkSmartPointer<vtkPolyData>& surface,
+void SliverInput(const int n[3], int seed, vtkSmartPointer<vtkPolyData>& surface,
   vtkSmartPointer<vtkPolyData>& inserted)
 {
   SurfaceBuilder boundary;
@@ -487,8 +478,7 @@ bool BuildChannel(vtkIdType target, vtkTetGenMesher* mesher, TetMesh& mesh, std:
     {
       const int next = (i + 1) % nTheta;
       const double inward[3] = { -std::cos(vtkMath::Pi() * (-0.25 + (2.0 * i + 1.0) / nTheta)),
-        -std::sin(vtkMath::Pi() * (-0.25 + (2.0 * i + 1.0) / nTheta)),
-        0.0 };
+        -std::sin(vtkMath::Pi() * (-0.25 + (2.0 * i + 1.0) / nTheta)), 0.0 };
       const vtkIdType a = cylinderIds[k * nTheta + i];
       const vtkIdType b = cylinderIds[k * nTheta + next];
       const vtkIdType c = cylinderIds[(k + 1) * nTheta + next];
@@ -529,11 +519,8 @@ bool BuildChannel(vtkIdType target, vtkTetGenMesher* mesher, TetMesh& mesh, std:
         {
           continue;
         }
-        plc.AddQuad(plc.AddPoint(xs[a], ys[b], z),
-          plc.AddPoint(xs[a + 1], ys[b], z),
-          plc.AddPoint(xs[a + 1], ys[b + 1], z),
-          plc.AddPoint(xs[a], ys[b + 1], z),
-          outward);
+        plc.AddQuad(plc.AddPoint(xs[a], ys[b], z), plc.AddPoint(xs[a + 1], ys[b], z),
+          plc.AddPoint(xs[a + 1], ys[b + 1], z), plc.AddPoint(xs[a], ys[b + 1], z), outward);
       }
     }
     auto ring = [&](int k, int i)
@@ -569,11 +556,8 @@ bool BuildChannel(vtkIdType target, vtkTetGenMesher* mesher, TetMesh& mesh, std:
     {
       for (std::size_t b = 0; b + 1 < ys.size(); ++b)
       {
-        plc.AddQuad(plc.AddPoint(x, ys[b], zs[c]),
-          plc.AddPoint(x, ys[b + 1], zs[c]),
-          plc.AddPoint(x, ys[b + 1], zs[c + 1]),
-          plc.AddPoint(x, ys[b], zs[c + 1]),
-          outward);
+        plc.AddQuad(plc.AddPoint(x, ys[b], zs[c]), plc.AddPoint(x, ys[b + 1], zs[c]),
+          plc.AddPoint(x, ys[b + 1], zs[c + 1]), plc.AddPoint(x, ys[b], zs[c + 1]), outward);
       }
     }
   }
@@ -585,11 +569,8 @@ bool BuildChannel(vtkIdType target, vtkTetGenMesher* mesher, TetMesh& mesh, std:
     {
       for (std::size_t a = 0; a + 1 < xs.size(); ++a)
       {
-        plc.AddQuad(plc.AddPoint(xs[a], y, zs[c]),
-          plc.AddPoint(xs[a + 1], y, zs[c]),
-          plc.AddPoint(xs[a + 1], y, zs[c + 1]),
-          plc.AddPoint(xs[a], y, zs[c + 1]),
-          outward);
+        plc.AddQuad(plc.AddPoint(xs[a], y, zs[c]), plc.AddPoint(xs[a + 1], y, zs[c]),
+          plc.AddPoint(xs[a + 1], y, zs[c + 1]), plc.AddPoint(xs[a], y, zs[c + 1]), outward);
       }
     }
   }
@@ -634,9 +615,8 @@ bool BuildChannel(vtkIdType target, vtkTetGenMesher* mesher, TetMesh& mesh, std:
   }
   // Kuhn's split of each hexahedron (index offsets in theta, r, z): one tetrahedron per order of
   // the three axes, walking from corner (0,0,0) to (1,1,1); neighbours split shared faces alike.
-  static const int orders[6][3] = {
-    { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 2, 1, 0 }
-  };
+  static const int orders[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 },
+    { 2, 1, 0 } };
   for (int j = 0; j < res.Layers; ++j)
   {
     for (int k = 0; k < res.NZ; ++k)
@@ -657,9 +637,7 @@ bool BuildChannel(vtkIdType target, vtkTetGenMesher* mesher, TetMesh& mesh, std:
               (i + offset[0]) % nTheta];
           }
           const int orientation = mtTetrahedronOrientation(mesh.GetPoint(ids[0]),
-            mesh.GetPoint(ids[1]),
-            mesh.GetPoint(ids[2]),
-            mesh.GetPoint(ids[3]));
+            mesh.GetPoint(ids[1]), mesh.GetPoint(ids[2]), mesh.GetPoint(ids[3]));
           if (orientation == 0)
           {
             error = "a boundary layer tetrahedron is flat.";
@@ -669,7 +647,7 @@ bool BuildChannel(vtkIdType target, vtkTetGenMesher* mesher, TetMesh& mesh, std:
           {
             std::swap(ids[0], ids[1]);
           }
-          mesh.Tets.insert(mesh.Tets.end(), ids, ids + 4);
+          mesh.Cells.insert(mesh.Cells.end(), ids, ids + 4);
         }
       }
     }
@@ -678,62 +656,17 @@ bool BuildChannel(vtkIdType target, vtkTetGenMesher* mesher, TetMesh& mesh, std:
 }
 
 //------------------------------------------------------------------------------
-// FarFromOrigin: the center of the bounds and the factor that makes the mean edge 1e-3.
-void ComputeFarTransform(const TetMesh& mesh, double center[3], double& scale)
+// Applies the FarFromOrigin transform to the points of `data`.
+void ApplyFarTransform(vtkPolyData* data, const mtFarTransform& transform)
 {
-  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
-  double hi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
-  for (vtkIdType i = 0; i < mesh.GetNumberOfPoints(); ++i)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      lo[k] = std::min(lo[k], mesh.GetPoint(i)[k]);
-      hi[k] = std::max(hi[k], mesh.GetPoint(i)[k]);
-    }
-  }
-  long double sum = 0.0L;
-  static const int edges[6][2] = { { 0, 1 }, { 0, 2 }, { 0, 3 }, { 1, 2 }, { 1, 3 }, { 2, 3 } };
-  for (vtkIdType t = 0; t < mesh.GetNumberOfTets(); ++t)
-  {
-    const vtkIdType* ids = mesh.Tets.data() + 4 * t;
-    for (const auto& edge : edges)
-    {
-      sum += std::sqrt(
-        vtkMath::Distance2BetweenPoints(mesh.GetPoint(ids[edge[0]]), mesh.GetPoint(ids[edge[1]])));
-    }
-  }
-  const double mean = static_cast<double>(sum / (6.0L * mesh.GetNumberOfTets()));
-  for (int k = 0; k < 3; ++k)
-  {
-    center[k] = 0.5 * (lo[k] + hi[k]);
-  }
-  scale = FarMeanEdgeLength / mean;
-}
-
-void ApplyFarTransform(double* xyz, vtkIdType count, const double center[3], double scale)
-{
-  for (vtkIdType i = 0; i < count; ++i)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      xyz[3 * i + k] = (xyz[3 * i + k] - center[k]) * scale + FarCenter;
-    }
-  }
-}
-
-void ApplyFarTransform(vtkPolyData* data, const double center[3], double scale)
-{
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(data->GetNumberOfPoints());
+  mtSceneMesh moved(1);
+  moved.Points.resize(3 * data->GetNumberOfPoints());
   for (vtkIdType i = 0; i < data->GetNumberOfPoints(); ++i)
   {
-    double p[3];
-    data->GetPoint(i, p);
-    ApplyFarTransform(p, 1, center, scale);
-    points->SetPoint(i, p);
+    data->GetPoint(i, moved.GetPoint(i));
   }
-  data->SetPoints(points);
+  transform.Apply(moved.Points.data(), moved.GetNumberOfPoints());
+  data->SetPoints(moved.NewPoints());
 }
 } // namespace
 
@@ -817,9 +750,8 @@ double vtkMatrixTreeTetSceneSource::GetCylinderRadius()
 }
 
 //------------------------------------------------------------------------------
-int vtkMatrixTreeTetSceneSource::RequestData(vtkInformation*,
-  vtkInformationVector**,
-  vtkInformationVector* outputVector)
+int vtkMatrixTreeTetSceneSource::RequestData(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);
   output->Initialize();
@@ -895,14 +827,12 @@ int vtkMatrixTreeTetSceneSource::RequestData(vtkInformation*,
 
   if (this->FarFromOrigin)
   {
-    double center[3];
-    double scale;
-    ComputeFarTransform(mesh, center, scale);
+    const mtFarTransform transform = mesh.ComputeFarTransform(FarMeanEdgeLength, FarCenter);
     if (this->Scene == SLIVERS)
     {
       // Rounding near 1e6 could turn the flattest slivers over: tetrahedralize the moved points.
-      ApplyFarTransform(sliverSurface, center, scale);
-      ApplyFarTransform(sliverPoints, center, scale);
+      ApplyFarTransform(sliverSurface, transform);
+      ApplyFarTransform(sliverPoints, transform);
       TetMesh far;
       if (!RunTetGen(mesher, sliverSurface, sliverPoints, far, error))
       {
@@ -914,14 +844,12 @@ int vtkMatrixTreeTetSceneSource::RequestData(vtkInformation*,
     }
     else
     {
-      ApplyFarTransform(mesh.Points.data(), mesh.GetNumberOfPoints(), center, scale);
-      for (vtkIdType t = 0; t < mesh.GetNumberOfTets(); ++t)
+      transform.Apply(mesh.Points.data(), mesh.GetNumberOfPoints());
+      for (vtkIdType t = 0; t < mesh.GetNumberOfCells(); ++t)
       {
-        const vtkIdType* ids = mesh.Tets.data() + 4 * t;
-        if (mtTetrahedronOrientation(mesh.GetPoint(ids[0]),
-              mesh.GetPoint(ids[1]),
-              mesh.GetPoint(ids[2]),
-              mesh.GetPoint(ids[3])) <= 0)
+        const vtkIdType* ids = mesh.Cells.data() + 4 * t;
+        if (mtTetrahedronOrientation(mesh.GetPoint(ids[0]), mesh.GetPoint(ids[1]),
+              mesh.GetPoint(ids[2]), mesh.GetPoint(ids[3])) <= 0)
         {
           vtkErrorMacro("Cell " << t << " of the " << this->GetSceneAsString()
                                 << " scene is no longer positively oriented after moving it "
@@ -934,27 +862,8 @@ int vtkMatrixTreeTetSceneSource::RequestData(vtkInformation*,
   this->UpdateProgress(0.9);
 
   // Copy out.
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(mesh.GetNumberOfPoints());
-  for (vtkIdType i = 0; i < mesh.GetNumberOfPoints(); ++i)
-  {
-    points->SetPoint(i, mesh.GetPoint(i));
-  }
-  const vtkIdType numTets = mesh.GetNumberOfTets();
-  vtkNew<vtkIdTypeArray> offsets;
-  vtkNew<vtkIdTypeArray> connectivity;
-  offsets->SetNumberOfValues(numTets + 1);
-  for (vtkIdType t = 0; t <= numTets; ++t)
-  {
-    offsets->SetValue(t, 4 * t);
-  }
-  connectivity->SetNumberOfValues(4 * numTets);
-  std::copy(mesh.Tets.begin(), mesh.Tets.end(), connectivity->GetPointer(0));
-  vtkNew<vtkCellArray> cells;
-  cells->SetData(offsets, connectivity);
-  output->SetPoints(points);
-  output->SetCells(VTK_TETRA, cells);
+  output->SetPoints(mesh.NewPoints());
+  output->SetCells(VTK_TETRA, mesh.NewCells());
   if (this->Scene == CHANNEL)
   {
     output->GetPointData()->AddArray(velocity);

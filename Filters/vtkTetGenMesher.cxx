@@ -95,9 +95,8 @@ void vtkTetGenMesher::SetInsertedPointsData(vtkDataObject* points)
 }
 
 //------------------------------------------------------------------------------
-int vtkTetGenMesher::RequestData(vtkInformation*,
-  vtkInformationVector** inputVector,
-  vtkInformationVector* outputVector)
+int vtkTetGenMesher::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkPolyData* surface = vtkPolyData::GetData(inputVector[0]);
   vtkPointSet* inserted = vtkPointSet::GetData(inputVector[1]);
@@ -367,9 +366,7 @@ int vtkTetGenMesher::RequestData(vtkInformation*,
       ids[k] = out.tetrahedronlist[4 * t + k];
     }
     const int orientation = mtTetrahedronOrientation(out.pointlist + 3 * ids[0],
-      out.pointlist + 3 * ids[1],
-      out.pointlist + 3 * ids[2],
-      out.pointlist + 3 * ids[3]);
+      out.pointlist + 3 * ids[1], out.pointlist + 3 * ids[2], out.pointlist + 3 * ids[3]);
     if (orientation == 0)
     {
       vtkErrorMacro("TetGen produced a flat tetrahedron (" << t << "); refusing the mesh.");

@@ -68,10 +68,8 @@ double mtOrient2d(const double a[2], const double b[2], const double c[2])
 }
 
 //------------------------------------------------------------------------------
-int mtTetrahedronOrientation(const double p0[3],
-  const double p1[3],
-  const double p2[3],
-  const double p3[3])
+int mtTetrahedronOrientation(
+  const double p0[3], const double p1[3], const double p2[3], const double p3[3])
 {
   // det[p1-p0, p2-p0, p3-p0] = -orient3d(p0, p1, p2, p3).
   const double o = mtOrient3d(p0, p1, p2, p3);

@@ -17,19 +17,15 @@
 /** Shewchuk's orient3d: positive when d lies below the plane through a, b, c (a, b, c appear
  * counterclockwise seen from above), negative above, zero when coplanar. Equals
  * det[a-d; b-d; c-d]. */
-VTKMATRIXTREECORE_EXPORT double mtOrient3d(const double a[3],
-  const double b[3],
-  const double c[3],
-  const double d[3]);
+VTKMATRIXTREECORE_EXPORT double mtOrient3d(
+  const double a[3], const double b[3], const double c[3], const double d[3]);
 
 /** Shewchuk's orient2d: positive when a, b, c turn counterclockwise in the plane. */
 VTKMATRIXTREECORE_EXPORT double mtOrient2d(const double a[2], const double b[2], const double c[2]);
 
 /** Sign (-1, 0, +1) of the VTK volume of tetrahedron (p0, p1, p2, p3), det[p1-p0, p2-p0, p3-p0]:
  * +1 for a tetrahedron VTK calls valid (p0 p1 p2 counterclockwise seen from p3). */
-VTKMATRIXTREECORE_EXPORT int mtTetrahedronOrientation(const double p0[3],
-  const double p1[3],
-  const double p2[3],
-  const double p3[3]);
+VTKMATRIXTREECORE_EXPORT int mtTetrahedronOrientation(
+  const double p0[3], const double p1[3], const double p2[3], const double p3[3]);
 
 #endif

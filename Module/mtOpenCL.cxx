@@ -183,9 +183,8 @@ mtOpenCLDevice::mtOpenCLDevice(const cl::Platform& platform, const cl::Device& d
   this->DeviceInfo.Index = index;
   try
   {
-    cl_context_properties properties[] = {
-      CL_CONTEXT_PLATFORM, reinterpret_cast<cl_context_properties>(platform()), 0
-    };
+    cl_context_properties properties[] = { CL_CONTEXT_PLATFORM,
+      reinterpret_cast<cl_context_properties>(platform()), 0 };
     this->CLContext = cl::Context(device, properties);
     this->CLQueue = cl::CommandQueue(this->CLContext, device);
   }
@@ -198,9 +197,8 @@ mtOpenCLDevice::mtOpenCLDevice(const cl::Platform& platform, const cl::Device& d
 }
 
 //------------------------------------------------------------------------------
-cl::Program mtOpenCLDevice::GetProgram(const std::string& name,
-  const std::vector<std::string>& sources,
-  const std::string& options)
+cl::Program mtOpenCLDevice::GetProgram(
+  const std::string& name, const std::vector<std::string>& sources, const std::string& options)
 {
   const std::string key = name + "|" + options;
   std::lock_guard<std::mutex> lock(this->CacheMutex);
@@ -257,9 +255,7 @@ cl::Program mtOpenCLDevice::GetProgram(const std::string& name,
 
 //------------------------------------------------------------------------------
 cl::Program mtOpenCLDevice::GetSharedProgram(const std::string& name,
-  const std::string& kernelSource,
-  bool useFloat64,
-  const std::string& extraOptions)
+  const std::string& kernelSource, bool useFloat64, const std::string& extraOptions)
 {
   if (useFloat64 && !this->DeviceInfo.SupportsFloat64)
   {

@@ -89,18 +89,15 @@ public:
    * The program built from `sources` (joined in order) with `options`, compiled on first use
    * and cached under `name` + `options`. Throws mtOpenCLError with the build log on failure.
    */
-  cl::Program GetProgram(const std::string& name,
-    const std::vector<std::string>& sources,
-    const std::string& options);
+  cl::Program GetProgram(
+    const std::string& name, const std::vector<std::string>& sources, const std::string& options);
 
   /**
    * The program built from the shared host/device headers followed by `kernelSource`, for
    * float (`useFloat64` false) or double, with -DMT_USE_DOUBLE set accordingly.
    */
-  cl::Program GetSharedProgram(const std::string& name,
-    const std::string& kernelSource,
-    bool useFloat64,
-    const std::string& extraOptions = std::string());
+  cl::Program GetSharedProgram(const std::string& name, const std::string& kernelSource,
+    bool useFloat64, const std::string& extraOptions = std::string());
 
   /** How many programs this device compiled (not served from the cache) so far. */
   int GetNumberOfCompilations() const;

@@ -29,17 +29,14 @@ ContextRegistry& Registry()
 
 std::string Lowercase(std::string text)
 {
-  std::transform(text.begin(),
-    text.end(),
-    text.begin(),
+  std::transform(text.begin(), text.end(), text.begin(),
     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return text;
 }
 
 // The device index that `selection` (MATRIXTREE_OPENCL_DEVICE) names, or -1 with `error` set.
 int ChooseDevice(const std::vector<std::pair<cl::Platform, cl::Device>>& devices,
-  const std::string& selection,
-  std::string& error)
+  const std::string& selection, std::string& error)
 {
   std::vector<mtOpenCLDeviceInfo> infos;
   for (std::size_t i = 0; i < devices.size(); ++i)
@@ -118,8 +115,8 @@ vtkMatrixTreeOpenCLContext::vtkMatrixTreeOpenCLContext() = default;
 vtkMatrixTreeOpenCLContext::~vtkMatrixTreeOpenCLContext() = default;
 
 //------------------------------------------------------------------------------
-vtkMatrixTreeOpenCLContext* vtkMatrixTreeOpenCLContext::Create(int index,
-  const std::string& selection)
+vtkMatrixTreeOpenCLContext* vtkMatrixTreeOpenCLContext::Create(
+  int index, const std::string& selection)
 {
   auto* context = new vtkMatrixTreeOpenCLContext;
   context->InitializeObjectBase();

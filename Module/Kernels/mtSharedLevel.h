@@ -75,10 +75,8 @@ MT_FN void mtLevelNodeBounds(const mtLevel* level, const mt_i32 ijk[3], mtBounds
 /* The box of node ijk enlarged by `margin` cells on every side: the conservative box that the
  * build tests primitives against (the margin covers the rounding of the overlap test and of a
  * float query's local coordinates). */
-MT_FN void mtLevelNodeBoundsConservative(const mtLevel* level,
-  const mt_i32 ijk[3],
-  mt_real margin,
-  mtBounds* box)
+MT_FN void mtLevelNodeBoundsConservative(
+  const mtLevel* level, const mt_i32 ijk[3], mt_real margin, mtBounds* box)
 {
   for (int a = 0; a < 3; ++a)
   {
@@ -104,10 +102,8 @@ MT_FN mt_i64 mtLevelLinearIndex(const mtLevel* level, const mt_i32 ijk[3])
 
 /* The ancestor at level `ancestor` of node ijk at level `level` (ancestor->Depth <= Depth):
  * one right shift per axis, by the number of splits of that axis in between. */
-MT_FN void mtLevelAncestorIndex(const mtLevel* level,
-  const mtLevel* ancestor,
-  const mt_i32 ijk[3],
-  mt_i32 out[3])
+MT_FN void mtLevelAncestorIndex(
+  const mtLevel* level, const mtLevel* ancestor, const mt_i32 ijk[3], mt_i32 out[3])
 {
   for (int a = 0; a < 3; ++a)
   {
@@ -124,11 +120,8 @@ MT_FN int mtLevelNumberOfChildren(const mtLevel* level, const mtLevel* child)
 
 /* Child number `which` of node ijk of `level`, in the next level `child`: the bits of `which`
  * go to the split axes in x, y, z order. */
-MT_FN void mtLevelChildIndex(const mtLevel* level,
-  const mtLevel* child,
-  const mt_i32 ijk[3],
-  int which,
-  mt_i32 out[3])
+MT_FN void mtLevelChildIndex(
+  const mtLevel* level, const mtLevel* child, const mt_i32 ijk[3], int which, mt_i32 out[3])
 {
   int bit = 0;
   for (int a = 0; a < 3; ++a)

@@ -44,11 +44,8 @@ MT_FN void mtSub(const mt_real a[3], const mt_real b[3], mt_real out[3])
 
 /* Moves the n points into the frame of the box (center at 0) and gives its half-size; returns
  * whether the box axes already separate (the points' bounds miss the box). */
-MT_FN int mtBoxFrame(const mtBounds* box,
-  const mt_real (*in)[3],
-  int n,
-  mt_real (*v)[3],
-  mt_real h[3])
+MT_FN int mtBoxFrame(
+  const mtBounds* box, const mt_real (*in)[3], int n, mt_real (*v)[3], mt_real h[3])
 {
   int separated = 0;
   for (int a = 0; a < 3; ++a)
@@ -70,10 +67,8 @@ MT_FN int mtBoxFrame(const mtBounds* box,
 }
 
 /* Whether the axes e_a x edge (a = x, y, z) separate the points from the box. */
-MT_FN int mtEdgeAxesSeparate(const mt_real edge[3],
-  const mt_real (*v)[3],
-  int n,
-  const mt_real h[3])
+MT_FN int mtEdgeAxesSeparate(
+  const mt_real edge[3], const mt_real (*v)[3], int n, const mt_real h[3])
 {
   mt_real axis[3];
   axis[0] = (mt_real)0; /* e_x x edge */
@@ -97,10 +92,8 @@ MT_FN int mtEdgeAxesSeparate(const mt_real edge[3],
 }
 
 /* Whether the closed box and the triangle (v0, v1, v2) intersect. */
-MT_FN int mtBoxTriangleOverlap(const mtBounds* box,
-  const mt_real v0[3],
-  const mt_real v1[3],
-  const mt_real v2[3])
+MT_FN int mtBoxTriangleOverlap(
+  const mtBounds* box, const mt_real v0[3], const mt_real v1[3], const mt_real v2[3])
 {
   mt_real in[3][3];
   mt_real v[3][3];
@@ -133,11 +126,8 @@ MT_FN int mtBoxTriangleOverlap(const mtBounds* box,
 }
 
 /* Whether the closed box and the tetrahedron (v0, v1, v2, v3) intersect. */
-MT_FN int mtBoxTetrahedronOverlap(const mtBounds* box,
-  const mt_real v0[3],
-  const mt_real v1[3],
-  const mt_real v2[3],
-  const mt_real v3[3])
+MT_FN int mtBoxTetrahedronOverlap(const mtBounds* box, const mt_real v0[3], const mt_real v1[3],
+  const mt_real v2[3], const mt_real v3[3])
 {
   mt_real in[4][3];
   mt_real v[4][3];

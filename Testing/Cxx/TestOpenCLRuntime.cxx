@@ -32,9 +32,7 @@ std::string Environment(const char* name)
 
 std::string Lower(std::string text)
 {
-  std::transform(text.begin(),
-    text.end(),
-    text.begin(),
+  std::transform(text.begin(), text.end(), text.begin(),
     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return text;
 }
@@ -50,7 +48,7 @@ __kernel void mtSquare(__global const mt_real* in, __global mt_real* out, const 
 }
 )CL";
 
-template<typename Real>
+template <typename Real>
 void RunSquareKernel(bool useFloat64)
 {
   mtOpenCLDevice* device = vtkMatrixTreeOpenCLContext::GetDefault()->GetDevice();
@@ -223,9 +221,8 @@ TEST(OpenCLRuntime, BuildFailureCarriesTheLogAndTheErrorName)
     EXPECT_NE(std::string::npos, what.find("undeclared_name")) << what; // from the build log
   }
   // A failed build is not cached as a success: it fails again, and good programs still build.
-  EXPECT_THROW(
-    device->GetProgram(
-      "mtBroken", { "__kernel void mtBroken(__global int* x) { x[0] = undeclared_name; }" }, ""),
+  EXPECT_THROW(device->GetProgram("mtBroken",
+                 { "__kernel void mtBroken(__global int* x) { x[0] = undeclared_name; }" }, ""),
     mtOpenCLError);
   EXPECT_NO_THROW(RunSquareKernel<float>(false));
 }

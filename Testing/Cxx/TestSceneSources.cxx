@@ -35,13 +35,12 @@ using Surfaces = vtkMatrixTreeSurfaceSceneSource;
 
 constexpr double Pi = 3.141592653589793238462643383279502884;
 
-vtkSmartPointer<vtkUnstructuredGrid> MakeTets(int scene,
-  vtkIdType target,
-  int seed = 1,
-  bool far = false)
+// The output of a scene source, with no error on the way.
+template <typename Source>
+auto MakeScene(int scene, vtkIdType target, int seed, bool far)
 {
   vtkNew<mt::test::ErrorRecorder> errors;
-  vtkNew<Tets> source;
+  vtkNew<Source> source;
   errors->Watch(source);
   source->SetScene(scene);
   source->SetTargetNumberOfCells(target);
@@ -49,24 +48,19 @@ vtkSmartPointer<vtkUnstructuredGrid> MakeTets(int scene,
   source->SetFarFromOrigin(far);
   source->Update();
   EXPECT_EQ(0, errors->GetNumberOfErrors()) << errors->GetLastError();
-  return source->GetOutput();
+  return vtk::MakeSmartPointer(source->GetOutput());
 }
 
-vtkSmartPointer<vtkPolyData> MakeSurface(int scene,
-  vtkIdType target,
-  int seed = 1,
-  bool far = false)
+vtkSmartPointer<vtkUnstructuredGrid> MakeTets(
+  int scene, vtkIdType target, int seed = 1, bool far = false)
 {
-  vtkNew<mt::test::ErrorRecorder> errors;
-  vtkNew<Surfaces> source;
-  errors->Watch(source);
-  source->SetScene(scene);
-  source->SetTargetNumberOfCells(target);
-  source->SetSeed(seed);
-  source->SetFarFromOrigin(far);
-  source->Update();
-  EXPECT_EQ(0, errors->GetNumberOfErrors()) << errors->GetLastError();
-  return source->GetOutput();
+  return MakeScene<Tets>(scene, target, seed, far);
+}
+
+vtkSmartPointer<vtkPolyData> MakeSurface(
+  int scene, vtkIdType target, int seed = 1, bool far = false)
+{
+  return MakeScene<Surfaces>(scene, target, seed, far);
 }
 
 std::string Name(vtkIdType target, int scene, bool tets)
@@ -771,8 +765,7 @@ TEST(TetSceneSource, FarFromOriginIsCenteredAtOneMillionWithMeanEdgeOneThousandt
     // The same mesh, scaled: the volume scales with the cube of the edge ratio.
     const double scale = MeanTetEdgeLength(far) / MeanTetEdgeLength(near);
     EXPECT_NEAR(static_cast<double>(TotalVolume(near)) * scale * scale * scale,
-      static_cast<double>(TotalVolume(far)),
-      1e-4 * static_cast<double>(TotalVolume(far)));
+      static_cast<double>(TotalVolume(far)), 1e-4 * static_cast<double>(TotalVolume(far)));
     if (scene != Tets::SLIVERS) // transformed as is; SLIVERS is tetrahedralized again
     {
       ASSERT_EQ(near->GetNumberOfCells(), far->GetNumberOfCells());
@@ -1004,8 +997,7 @@ TEST(SurfaceSceneSource, FarFromOriginIsCenteredAtOneMillionWithMeanEdgeOneThous
     if (scene != Surfaces::PLANE)
     {
       const double scale = stats.MeanEdge / Measure(near).MeanEdge;
-      EXPECT_NEAR(Measure(near).SignedVolume * scale * scale * scale,
-        stats.SignedVolume,
+      EXPECT_NEAR(Measure(near).SignedVolume * scale * scale * scale, stats.SignedVolume,
         1e-5 * stats.SignedVolume);
     }
   }

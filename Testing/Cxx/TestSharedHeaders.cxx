@@ -57,28 +57,26 @@ mtOpenCLDevice& Device()
   return *context->GetDevice();
 }
 
-template<typename Api>
+template <typename Api>
 cl::Program Program()
 {
   return Device().GetSharedProgram("mtSharedHeadersTest", mtSharedHeadersTestSource, Api::IsDouble);
 }
 
-template<typename T>
+template <typename T>
 cl::Buffer Upload(const std::vector<T>& data)
 {
-  return cl::Buffer(Device().Context(),
-    CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
-    sizeof(T) * data.size(),
-    const_cast<T*>(data.data()));
+  return cl::Buffer(Device().Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+    sizeof(T) * data.size(), const_cast<T*>(data.data()));
 }
 
-template<typename T>
+template <typename T>
 cl::Buffer Output(std::size_t count)
 {
   return cl::Buffer(Device().Context(), CL_MEM_WRITE_ONLY, sizeof(T) * count);
 }
 
-template<typename T>
+template <typename T>
 std::vector<T> Download(const cl::Buffer& buffer, std::size_t count)
 {
   std::vector<T> data(count);
@@ -87,7 +85,7 @@ std::vector<T> Download(const cl::Buffer& buffer, std::size_t count)
 }
 
 // Bitwise equality, so that -0.0 vs 0.0 or different NaNs count as differences.
-template<typename T>
+template <typename T>
 std::size_t CountBitDifferences(const std::vector<T>& a, const std::vector<T>& b)
 {
   std::size_t differences = 0;
@@ -101,7 +99,7 @@ std::size_t CountBitDifferences(const std::vector<T>& a, const std::vector<T>& b
 //------------------------------------------------------------------------------
 // Random levels of a tree: power-of-two root cells, 1-8 root cells per axis, octree-like or
 // kd-like depths; a coarser (ancestor) level and the next finer level of the same tree.
-template<typename Api>
+template <typename Api>
 struct LevelCases
 {
   std::vector<typename Api::Level> Levels, Coarse, Fine;
@@ -109,7 +107,7 @@ struct LevelCases
   std::vector<int> Nodes, Which;
 };
 
-template<typename Api>
+template <typename Api>
 typename Api::Level MakeLevel(const int rootDims[3], int rootExponent, const int depth[3])
 {
   typename Api::Level level;
@@ -124,7 +122,7 @@ typename Api::Level MakeLevel(const int rootDims[3], int rootExponent, const int
   return level;
 }
 
-template<typename Api>
+template <typename Api>
 LevelCases<Api> GenerateLevelCases(std::mt19937_64& rng)
 {
   using Real = typename Api::Real;
@@ -183,7 +181,7 @@ LevelCases<Api> GenerateLevelCases(std::mt19937_64& rng)
   return cases;
 }
 
-template<typename Api>
+template <typename Api>
 void CompareLevelArithmetic()
 {
   using Real = typename Api::Real;
@@ -342,8 +340,7 @@ bool TetrahedronMeetsBox(const LongPoint tet[4], const long double lo[3], const 
   };
   const long double whole = volume(tet[0], tet[1], tet[2], tet[3]);
   const long double parts[4] = { volume(center, tet[1], tet[2], tet[3]),
-    volume(tet[0], center, tet[2], tet[3]),
-    volume(tet[0], tet[1], center, tet[3]),
+    volume(tet[0], center, tet[2], tet[3]), volume(tet[0], tet[1], center, tet[3]),
     volume(tet[0], tet[1], tet[2], center) };
   for (long double part : parts)
   {
@@ -357,7 +354,7 @@ bool TetrahedronMeetsBox(const LongPoint tet[4], const long double lo[3], const 
 
 // -1: the oracle says disjoint even for the box enlarged by `eps` of its size; +1: it says they
 // meet even for the box shrunk by `eps`; 0: too close to call.
-template<typename Real>
+template <typename Real>
 int OracleClass(const Real box[6], const Real* vertices, int n, double eps)
 {
   LongPoint v[4];
@@ -390,7 +387,7 @@ int OracleClass(const Real box[6], const Real* vertices, int n, double eps)
   return 0;
 }
 
-template<typename Api>
+template <typename Api>
 void CompareOverlapTests()
 {
   using Real = typename Api::Real;
@@ -501,7 +498,7 @@ void CompareOverlapTests()
   EXPECT_EQ(0u, CountBitDifferences(hostCross, Download<Real>(cross, hostCross.size())));
 }
 
-template<typename Api>
+template <typename Api>
 void CompareStructLayouts()
 {
   cl::Kernel kernel(Program<Api>(), "mtTestStructSizes");

@@ -74,9 +74,8 @@ double SignedVolume(vtkUnstructuredGrid* mesh, vtkIdType cell)
 }
 
 // Meshes `surface` and records errors; returns the output.
-vtkSmartPointer<vtkUnstructuredGrid> Mesh(vtkPolyData* surface,
-  mt::test::ErrorRecorder* errors,
-  double maxVolume = 0.0)
+vtkSmartPointer<vtkUnstructuredGrid> Mesh(
+  vtkPolyData* surface, mt::test::ErrorRecorder* errors, double maxVolume = 0.0)
 {
   vtkNew<vtkTetGenMesher> mesher;
   errors->Watch(mesher);

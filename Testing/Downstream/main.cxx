@@ -11,9 +11,8 @@ int main()
   vtkMatrixTreeOpenCLContext* context = vtkMatrixTreeOpenCLContext::GetDefault();
   std::cout << "OpenCL: " << context->GetDescription() << "\n";
 
-  const mt::f64::mtLevel level = {
-    { 0.25, 0.25, 0.25 }, { 4.0, 4.0, 4.0 }, { 8, 8, 8 }, { 3, 3, 3 }
-  };
+  const mt::f64::mtLevel level = { { 0.25, 0.25, 0.25 }, { 4.0, 4.0, 4.0 }, { 8, 8, 8 },
+    { 3, 3, 3 } };
   const double p[3] = { 0.3, 1.0, 1.99 };
   mt_i32 ijk[3];
   const int status = mt::f64::mtLevelCellIndex(&level, p, ijk);

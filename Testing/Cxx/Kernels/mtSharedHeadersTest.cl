@@ -20,18 +20,10 @@ __kernel void mtTestStructSizes(__global int* out)
  * conservative with `margin`), 9 ints (ancestor ijk, child ijk, number of children, contains,
  * contains of the child in `fine`), 1 long (linear index).
  */
-__kernel void mtTestLevel(__global const mtLevel* levels,
-  __global const mtLevel* coarse,
-  __global const mtLevel* fine,
-  __global const mt_real* points,
-  __global const int* nodes,
-  __global const int* which,
-  const mt_real margin,
-  __global int* outIndex,
-  __global mt_real* outBounds,
-  __global int* outFamily,
-  __global long* outLinear,
-  const int n)
+__kernel void mtTestLevel(__global const mtLevel* levels, __global const mtLevel* coarse,
+  __global const mtLevel* fine, __global const mt_real* points, __global const int* nodes,
+  __global const int* which, const mt_real margin, __global int* outIndex,
+  __global mt_real* outBounds, __global int* outFamily, __global long* outLinear, const int n)
 {
   const int c = get_global_id(0);
   if (c >= n)
@@ -89,12 +81,8 @@ __kernel void mtTestLevel(__global const mtLevel* levels,
  * (the cross product of the triangle's first two edges: rounding-sensitive, so that a device
  * that contracted a*b - c*d into an fma would show).
  */
-__kernel void mtTestOverlap(__global const mt_real* boxes,
-  __global const mt_real* triangles,
-  __global const mt_real* tets,
-  __global int* out,
-  __global mt_real* cross,
-  const int n)
+__kernel void mtTestOverlap(__global const mt_real* boxes, __global const mt_real* triangles,
+  __global const mt_real* tets, __global int* out, __global mt_real* cross, const int n)
 {
   const int c = get_global_id(0);
   if (c >= n)
