@@ -11,17 +11,28 @@ set(shared_kernel_headers
   Kernels/mtSharedPrelude.h
   Kernels/mtSharedReal.h
   Kernels/mtSharedLevel.h
-  Kernels/mtSharedOverlap.h)
+  Kernels/mtSharedOverlap.h
+  Kernels/mtSharedTree.h
+  Kernels/mtSharedBuild.h)
+
+# OpenCL programs of the library, embedded as text.
+set(kernels
+  Kernels/mtScan.cl
+  Kernels/mtRadixSort.cl
+  Kernels/mtBuild.cl)
 
 set(embedded_sources)
 set(embedded_headers)
-matrixtree_embed_sources(embedded_sources embedded_headers ${shared_kernel_headers})
+matrixtree_embed_sources(embedded_sources embedded_headers ${shared_kernel_headers} ${kernels})
 
 vtk_module_add_module(MatrixTree::Core
   HEADER_DIRECTORIES
   CLASSES ${classes}
-  SOURCES mtOpenCL.cxx mtExactPredicates.cxx ${embedded_sources}
-  NOWRAP_HEADERS mtOpenCL.h mtShared.h mtExactPredicates.h ${shared_kernel_headers}
+  SOURCES mtOpenCL.cxx mtOpenCLPrimitives.cxx mtExactPredicates.cxx mtMatrixTree.cxx
+    mtMatrixTreeBuilder.cxx ${embedded_sources}
+  NOWRAP_HEADERS mtOpenCL.h mtOpenCLPrimitives.h mtShared.h mtExactPredicates.h mtMatrixTree.h
+    mtMatrixTreeBuilder.h
+    ${shared_kernel_headers}
   PRIVATE_HEADERS ${embedded_headers})
 vtk_module_link(MatrixTree::Core
   PUBLIC OpenCL::OpenCL

@@ -1,9 +1,11 @@
 #include "mtOpenCL.h"
 
+#include "mtSharedBuildSource.h"
 #include "mtSharedLevelSource.h"
 #include "mtSharedOverlapSource.h"
 #include "mtSharedPreludeSource.h"
 #include "mtSharedRealSource.h"
+#include "mtSharedTreeSource.h"
 
 #include <algorithm>
 #include <chrono>
@@ -297,6 +299,8 @@ const std::string& mtSharedKernelSource()
       { "mtSharedReal.h", mtSharedRealSource },
       { "mtSharedLevel.h", mtSharedLevelSource },
       { "mtSharedOverlap.h", mtSharedOverlapSource },
+      { "mtSharedTree.h", mtSharedTreeSource },
+      { "mtSharedBuild.h", mtSharedBuildSource },
     };
     std::string joined;
     for (const auto& part : parts)

@@ -117,7 +117,7 @@ private:
 };
 
 /** The shared host/device headers, in the order programs need them (prelude, real, level,
- * overlap), each preceded by a #line directive naming the file. */
+ * overlap, tree, build), each preceded by a #line directive naming the file. */
 VTKMATRIXTREECORE_EXPORT const std::string& mtSharedKernelSource();
 
 #endif

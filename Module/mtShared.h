@@ -22,6 +22,8 @@ namespace f32
 typedef float mt_real;
 #include "Kernels/mtSharedLevel.h"
 #include "Kernels/mtSharedOverlap.h"
+#include "Kernels/mtSharedTree.h"
+#include "Kernels/mtSharedBuild.h"
 } // namespace f32
 
 namespace f64
@@ -29,6 +31,8 @@ namespace f64
 typedef double mt_real;
 #include "Kernels/mtSharedLevel.h"
 #include "Kernels/mtSharedOverlap.h"
+#include "Kernels/mtSharedTree.h"
+#include "Kernels/mtSharedBuild.h"
 } // namespace f64
 } // namespace mt
 // clang-format on

@@ -10,7 +10,7 @@ set(MATRIXTREE_BASELINE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/Baselines")
 file(MAKE_DIRECTORY "${MATRIXTREE_TEST_OUTPUT_DIR}")
 
 # The scene generators (Filters) and the test helpers every test links.
-add_library(mtTestSupport STATIC Cxx/mtTestSupport.cxx)
+add_library(mtTestSupport STATIC Cxx/mtTestSupport.cxx Cxx/mtReferenceTree.cxx)
 target_include_directories(mtTestSupport PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
 target_link_libraries(mtTestSupport PUBLIC MatrixTree::Core MatrixTree::Filters GTest::gtest
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersSources VTK::FiltersGeneral
@@ -68,6 +68,11 @@ matrixtree_add_gtest(TestSharedHeaders
   SOURCES Cxx/TestSharedHeaders.cxx
   KERNELS Cxx/Kernels/mtSharedHeadersTest.cl)
 matrixtree_add_gtest(TestTetGenMesher SOURCES Cxx/TestTetGenMesher.cxx)
+matrixtree_add_gtest(TestOpenCLPrimitives SOURCES Cxx/TestOpenCLPrimitives.cxx TIMEOUT 1200)
+matrixtree_add_gtest(TestMatrixTree
+  SOURCES Cxx/TestMatrixTree.cxx
+  KERNELS Cxx/Kernels/mtTreeQueriesTest.cl
+  TIMEOUT 1200)
 matrixtree_add_gtest(TestSceneSources SOURCES Cxx/TestSceneSources.cxx)
 matrixtree_add_gtest(TestRenderingHarness
   SOURCES Cxx/TestRenderingHarness.cxx
@@ -89,6 +94,10 @@ foreach (selection IN ITEMS cpu none)
   set_tests_properties(OpenCLRuntime.EnvironmentVariable.${selection} PROPERTIES
     ENVIRONMENT "MATRIXTREE_OPENCL_DEVICE=${selection}" LABELS unit)
 endforeach ()
+
+if (MATRIXTREE_BUILD_BENCHMARKS)
+  add_subdirectory(Benchmarks)
+endif ()
 
 #------------------------------------------------------------------------------
 # Python tests: /usr/bin/python3 (the Python VTK's wrapping was built for), build-tree package.

@@ -31,6 +31,33 @@ typedef struct mtLevel
 
 /* mtLevel Inline Functions */
 
+/* The cell of coordinate p (local) along axis a; clamped into the grid. A coordinate exactly on
+ * a cell face belongs to the cell above it, or to the one below when `below` is set (a ray going
+ * down the axis enters that one). Returns MT_OUTSIDE when p is outside the closed domain on this
+ * axis (NaN included); the far face of the domain belongs to the last cell. */
+MT_FN int mtLevelAxisIndex(const mtLevel* level, int a, mt_real p, int below, mt_i32* index)
+{
+  const mt_real s = p * level->InvCellSize[a]; /* exact: the factor is a power of two */
+  const mt_real cells = (mt_real)level->Dims[a];
+  if (!(s >= (mt_real)0)) /* negative or NaN */
+  {
+    *index = 0;
+    return MT_OUTSIDE;
+  }
+  if (s >= cells)
+  {
+    *index = level->Dims[a] - 1;
+    return s > cells ? MT_OUTSIDE : MT_OK;
+  }
+  const mt_real f = MT_FLOOR(s);
+  *index = (mt_i32)f;
+  if (below && f == s && *index > 0)
+  {
+    *index -= 1;
+  }
+  return MT_OK;
+}
+
 /* The cell of local point p; clamped into the grid. Returns MT_OK when p lies in the closed
  * domain [0, Dims * CellSize] on every axis, MT_OUTSIDE otherwise (NaN included). A point on
  * the far face of the domain belongs to the last cell. */
@@ -39,25 +66,20 @@ MT_FN int mtLevelCellIndex(const mtLevel* level, const mt_real p[3], mt_i32 ijk[
   int status = MT_OK;
   for (int a = 0; a < 3; ++a)
   {
-    const mt_real s = p[a] * level->InvCellSize[a]; /* exact: the factor is a power of two */
-    const mt_real cells = (mt_real)level->Dims[a];
-    if (!(s >= (mt_real)0)) /* negative or NaN */
-    {
-      ijk[a] = 0;
-      status = MT_OUTSIDE;
-    }
-    else if (s >= cells)
-    {
-      ijk[a] = level->Dims[a] - 1;
-      if (s > cells)
-      {
-        status = MT_OUTSIDE;
-      }
-    }
-    else
-    {
-      ijk[a] = (mt_i32)MT_FLOOR(s);
-    }
+    status |= mtLevelAxisIndex(level, a, p[a], 0, &ijk[a]);
+  }
+  return status;
+}
+
+/* The cell that a ray with direction `dir` enters at local point p: as mtLevelCellIndex, but on
+ * a cell face it takes the cell on the side the ray goes to. */
+MT_FN int mtLevelCellIndexToward(
+  const mtLevel* level, const mt_real p[3], const mt_real dir[3], mt_i32 ijk[3])
+{
+  int status = MT_OK;
+  for (int a = 0; a < 3; ++a)
+  {
+    status |= mtLevelAxisIndex(level, a, p[a], dir[a] < (mt_real)0, &ijk[a]);
   }
   return status;
 }

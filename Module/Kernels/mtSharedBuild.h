@@ -1,0 +1,638 @@
+/*
+ * mtSharedBuild.h — the per-item work of the matrix tree build (DESIGN.md section 3, "Build").
+ *
+ * Precision-dependent shared code (see mtSharedLevel.h for how it is included). Every function
+ * here does the work of one item (a primitive, a candidate pair, a node) of one build pass, so
+ * that the host executor (a vtkSMPTools loop) and the OpenCL executor (a one-line kernel per
+ * pass, Kernels/mtBuild.cl) run the very same code; mtMatrixTreeBuilder.cxx says how the passes
+ * fit together.
+ *
+ * Node keys. Within a level a node is named by a 64-bit key that lists, from the most to the
+ * least significant bits: its entry in the level's top directory, the slot in each directory
+ * table below it (3 * SuperBits bits each), and its place in its block (3 * BlockBits bits). So
+ * sorting by key groups the nodes by block and every block's directory path is a prefix of its
+ * keys: blocks and tables are allocated by scanning where those prefixes change.
+ */
+
+/* The primitive's n (3 or 4) vertices, local coordinates, from a flat array of n*3 per item. */
+MT_FN void mtLoadPrimitive(MT_GLOBAL const mt_real* geometry, int n, mt_i64 primitive, mt_real v[4][3])
+{
+  MT_GLOBAL const mt_real* g = geometry + (mt_i64)(3 * n) * primitive;
+  for (int k = 0; k < n; ++k)
+  {
+    v[k][0] = g[3 * k];
+    v[k][1] = g[3 * k + 1];
+    v[k][2] = g[3 * k + 2];
+  }
+}
+
+/* Whether the primitive (a triangle when n is 3, a tetrahedron when n is 4) meets the box. */
+MT_FN int mtPrimitiveOverlapsBox(const mt_real v[4][3], int n, const mtBounds* box)
+{
+  return n == 3 ? mtBoxTriangleOverlap(box, v[0], v[1], v[2])
+                : mtBoxTetrahedronOverlap(box, v[0], v[1], v[2], v[3]);
+}
+
+MT_FN void mtPrimitiveBounds(const mt_real v[4][3], int n, mtBounds* box)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    box->Min[a] = v[0][a];
+    box->Max[a] = v[0][a];
+    for (int k = 1; k < n; ++k)
+    {
+      box->Min[a] = MT_MIN(box->Min[a], v[k][a]);
+      box->Max[a] = MT_MAX(box->Max[a], v[k][a]);
+    }
+  }
+}
+
+/* The range [lo, hi] of root cells whose conservative boxes (enlarged by `margin` cells) may
+ * meet the box `b`. */
+MT_FN void mtRootCellRange(
+  const mtLevel* root, const mtBounds* b, mt_real margin, mt_i32 lo[3], mt_i32 hi[3])
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    const mt_real pad = margin * root->CellSize[a];
+    mtLevelAxisIndex(root, a, b->Min[a] - pad, 0, &lo[a]);
+    mtLevelAxisIndex(root, a, b->Max[a] + pad, 0, &hi[a]);
+  }
+}
+
+/* The conservative box of the child `which` of a node whose box is `parent` (the level's
+ * regular box for octrees and kd-trees; derived from the splits for general kd-trees). */
+MT_FN void mtChildBounds(const mtTreeLevel* level, const mtTreeLevel* child, int kind,
+  const mt_i32 parentIndex[3], const mtBounds* parent, mt_real split, int which, mt_real margin,
+  mt_i32 childIndex[3], mtBounds* box)
+{
+  mtLevelChildIndex(&level->Grid, &child->Grid, parentIndex, which, childIndex);
+  if (kind == MT_GENERAL_KD_TREE)
+  {
+    const int a = level->SplitAxis;
+    *box = *parent;
+    if (which & 1)
+    {
+      box->Min[a] = split;
+    }
+    else
+    {
+      box->Max[a] = split;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      const mt_real pad = margin * child->Grid.CellSize[k];
+      box->Min[k] -= pad;
+      box->Max[k] += pad;
+    }
+  }
+  else
+  {
+    mtLevelNodeBoundsConservative(&child->Grid, childIndex, margin, box);
+  }
+}
+
+/* mtNodeKey Inline Functions */
+
+/* The key of node ijk of a level (see the top of the file). */
+MT_FN mt_u64 mtNodeKey(const mtTreeLevel* level, const mt_i32 ijk[3], int blockBits, int superBits)
+{
+  const mt_i32 bmask = (1 << blockBits) - 1;
+  const mt_i32 smask = (1 << superBits) - 1;
+  const mt_i32 bx = ijk[0] >> blockBits, by = ijk[1] >> blockBits, bz = ijk[2] >> blockBits;
+  int shift = superBits * (level->DirectoryDepth - 1);
+  mt_u64 key = (mt_u64)((bz >> shift) * level->TopDims[1] + (by >> shift)) * (mt_u64)level->TopDims[0] +
+    (mt_u64)(bx >> shift);
+  for (int j = level->DirectoryDepth - 1; j >= 1; --j)
+  {
+    shift -= superBits;
+    key = (key << (3 * superBits)) |
+      (mt_u64)((((((bz >> shift) & smask) << superBits) | ((by >> shift) & smask)) << superBits) |
+        ((bx >> shift) & smask));
+  }
+  return (key << (3 * blockBits)) |
+    (mt_u64)(((((ijk[2] & bmask) << blockBits) | (ijk[1] & bmask)) << blockBits) | (ijk[0] & bmask));
+}
+
+/* The node index ijk of a key (the inverse of mtNodeKey). */
+MT_FN void mtNodeKeyIndex(
+  const mtTreeLevel* level, mt_u64 key, int blockBits, int superBits, mt_i32 ijk[3])
+{
+  const mt_u64 bmask = ((mt_u64)1 << blockBits) - 1;
+  const mt_u64 smask = ((mt_u64)1 << superBits) - 1;
+  mt_i32 inBlock[3];
+  inBlock[0] = (mt_i32)(key & bmask);
+  inBlock[1] = (mt_i32)((key >> blockBits) & bmask);
+  inBlock[2] = (mt_i32)((key >> (2 * blockBits)) & bmask);
+  key >>= 3 * blockBits;
+  mt_i32 block[3] = { 0, 0, 0 };
+  int shift = 0;
+  for (int j = 1; j < level->DirectoryDepth; ++j)
+  {
+    block[0] |= (mt_i32)(key & smask) << shift;
+    block[1] |= (mt_i32)((key >> superBits) & smask) << shift;
+    block[2] |= (mt_i32)((key >> (2 * superBits)) & smask) << shift;
+    key >>= 3 * superBits;
+    shift += superBits;
+  }
+  const mt_u64 top = key;
+  block[0] |= (mt_i32)(top % (mt_u64)level->TopDims[0]) << shift;
+  block[1] |= (mt_i32)((top / (mt_u64)level->TopDims[0]) % (mt_u64)level->TopDims[1]) << shift;
+  block[2] |= (mt_i32)(top / ((mt_u64)level->TopDims[0] * (mt_u64)level->TopDims[1])) << shift;
+  for (int a = 0; a < 3; ++a)
+  {
+    ijk[a] = (block[a] << blockBits) | inBlock[a];
+  }
+}
+
+/* The key prefix that names a node's unit at directory depth `depth`: 0 is its block, 1 the
+ * table above it, ..., DirectoryDepth - 1 the unit the top directory points to; that prefix is
+ * also the unit's index in the top directory. */
+MT_FN mt_u64 mtNodeKeyPrefix(mt_u64 key, int depth, int blockBits, int superBits)
+{
+  return key >> (3 * blockBits + 3 * superBits * depth);
+}
+
+/* The digit of a key that a unit at depth `depth` (>= 1, below the top) uses to find the unit at
+ * depth - 1 beneath it. */
+MT_FN mt_i32 mtNodeKeyDigit(mt_u64 key, int depth, int blockBits, int superBits)
+{
+  if (depth == 0)
+  {
+    return (mt_i32)(key & (((mt_u64)1 << (3 * blockBits)) - 1));
+  }
+  return (mt_i32)((key >> (3 * blockBits + 3 * superBits * (depth - 1))) &
+    (((mt_u64)1 << (3 * superBits)) - 1));
+}
+
+/* mtBuild Per-Item Functions */
+
+/* Subdivision rule: whether a node of `count` primitives at level `level` is split. It is while
+ * it holds more than the budget, the tree may grow, and splitting still reduces the count: the
+ * node holds fewer primitives than its ancestor `window` levels up (one level for octrees, which
+ * halve every axis per level; three for kd-trees, one split per axis), so that a point shared
+ * by many primitives (a vertex of valence 60) does not drive the tree to its maximum height. */
+MT_FN int mtShouldSplit(mt_u32 count, const mt_u32 history[3], int level, int window, mt_u32 budget,
+  int maxLevel)
+{
+  if (count <= budget || level >= maxLevel)
+  {
+    return 0;
+  }
+  return level < window || count < history[window - 1];
+}
+
+/* Level 0, per primitive: how many root cells it meets (conservatively). */
+MT_FN mt_u32 mtCountRootCells(
+  const mtTreeLevel* root, MT_GLOBAL const mt_real* geometry, int n, mt_i64 primitive, mt_real margin)
+{
+  mt_real v[4][3];
+  mtLoadPrimitive(geometry, n, primitive, v);
+  mtBounds b;
+  mtPrimitiveBounds(v, n, &b);
+  mt_i32 lo[3], hi[3];
+  mtRootCellRange(&root->Grid, &b, margin, lo, hi);
+  mt_u32 count = 0;
+  mt_i32 ijk[3];
+  for (ijk[2] = lo[2]; ijk[2] <= hi[2]; ++ijk[2])
+  {
+    for (ijk[1] = lo[1]; ijk[1] <= hi[1]; ++ijk[1])
+    {
+      for (ijk[0] = lo[0]; ijk[0] <= hi[0]; ++ijk[0])
+      {
+        mtBounds cell;
+        mtLevelNodeBoundsConservative(&root->Grid, ijk, margin, &cell);
+        count += (mt_u32)mtPrimitiveOverlapsBox(v, n, &cell);
+      }
+    }
+  }
+  return count;
+}
+
+/* Level 0, per primitive: writes its (root cell key, primitive) pairs from `offset` on, in the
+ * same order as mtCountRootCells counts them. */
+MT_FN void mtEmitRootCells(const mtTreeLevel* root, MT_GLOBAL const mt_real* geometry, int n,
+  mt_i64 primitive, mt_real margin, int blockBits, int superBits, mt_u64 offset,
+  MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
+{
+  mt_real v[4][3];
+  mtLoadPrimitive(geometry, n, primitive, v);
+  mtBounds b;
+  mtPrimitiveBounds(v, n, &b);
+  mt_i32 lo[3], hi[3];
+  mtRootCellRange(&root->Grid, &b, margin, lo, hi);
+  mt_i32 ijk[3];
+  for (ijk[2] = lo[2]; ijk[2] <= hi[2]; ++ijk[2])
+  {
+    for (ijk[1] = lo[1]; ijk[1] <= hi[1]; ++ijk[1])
+    {
+      for (ijk[0] = lo[0]; ijk[0] <= hi[0]; ++ijk[0])
+      {
+        mtBounds cell;
+        mtLevelNodeBoundsConservative(&root->Grid, ijk, margin, &cell);
+        if (mtPrimitiveOverlapsBox(v, n, &cell))
+        {
+          keys[offset] = mtNodeKey(root, ijk, blockBits, superBits);
+          values[offset] = (mt_u32)primitive;
+          ++offset;
+        }
+      }
+    }
+  }
+}
+
+/* Step 2, per candidate pair (a primitive of a node being split): which children it meets, as a
+ * bit mask (bit c: child c). `parentBox` is only read for general kd-trees. */
+MT_FN mt_u32 mtChildOverlapMask(const mtTreeLevel* level, const mtTreeLevel* child, int kind,
+  MT_GLOBAL const mt_real* geometry, int n, mt_i64 primitive, const mt_i32 parentIndex[3],
+  const mtBounds* parentBox, mt_real split, mt_real margin)
+{
+  mt_real v[4][3];
+  mtLoadPrimitive(geometry, n, primitive, v);
+  const int children = mtLevelNumberOfChildren(&level->Grid, &child->Grid);
+  mt_u32 mask = 0;
+  for (int c = 0; c < children; ++c)
+  {
+    mt_i32 childIndex[3];
+    mtBounds box;
+    mtChildBounds(level, child, kind, parentIndex, parentBox, split, c, margin, childIndex, &box);
+    if (mtPrimitiveOverlapsBox(v, n, &box))
+    {
+      mask |= (mt_u32)1 << c;
+    }
+  }
+  return mask;
+}
+
+MT_FN mt_u32 mtPopCount8(mt_u32 mask)
+{
+  mt_u32 count = 0;
+  for (int c = 0; c < 8; ++c)
+  {
+    count += (mask >> c) & 1u;
+  }
+  return count;
+}
+
+/* Step 6, per candidate pair: writes its (child key, primitive) pairs from `offset` on. */
+MT_FN void mtEmitChildren(const mtTreeLevel* level, const mtTreeLevel* child,
+  const mt_i32 parentIndex[3], mt_u32 mask, mt_u32 primitive, int blockBits, int superBits,
+  mt_u64 offset, MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
+{
+  for (int c = 0; c < 8; ++c)
+  {
+    if ((mask >> c) & 1u)
+    {
+      mt_i32 childIndex[3];
+      mtLevelChildIndex(&level->Grid, &child->Grid, parentIndex, c, childIndex);
+      keys[offset] = mtNodeKey(child, childIndex, blockBits, superBits);
+      values[offset] = primitive;
+      ++offset;
+    }
+  }
+}
+
+/* General kd-trees: the split position of a node on the level's split axis, from its
+ * primitives' bounds clipped to the node. Triangles (ray tracing): the surface area heuristic
+ * over `MT_SPLIT_BINS` candidate planes; tetrahedra (point location): the median of the
+ * primitives' clipped centers, to the resolution of the bins. The split stays strictly inside
+ * the node (between 1/16 and 15/16 of its width). */
+#define MT_SPLIT_BINS 16
+MT_FN mt_real mtChooseSplit(MT_GLOBAL const mt_real* geometry, int n,
+  MT_GLOBAL const mt_u32* primitives, mt_u32 count, const mtBounds* box, int axis)
+{
+  mt_u32 starts[MT_SPLIT_BINS];
+  mt_u32 ends[MT_SPLIT_BINS];
+  mt_u32 centers[MT_SPLIT_BINS];
+  for (int k = 0; k < MT_SPLIT_BINS; ++k)
+  {
+    starts[k] = 0;
+    ends[k] = 0;
+    centers[k] = 0;
+  }
+  const mt_real lo = box->Min[axis];
+  const mt_real width = box->Max[axis] - lo;
+  const mt_real scale = (mt_real)MT_SPLIT_BINS / width;
+  for (mt_u32 i = 0; i < count; ++i)
+  {
+    mt_real v[4][3];
+    mtLoadPrimitive(geometry, n, primitives[i], v);
+    mtBounds b;
+    mtPrimitiveBounds(v, n, &b);
+    const mt_real a = MT_MAX(b.Min[axis], lo);
+    const mt_real z = MT_MIN(b.Max[axis], box->Max[axis]);
+    const int s = (int)MT_MIN(MT_MAX((a - lo) * scale, (mt_real)0), (mt_real)(MT_SPLIT_BINS - 1));
+    const int e = (int)MT_MIN(MT_MAX((z - lo) * scale, (mt_real)0), (mt_real)(MT_SPLIT_BINS - 1));
+    const int m = (int)MT_MIN(
+      MT_MAX(((a + z) * (mt_real)0.5 - lo) * scale, (mt_real)0), (mt_real)(MT_SPLIT_BINS - 1));
+    starts[s] += 1;
+    ends[e] += 1;
+    centers[m] += 1;
+  }
+  int best = MT_SPLIT_BINS / 2;
+  if (n == 3)
+  {
+    /* Cost of plane k (between bins k-1 and k): A_left N_left + A_right N_right, where a
+     * primitive is on the left when it starts below the plane, on the right when it ends above. */
+    const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+    const mt_real du = box->Max[u] - box->Min[u], dw = box->Max[w] - box->Min[w];
+    mt_u32 left = 0;
+    mt_real bestCost = (mt_real)-1;
+    mt_u32 right = count;
+    for (int k = 1; k < MT_SPLIT_BINS; ++k)
+    {
+      left += starts[k - 1];
+      right -= ends[k - 1];
+      const mt_real wl = width * (mt_real)k / (mt_real)MT_SPLIT_BINS;
+      const mt_real wr = width - wl;
+      const mt_real cost = (du * dw + (du + dw) * wl) * (mt_real)left +
+        (du * dw + (du + dw) * wr) * (mt_real)right;
+      if (bestCost < (mt_real)0 || cost < bestCost)
+      {
+        bestCost = cost;
+        best = k;
+      }
+    }
+  }
+  else
+  {
+    mt_u32 below = 0;
+    for (int k = 1; k < MT_SPLIT_BINS; ++k)
+    {
+      below += centers[k - 1];
+      if (2 * below >= count)
+      {
+        best = k;
+        break;
+      }
+    }
+  }
+  best = best < 1 ? 1 : (best > MT_SPLIT_BINS - 1 ? MT_SPLIT_BINS - 1 : best);
+  return lo + width * (mt_real)best / (mt_real)MT_SPLIT_BINS;
+}
+
+/* mtPass Functions: item i of each build pass (mtMatrixTreeBuilder.cxx runs them in order).
+ * Arrays are per level unless said otherwise; "nodes" are the unique sorted keys of a level. */
+
+/* Root level, per primitive: how many root cells it meets. */
+MT_FN void mtPassCountRoots(mt_i64 i, mtTreeLevel root, MT_GLOBAL const mt_real* geometry, int n,
+  mt_real margin, MT_GLOBAL mt_u32* counts)
+{
+  counts[i] = mtCountRootCells(&root, geometry, n, i, margin);
+}
+
+/* Root level, per primitive: its (root key, primitive) pairs at offsets[i]. */
+MT_FN void mtPassEmitRoots(mt_i64 i, mtTreeLevel root, MT_GLOBAL const mt_real* geometry, int n,
+  mt_real margin, int blockBits, int superBits, MT_GLOBAL const mt_u32* offsets,
+  MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
+{
+  mtEmitRootCells(&root, geometry, n, i, margin, blockBits, superBits, offsets[i], keys, values);
+}
+
+/* Sorted keys: 1 where key >> shift differs from the previous key's (the start of a node when
+ * shift is 0, of a block or directory table for larger shifts). */
+MT_FN void mtPassSegmentFlags(
+  mt_i64 i, MT_GLOBAL const mt_u64* keys, int shift, MT_GLOBAL mt_u32* flags)
+{
+  flags[i] = i == 0 || (keys[i] >> shift) != (keys[i - 1] >> shift);
+}
+
+/* The index of the segment item i is in, from the flags and their exclusive scan. */
+MT_FN void mtPassSegmentIndex(mt_i64 i, MT_GLOBAL const mt_u32* flags,
+  MT_GLOBAL const mt_u32* scan, MT_GLOBAL mt_u32* index)
+{
+  index[i] = scan[i] + flags[i] - 1u;
+}
+
+/* Step 8, per pair: where a node's segment starts, its first pair and its key. */
+MT_FN void mtPassSegmentStarts(mt_i64 i, MT_GLOBAL const mt_u32* flags,
+  MT_GLOBAL const mt_u32* scan, MT_GLOBAL const mt_u64* keys, MT_GLOBAL mt_u32* first,
+  MT_GLOBAL mt_u64* nodeKeys)
+{
+  if (flags[i])
+  {
+    first[scan[i]] = (mt_u32)i;
+    nodeKeys[scan[i]] = keys[i];
+  }
+}
+
+/* Per node: its primitive count, from the first pairs of consecutive nodes. */
+MT_FN void mtPassNodeCounts(mt_i64 j, MT_GLOBAL const mt_u32* first, mt_i64 nodes, mt_u32 pairs,
+  MT_GLOBAL mt_u32* counts)
+{
+  counts[j] = (j + 1 < nodes ? first[j + 1] : pairs) - first[j];
+}
+
+/* Per node: split it or make it a leaf (mtShouldSplit); a leaf's size for the item offsets. */
+MT_FN void mtPassClassify(mt_i64 j, MT_GLOBAL const mt_u32* counts, MT_GLOBAL const mt_u32* history,
+  int level, int window, mt_u32 budget, int maxLevel, MT_GLOBAL mt_u32* split,
+  MT_GLOBAL mt_u32* leafFlags, MT_GLOBAL mt_u32* leafSizes)
+{
+  mt_u32 h[3];
+  h[0] = history[3 * j];
+  h[1] = history[3 * j + 1];
+  h[2] = history[3 * j + 2];
+  const int s = mtShouldSplit(counts[j], h, level, window, budget, maxLevel);
+  split[j] = (mt_u32)s;
+  leafFlags[j] = (mt_u32)!s;
+  leafSizes[j] = s ? 0u : counts[j];
+}
+
+/* Per node: where its entry lives in the level's node blocks (level-local block index). */
+MT_FN void mtPassSlots(mt_i64 j, MT_GLOBAL const mt_u64* nodeKeys, MT_GLOBAL const mt_u32* blockIndex,
+  int blockBits, MT_GLOBAL mt_i32* slots)
+{
+  slots[j] = (mt_i32)((blockIndex[j] << (3 * blockBits)) |
+    (mt_u32)(nodeKeys[j] & (((mt_u64)1 << (3 * blockBits)) - 1)));
+}
+
+/* Steps 5, per node that starts a unit (block or table) at directory depth `depth`: write the
+ * unit's global index into the unit above it (the top directory, or a table of this level). */
+MT_FN void mtPassWriteDirectory(mt_i64 j, mtTreeLevel level, MT_GLOBAL const mt_u64* nodeKeys,
+  int depth, MT_GLOBAL const mt_u32* flags, MT_GLOBAL const mt_u32* unitIndex,
+  MT_GLOBAL const mt_u32* parentIndex, mt_i32 unitBase, mt_i32 parentLocalBase, int blockBits,
+  int superBits, MT_GLOBAL mt_i32* directory, MT_GLOBAL mt_i32* tables)
+{
+  if (!flags[j])
+  {
+    return;
+  }
+  const mt_u64 key = nodeKeys[j];
+  const mt_i32 value = unitBase + (mt_i32)unitIndex[j];
+  if (depth == level.DirectoryDepth - 1)
+  {
+    directory[mtNodeKeyPrefix(key, depth, blockBits, superBits)] = value;
+  }
+  else
+  {
+    const mt_i64 table = (mt_i64)parentLocalBase + (mt_i64)parentIndex[j];
+    tables[(table << (3 * superBits)) + mtNodeKeyDigit(key, depth + 1, blockBits, superBits)] = value;
+  }
+}
+
+/* Steps 8-9, per node: its entry (a leaf's index, or MT_NODE_INNER for a node being split) and,
+ * for a leaf, its items: the primitives of its pairs, in pair order. */
+MT_FN void mtPassWriteNodes(mt_i64 j, MT_GLOBAL const mt_u32* split,
+  MT_GLOBAL const mt_u32* leafScan, MT_GLOBAL const mt_u32* itemScan,
+  MT_GLOBAL const mt_u32* first, MT_GLOBAL const mt_u32* counts, MT_GLOBAL const mt_u32* values,
+  MT_GLOBAL const mt_i32* slots, mt_i32 leafBase, mt_i32 itemBase, MT_GLOBAL mt_i32* nodes,
+  MT_GLOBAL mt_i32* leafStart, MT_GLOBAL mt_i32* leafItems)
+{
+  if (split[j])
+  {
+    nodes[slots[j]] = MT_NODE_INNER;
+    return;
+  }
+  const mt_u32 leaf = leafScan[j];
+  nodes[slots[j]] = leafBase + (mt_i32)leaf;
+  leafStart[leaf] = itemBase + (mt_i32)itemScan[j];
+  for (mt_u32 k = 0; k < counts[j]; ++k)
+  {
+    leafItems[itemScan[j] + k] = (mt_i32)values[first[j] + k];
+  }
+}
+
+/* Per pair: 1 when its node is being split (the pair is a candidate for the next level). */
+MT_FN void mtPassCandidateFlags(
+  mt_i64 i, MT_GLOBAL const mt_u32* nodeOf, MT_GLOBAL const mt_u32* split, MT_GLOBAL mt_u32* flags)
+{
+  flags[i] = split[nodeOf[i]];
+}
+
+/* Per node of the root level: no history; general kd-trees: the root cell's box. */
+MT_FN void mtPassRootInfo(mt_i64 j, mtTreeLevel root, MT_GLOBAL const mt_u64* nodeKeys,
+  int blockBits, int superBits, MT_GLOBAL mt_u32* history, MT_GLOBAL mt_real* boxes)
+{
+  history[3 * j] = 0;
+  history[3 * j + 1] = 0;
+  history[3 * j + 2] = 0;
+  mt_i32 ijk[3];
+  mtNodeKeyIndex(&root, nodeKeys[j], blockBits, superBits, ijk);
+  mtBounds box;
+  mtLevelNodeBounds(&root.Grid, ijk, &box);
+  for (int a = 0; a < 3; ++a)
+  {
+    boxes[6 * j + a] = box.Min[a];
+    boxes[6 * j + 3 + a] = box.Max[a];
+  }
+}
+
+/* Per node of a new level: its parent (binary search among the sorted parent keys), the counts
+ * of its ancestors (for mtShouldSplit) and, for general kd-trees, its exact box. */
+MT_FN void mtPassChildInfo(mt_i64 j, mtTreeLevel level, mtTreeLevel child, int kind,
+  MT_GLOBAL const mt_u64* childKeys, MT_GLOBAL const mt_u64* parentKeys, mt_i64 parents,
+  MT_GLOBAL const mt_u32* parentCounts, MT_GLOBAL const mt_u32* parentHistory,
+  MT_GLOBAL const mt_real* parentBoxes, MT_GLOBAL const mt_real* parentSplits, int blockBits,
+  int superBits, MT_GLOBAL mt_u32* history, MT_GLOBAL mt_real* boxes)
+{
+  mt_i32 ijk[3];
+  mtNodeKeyIndex(&child, childKeys[j], blockBits, superBits, ijk);
+  mt_i32 up[3];
+  mtLevelAncestorIndex(&child.Grid, &level.Grid, ijk, up);
+  const mt_u64 key = mtNodeKey(&level, up, blockBits, superBits);
+  mt_i64 lo = 0;
+  mt_i64 hi = parents - 1;
+  while (lo < hi)
+  {
+    const mt_i64 mid = (lo + hi) >> 1;
+    if (parentKeys[mid] < key)
+    {
+      lo = mid + 1;
+    }
+    else
+    {
+      hi = mid;
+    }
+  }
+  history[3 * j] = parentCounts[lo];
+  history[3 * j + 1] = parentHistory[3 * lo];
+  history[3 * j + 2] = parentHistory[3 * lo + 1];
+  if (kind == MT_GENERAL_KD_TREE)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      boxes[6 * j + a] = parentBoxes[6 * lo + a];
+      boxes[6 * j + 3 + a] = parentBoxes[6 * lo + 3 + a];
+    }
+    const int a = level.SplitAxis;
+    if (ijk[a] & 1)
+    {
+      boxes[6 * j + a] = parentSplits[lo];
+    }
+    else
+    {
+      boxes[6 * j + 3 + a] = parentSplits[lo];
+    }
+  }
+  else
+  {
+    mtBounds box;
+    mtLevelNodeBounds(&child.Grid, ijk, &box);
+    for (int a = 0; a < 3; ++a)
+    {
+      boxes[6 * j + a] = box.Min[a];
+      boxes[6 * j + 3 + a] = box.Max[a];
+    }
+  }
+}
+
+/* General kd-trees, per node being split: its split position, kept for the children's boxes and
+ * stored in the level's split matrix beside its entry. */
+MT_FN void mtPassChooseSplit(mt_i64 j, mtTreeLevel level, MT_GLOBAL const mt_real* geometry, int n,
+  MT_GLOBAL const mt_u32* split, MT_GLOBAL const mt_u32* first, MT_GLOBAL const mt_u32* counts,
+  MT_GLOBAL const mt_u32* values, MT_GLOBAL const mt_real* boxes, MT_GLOBAL const mt_i32* slots,
+  MT_GLOBAL mt_real* nodeSplits, MT_GLOBAL mt_real* splits)
+{
+  if (!split[j])
+  {
+    nodeSplits[j] = (mt_real)0;
+    return;
+  }
+  mtBounds box;
+  for (int a = 0; a < 3; ++a)
+  {
+    box.Min[a] = boxes[6 * j + a];
+    box.Max[a] = boxes[6 * j + 3 + a];
+  }
+  const mt_real s = mtChooseSplit(geometry, n, values + first[j], counts[j], &box, level.SplitAxis);
+  nodeSplits[j] = s;
+  splits[slots[j]] = s;
+}
+
+/* Step 2, per candidate pair: the children of its node that its primitive meets, and how many. */
+MT_FN void mtPassChildMask(mt_i64 c, mtTreeLevel level, mtTreeLevel child, int kind,
+  MT_GLOBAL const mt_real* geometry, int n, mt_real margin, int blockBits, int superBits,
+  MT_GLOBAL const mt_u32* candidates, MT_GLOBAL const mt_u32* nodeOf,
+  MT_GLOBAL const mt_u32* values, MT_GLOBAL const mt_u64* nodeKeys,
+  MT_GLOBAL const mt_real* boxes, MT_GLOBAL const mt_real* nodeSplits, MT_GLOBAL mt_u32* masks,
+  MT_GLOBAL mt_u32* counts)
+{
+  const mt_u32 pair = candidates[c];
+  const mt_u32 node = nodeOf[pair];
+  mt_i32 ijk[3];
+  mtNodeKeyIndex(&level, nodeKeys[node], blockBits, superBits, ijk);
+  mtBounds box;
+  for (int a = 0; a < 3; ++a)
+  {
+    box.Min[a] = boxes[6 * node + a];
+    box.Max[a] = boxes[6 * node + 3 + a];
+  }
+  const mt_real split = kind == MT_GENERAL_KD_TREE ? nodeSplits[node] : (mt_real)0;
+  const mt_u32 mask =
+    mtChildOverlapMask(&level, &child, kind, geometry, n, values[pair], ijk, &box, split, margin);
+  masks[c] = mask;
+  counts[c] = mtPopCount8(mask);
+}
+
+/* Step 6, per candidate pair: its (child key, primitive) pairs at offsets[c]. */
+MT_FN void mtPassEmitChildren(mt_i64 c, mtTreeLevel level, mtTreeLevel child, int blockBits,
+  int superBits, MT_GLOBAL const mt_u32* candidates, MT_GLOBAL const mt_u32* nodeOf,
+  MT_GLOBAL const mt_u32* values, MT_GLOBAL const mt_u64* nodeKeys, MT_GLOBAL const mt_u32* masks,
+  MT_GLOBAL const mt_u32* offsets, MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* outValues)
+{
+  const mt_u32 pair = candidates[c];
+  mt_i32 ijk[3];
+  mtNodeKeyIndex(&level, nodeKeys[nodeOf[pair]], blockBits, superBits, ijk);
+  mtEmitChildren(&level, &child, ijk, masks[c], values[pair], blockBits, superBits, offsets[c],
+    keys, outValues);
+}

@@ -1,0 +1,399 @@
+/*
+ * mtSharedTree.h — the matrix tree as host code and kernels read it (DESIGN.md section 3).
+ *
+ * Precision-dependent shared code (see mtSharedLevel.h for how it is included).
+ *
+ * Storage. Level l is a regular grid of cells (mtLevel), tiled into blocks of B^3 entries
+ * (B = 1 << BlockBits, 8 by default). An entry is MT_NODE_ABSENT, MT_NODE_INNER, or the index of
+ * a leaf, whose primitives are LeafItems[LeafStart[leaf] .. LeafStart[leaf + 1]). Only blocks
+ * that hold an existing node are allocated (Nodes holds them one after the other, all levels
+ * together). A dense directory over the level's blocks gives each block's index, or -1: two
+ * reads find any entry. Where that directory would be large and mostly empty (deep levels of a
+ * thin shell) it becomes block-sparse in turn: the top directory covers groups of S^3 blocks
+ * (S = 1 << SuperBits) and points to a table of S^3 slots, which point to blocks (or, for very
+ * deep levels, to further tables): DirectoryDepth + 1 reads, each table allocated only where a
+ * node exists below it, so memory grows with the occupied nodes, not with the grid.
+ *
+ * Invariant: a node exists iff it overlaps a primitive (conservatively), and then all its
+ * ancestors exist; a leaf is an existing node without existing children. So along the chain of
+ * ancestors of any cell, existence is monotone, and the deepest existing node is found by a
+ * binary search over the levels: O(log h) lookups (mtTreeLocateCell).
+ *
+ * General kd-trees keep the index structure of the regular kd-tree (one axis split per level)
+ * but each inner node stores its split position (Splits, parallel to Nodes); node bounds then
+ * come from descending the splits, and leaf finding is a descent, O(h).
+ */
+
+#define MT_NODE_ABSENT (-1)
+#define MT_NODE_INNER (-2)
+
+#define MT_OCTREE 0
+#define MT_KD_TREE 1
+#define MT_GENERAL_KD_TREE 2
+
+/* What a search found. */
+#define MT_FOUND_LEAF 0
+#define MT_FOUND_EMPTY 1   /* the largest empty node containing the cell or point */
+#define MT_FOUND_INNER 2   /* an existing inner node (neighbor queries at a coarse level) */
+#define MT_FOUND_OUTSIDE 3 /* outside the domain */
+#define MT_FOUND_NONE 4    /* a ray's traversal has ended */
+
+/* mtTreeLevel Definition: one level as stored in the Levels buffer. */
+typedef struct mtTreeLevel
+{
+  mtLevel Grid;
+  mt_i32 BlockDims[3];   /* blocks per axis: ceil(Dims / B) */
+  mt_i32 TopDims[3];     /* top directory entries per axis: ceil(BlockDims / S^(Depth - 1)) */
+  mt_i32 TopOffset;      /* first entry of this level's top directory in Directory */
+  mt_i32 DirectoryDepth; /* 1: top entries are blocks; d: d - 1 tables between top and block */
+  mt_i32 SplitAxis;      /* kd trees: the axis split between this level and the next; else -1 */
+  mt_i32 Pad0;
+} mtTreeLevel;
+
+/* mtTreeView Definition: the flat buffers of a tree (host arrays or kernel arguments). */
+typedef struct mtTreeView
+{
+  MT_GLOBAL const mtTreeLevel* Levels;
+  MT_GLOBAL const mt_i32* Directory;
+  MT_GLOBAL const mt_i32* Tables; /* directory tables of S^3 slots each */
+  MT_GLOBAL const mt_i32* Nodes;
+  MT_GLOBAL const mt_real* Splits; /* general kd-trees only; else unused */
+  MT_GLOBAL const mt_i32* LeafStart;
+  MT_GLOBAL const mt_i32* LeafItems;
+  mt_i32 NumberOfLevels;
+  mt_i32 Kind;
+  mt_i32 BlockBits;
+  mt_i32 SuperBits;
+} mtTreeView;
+
+/* mtNodeRef Definition: a node found by a search. */
+typedef struct mtNodeRef
+{
+  mt_i32 Level;
+  mt_i32 Index[3];
+  mt_i32 Entry; /* MT_NODE_ABSENT, MT_NODE_INNER or the leaf index */
+  mt_i32 Slot;  /* position in Nodes (and Splits), -1 when its block is not allocated */
+} mtNodeRef;
+
+/* mtTraversalCounters Definition: reported figures, not only times. */
+typedef struct mtTraversalCounters
+{
+  mt_i32 Lookups;        /* entries read from the matrices */
+  mt_i32 Steps;          /* nodes (leaves and empty nodes) a ray stepped through */
+  mt_i32 Leaves;         /* leaves a ray stepped through */
+  mt_i32 PrimitiveTests; /* primitives tested against a point or a ray */
+} mtTraversalCounters;
+
+/* mtTreeView Inline Functions */
+
+/* The slot of node ijk of a level in Nodes, or -1 when its block is not allocated. */
+MT_FN mt_i32 mtTreeSlot(const mtTreeView* tree, int level, const mt_i32 ijk[3])
+{
+  MT_GLOBAL const mtTreeLevel* L = tree->Levels + level;
+  const int b = tree->BlockBits;
+  const int s = tree->SuperBits;
+  const mt_i32 mask = (1 << b) - 1;
+  const mt_i32 smask = (1 << s) - 1;
+  const mt_i32 bx = ijk[0] >> b, by = ijk[1] >> b, bz = ijk[2] >> b;
+  int shift = s * (L->DirectoryDepth - 1);
+  mt_i32 unit = tree->Directory[L->TopOffset +
+    ((bz >> shift) * L->TopDims[1] + (by >> shift)) * L->TopDims[0] + (bx >> shift)];
+  for (int depth = L->DirectoryDepth - 1; depth >= 1 && unit >= 0; --depth)
+  {
+    shift -= s;
+    unit = tree->Tables[((mt_i64)unit << (3 * s)) +
+      ((((((bz >> shift) & smask) << s) | ((by >> shift) & smask)) << s) | ((bx >> shift) & smask))];
+  }
+  if (unit < 0)
+  {
+    return -1;
+  }
+  return (unit << (3 * b)) | (((((ijk[2] & mask) << b) | (ijk[1] & mask)) << b) | (ijk[0] & mask));
+}
+
+/* The entry of node ijk of a level: MT_NODE_ABSENT, MT_NODE_INNER or its leaf index. */
+MT_FN mt_i32 mtTreeEntry(
+  const mtTreeView* tree, int level, const mt_i32 ijk[3], mt_i32* slot, mtTraversalCounters* c)
+{
+  c->Lookups += 1;
+  *slot = mtTreeSlot(tree, level, ijk);
+  return *slot < 0 ? MT_NODE_ABSENT : tree->Nodes[*slot];
+}
+
+/* The ancestor at level `to` of node ijk at level `from` (to <= from). */
+MT_FN void mtTreeAncestor(
+  const mtTreeView* tree, int from, int to, const mt_i32 ijk[3], mt_i32 out[3])
+{
+  mtLevel a = tree->Levels[from].Grid;
+  mtLevel b = tree->Levels[to].Grid;
+  mtLevelAncestorIndex(&a, &b, ijk, out);
+}
+
+/* Regular trees: the deepest existing node on the chain of ancestors of cell ijk of `level`
+ * (the cell itself included), by binary search over the levels. Returns MT_FOUND_LEAF (node is
+ * that leaf), MT_FOUND_INNER (the cell itself is an inner node) or MT_FOUND_EMPTY (node is the
+ * largest empty node containing the cell: the child, on the chain, of the deepest existing
+ * node, or a root cell). */
+MT_FN int mtTreeLocateCell(const mtTreeView* tree, int level, const mt_i32 ijk[3], mtNodeRef* node,
+  mtTraversalCounters* c)
+{
+  mt_i32 slot;
+  mt_i32 entry = mtTreeEntry(tree, level, ijk, &slot, c);
+  node->Level = level;
+  node->Index[0] = ijk[0];
+  node->Index[1] = ijk[1];
+  node->Index[2] = ijk[2];
+  node->Entry = entry;
+  node->Slot = slot;
+  if (entry != MT_NODE_ABSENT)
+  {
+    return entry >= 0 ? MT_FOUND_LEAF : MT_FOUND_INNER;
+  }
+  /* Invariant: levels <= lo exist on the chain (lo = -1: none known), levels >= hi do not. */
+  int lo = -1;
+  int hi = level;
+  mt_i32 loIndex[3] = { 0, 0, 0 };
+  mt_i32 loEntry = MT_NODE_ABSENT;
+  mt_i32 loSlot = -1;
+  while (hi - lo > 1)
+  {
+    const int mid = (lo + hi) >> 1;
+    mt_i32 up[3];
+    mtTreeAncestor(tree, level, mid, ijk, up);
+    const mt_i32 e = mtTreeEntry(tree, mid, up, &slot, c);
+    if (e != MT_NODE_ABSENT)
+    {
+      lo = mid;
+      loIndex[0] = up[0];
+      loIndex[1] = up[1];
+      loIndex[2] = up[2];
+      loEntry = e;
+      loSlot = slot;
+    }
+    else
+    {
+      hi = mid;
+    }
+  }
+  if (lo >= 0 && loEntry >= 0)
+  {
+    node->Level = lo;
+    node->Index[0] = loIndex[0];
+    node->Index[1] = loIndex[1];
+    node->Index[2] = loIndex[2];
+    node->Entry = loEntry;
+    node->Slot = loSlot;
+    return MT_FOUND_LEAF;
+  }
+  /* The deepest existing node is inner (or there is none): the empty node is one level below. */
+  node->Level = lo + 1;
+  mtTreeAncestor(tree, level, lo + 1, ijk, node->Index);
+  node->Entry = MT_NODE_ABSENT;
+  node->Slot = -1;
+  return MT_FOUND_EMPTY;
+}
+
+/* The closed box of a node of a regular tree (local coordinates). */
+MT_FN void mtTreeNodeBounds(const mtTreeView* tree, const mtNodeRef* node, mtBounds* box)
+{
+  mtLevel grid = tree->Levels[node->Level].Grid;
+  mtLevelNodeBounds(&grid, node->Index, box);
+}
+
+/* General kd-trees: descends from the root cell containing p to the leaf or largest empty node
+ * containing it, with its box. A point on a split plane goes to the side `dir` points to (the
+ * upper side when dir is 0 on that axis). */
+MT_FN int mtTreeDescend(const mtTreeView* tree, const mt_real p[3], const mt_real dir[3],
+  mtNodeRef* node, mtBounds* box, mtTraversalCounters* c)
+{
+  mtLevel root = tree->Levels[0].Grid;
+  if (mtLevelCellIndexToward(&root, p, dir, node->Index) != MT_OK)
+  {
+    return MT_FOUND_OUTSIDE;
+  }
+  mtLevelNodeBounds(&root, node->Index, box);
+  for (int level = 0;; ++level)
+  {
+    mt_i32 slot;
+    const mt_i32 entry = mtTreeEntry(tree, level, node->Index, &slot, c);
+    node->Level = level;
+    node->Entry = entry;
+    node->Slot = slot;
+    if (entry == MT_NODE_ABSENT)
+    {
+      return MT_FOUND_EMPTY;
+    }
+    if (entry >= 0)
+    {
+      return MT_FOUND_LEAF;
+    }
+    const int a = tree->Levels[level].SplitAxis;
+    const mt_real split = tree->Splits[slot];
+    const int upper = p[a] > split || (p[a] == split && !(dir[a] < (mt_real)0));
+    node->Index[a] = 2 * node->Index[a] + upper;
+    if (upper)
+    {
+      box->Min[a] = split;
+    }
+    else
+    {
+      box->Max[a] = split;
+    }
+  }
+}
+
+/* The leaf (or largest empty node) containing local point p, and its box. On a face between
+ * nodes, p goes to the node `dir` points to (pass zeros for "the upper one"). Returns
+ * MT_FOUND_LEAF, MT_FOUND_EMPTY or MT_FOUND_OUTSIDE. */
+MT_FN int mtTreeFindLeaf(const mtTreeView* tree, const mt_real p[3], const mt_real dir[3],
+  mtNodeRef* node, mtBounds* box, mtTraversalCounters* c)
+{
+  if (tree->Kind == MT_GENERAL_KD_TREE)
+  {
+    return mtTreeDescend(tree, p, dir, node, box, c);
+  }
+  const int deepest = tree->NumberOfLevels - 1;
+  mtLevel grid = tree->Levels[deepest].Grid;
+  mt_i32 ijk[3];
+  if (mtLevelCellIndexToward(&grid, p, dir, ijk) != MT_OK)
+  {
+    return MT_FOUND_OUTSIDE;
+  }
+  const int found = mtTreeLocateCell(tree, deepest, ijk, node, c);
+  mtTreeNodeBounds(tree, node, box);
+  return found;
+}
+
+/* Regular trees: the node covering neighbor `offset` (each component -1, 0 or 1) of node ijk of
+ * `level`: that node itself when it exists at the same level, else the coarser leaf or the
+ * largest empty node that covers it (MT_FOUND_OUTSIDE past the domain). */
+MT_FN int mtTreeNeighbor(const mtTreeView* tree, int level, const mt_i32 ijk[3],
+  const mt_i32 offset[3], mtNodeRef* node, mtTraversalCounters* c)
+{
+  mtLevel grid = tree->Levels[level].Grid;
+  mt_i32 n[3];
+  n[0] = ijk[0] + offset[0];
+  n[1] = ijk[1] + offset[1];
+  n[2] = ijk[2] + offset[2];
+  if (!mtLevelContainsIndex(&grid, n))
+  {
+    return MT_FOUND_OUTSIDE;
+  }
+  return mtTreeLocateCell(tree, level, n, node, c);
+}
+
+/* mtRayTraversal Definition: a ray stepping through the tree's nodes in order of t. */
+typedef struct mtRayTraversal
+{
+  mt_real Org[3]; /* local coordinates */
+  mt_real Dir[3];
+  mt_real InvDir[3];
+  mt_real T;           /* where the next node begins */
+  mt_real TEnd;        /* where the ray leaves the domain (or its tMax) */
+  mt_real Next[3];     /* the point where the next node begins */
+  mt_real Extent[3];   /* the domain: [0, Extent] */
+  mt_i32 Done;
+  mt_i32 Pad0;
+} mtRayTraversal;
+
+/* Clips the ray [tMin, tMax] to the domain box and prepares the traversal. invDir is 1/dir per
+ * axis (any value where dir is 0). Returns 0 when the ray misses the domain. */
+MT_FN int mtRayTraversalBegin(const mtTreeView* tree, const mt_real org[3], const mt_real dir[3],
+  const mt_real invDir[3], mt_real tMin, mt_real tMax, mtRayTraversal* ray)
+{
+  mtLevel root = tree->Levels[0].Grid;
+  mt_real t0 = tMin;
+  mt_real t1 = tMax;
+  for (int a = 0; a < 3; ++a)
+  {
+    ray->Org[a] = org[a];
+    ray->Dir[a] = dir[a];
+    ray->InvDir[a] = invDir[a];
+    ray->Extent[a] = (mt_real)root.Dims[a] * root.CellSize[a];
+    if (dir[a] == (mt_real)0)
+    {
+      if (org[a] < (mt_real)0 || org[a] > ray->Extent[a])
+      {
+        ray->Done = 1;
+        return 0;
+      }
+      continue;
+    }
+    mt_real tNear = ((dir[a] > (mt_real)0 ? (mt_real)0 : ray->Extent[a]) - org[a]) * invDir[a];
+    mt_real tFar = ((dir[a] > (mt_real)0 ? ray->Extent[a] : (mt_real)0) - org[a]) * invDir[a];
+    t0 = MT_MAX(t0, tNear);
+    t1 = MT_MIN(t1, tFar);
+  }
+  ray->T = t0;
+  ray->TEnd = t1;
+  ray->Done = !(t0 <= t1);
+  for (int a = 0; a < 3; ++a)
+  {
+    /* Start inside the domain box even when rounding puts the entry point a hair outside. */
+    const mt_real x = org[a] + t0 * dir[a];
+    ray->Next[a] = MT_MIN(MT_MAX(x, (mt_real)0), ray->Extent[a]);
+  }
+  ray->Pad0 = 0;
+  return !ray->Done;
+}
+
+/* The next node along the ray, with the ray's parameter range [t0, t1] inside it. Returns
+ * MT_FOUND_LEAF or MT_FOUND_EMPTY, or MT_FOUND_NONE when the ray has left the domain.
+ *
+ * Progress is exact: the next node begins where this one ends, and on the axes through whose
+ * faces the ray leaves, the next point is put exactly on the face and the node beyond it is
+ * taken (mtLevelCellIndexToward), so every step moves at least one cell forward along one axis.
+ */
+MT_FN int mtRayTraversalNext(const mtTreeView* tree, mtRayTraversal* ray, mtNodeRef* node,
+  mtBounds* box, mt_real* t0, mt_real* t1, mtTraversalCounters* c)
+{
+  if (ray->Done || ray->T > ray->TEnd)
+  {
+    ray->Done = 1;
+    return MT_FOUND_NONE;
+  }
+  const int found = mtTreeFindLeaf(tree, ray->Next, ray->Dir, node, box, c);
+  if (found == MT_FOUND_OUTSIDE)
+  {
+    ray->Done = 1;
+    return MT_FOUND_NONE;
+  }
+  c->Steps += 1;
+  c->Leaves += found == MT_FOUND_LEAF;
+
+  /* Where the ray leaves the node's box, and through which faces. */
+  mt_real exit = ray->TEnd;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (ray->Dir[a] != (mt_real)0)
+    {
+      const mt_real face = ray->Dir[a] > (mt_real)0 ? box->Max[a] : box->Min[a];
+      exit = MT_MIN(exit, (face - ray->Org[a]) * ray->InvDir[a]);
+    }
+  }
+  exit = MT_MAX(exit, ray->T);
+  *t0 = ray->T;
+  *t1 = exit;
+
+  int leaves = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    mt_real x = ray->Org[a] + exit * ray->Dir[a];
+    if (ray->Dir[a] != (mt_real)0)
+    {
+      const mt_real face = ray->Dir[a] > (mt_real)0 ? box->Max[a] : box->Min[a];
+      if ((face - ray->Org[a]) * ray->InvDir[a] <= exit)
+      {
+        x = face; /* leaves through this face: exactly on it */
+        leaves |= ray->Dir[a] > (mt_real)0 ? face >= ray->Extent[a] : face <= (mt_real)0;
+      }
+    }
+    ray->Next[a] = MT_MIN(MT_MAX(x, (mt_real)0), ray->Extent[a]);
+  }
+  ray->T = exit;
+  if (leaves || exit >= ray->TEnd)
+  {
+    ray->Done = 1; /* the next node would be outside the domain or past tMax */
+  }
+  return found;
+}

@@ -1,0 +1,368 @@
+#include "mtMatrixTree.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+//------------------------------------------------------------------------------
+const char* mtBuildTimes::StepName(int step)
+{
+  static const char* names[NumberOfSteps] = {
+    "1 level properties",
+    "2 count overlaps",
+    "3 scan counts",
+    "4 allocate blocks",
+    "5 write indirection",
+    "6 emit pairs",
+    "7 sort pairs",
+    "8 node offsets, leaves",
+    "9 mark inner nodes",
+  };
+  return step >= 0 && step < NumberOfSteps ? names[step] : "?";
+}
+
+//------------------------------------------------------------------------------
+int mtMatrixTreeMaxHeight(int kind)
+{
+  // Keys hold about 3 * (3 + depth + 1) bits for a root grid of up to 8 cells per axis.
+  return kind == MT_OCTREE ? 16 : 48;
+}
+
+//------------------------------------------------------------------------------
+void mtMatrixTreeLayout(const double bounds[6], int kind, int height, int blockBits,
+  int superBits, mtMatrixTree& tree)
+{
+  tree.Clear();
+  tree.Kind = kind;
+  tree.BlockBits = blockBits;
+  tree.SuperBits = superBits;
+  height = std::max(0, std::min(height, mtMatrixTreeMaxHeight(kind)));
+
+  // Domain: the bounds, padded; a zero-extent axis gets a width too.
+  double extent[3];
+  double largest = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    extent[a] = std::max(0.0, bounds[2 * a + 1] - bounds[2 * a]);
+    largest = std::max(largest, extent[a]);
+  }
+  if (!(largest > 0.0))
+  {
+    largest = 1.0;
+  }
+  const double pad = 1e-6 * largest;
+  for (int a = 0; a < 3; ++a)
+  {
+    extent[a] += 2.0 * pad;
+  }
+  // Root cells: cubes of a power-of-two size, at most 8 of them along the longest axis.
+  const int exponent = static_cast<int>(std::ceil(std::log2((largest + 2.0 * pad) / 8.0)));
+  double cell = std::ldexp(1.0, exponent);
+  int root[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    root[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / cell)));
+    if (root[a] > 8) // log2 rounding at the edge of a power of two
+    {
+      cell *= 2.0;
+      a = -1;
+      continue;
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    tree.Extent[a] = root[a] * cell;
+    const double center = 0.5 * (bounds[2 * a] + bounds[2 * a + 1]);
+    tree.Origin[a] = center - 0.5 * tree.Extent[a];
+  }
+
+  // Levels.
+  int depth[3] = { 0, 0, 0 };
+  const int superEdge = 1 << superBits;
+  for (int l = 0; l <= height; ++l)
+  {
+    mtMatrixTree::Level level = {};
+    for (int a = 0; a < 3; ++a)
+    {
+      level.Grid.Depth[a] = depth[a];
+      level.Grid.Dims[a] = root[a] << depth[a];
+      level.Grid.CellSize[a] = std::ldexp(cell, -depth[a]);
+      level.Grid.InvCellSize[a] = std::ldexp(1.0 / cell, depth[a]); // exact: cell is 2^e
+      level.BlockDims[a] = (level.Grid.Dims[a] + (1 << blockBits) - 1) >> blockBits;
+    }
+    // The directory becomes sparse in turn until its top fits.
+    int directoryDepth = 1;
+    for (;;)
+    {
+      const int shift = superBits * (directoryDepth - 1);
+      double entries = 1.0;
+      for (int a = 0; a < 3; ++a)
+      {
+        level.TopDims[a] = (level.BlockDims[a] + (1 << shift) - 1) >> shift;
+        entries *= level.TopDims[a];
+      }
+      if (entries <= 4096.0 || (level.TopDims[0] == 1 && level.TopDims[1] == 1 &&
+                                 level.TopDims[2] == 1))
+      {
+        break;
+      }
+      ++directoryDepth;
+    }
+    (void)superEdge;
+    level.DirectoryDepth = directoryDepth;
+    level.TopOffset = 0; // set by the builder
+    level.SplitAxis = -1;
+    if (l < height)
+    {
+      if (kind == MT_OCTREE)
+      {
+        depth[0] += 1;
+        depth[1] += 1;
+        depth[2] += 1;
+      }
+      else
+      {
+        // The axis whose cells are the largest: the fewest splits (root cells are cubes).
+        int axis = 0;
+        for (int a = 1; a < 3; ++a)
+        {
+          if (depth[a] < depth[axis])
+          {
+            axis = a;
+          }
+        }
+        level.SplitAxis = axis;
+        depth[axis] += 1;
+      }
+    }
+    tree.Levels.push_back(level);
+  }
+}
+
+//------------------------------------------------------------------------------
+mt::f64::mtTreeView mtMatrixTree::View() const
+{
+  mt::f64::mtTreeView view;
+  view.Levels = this->Levels.data();
+  view.Directory = this->Directory.data();
+  view.Tables = this->Tables.data();
+  view.Nodes = this->Nodes.data();
+  view.Splits = this->Splits.data();
+  view.LeafStart = this->LeafStart.data();
+  view.LeafItems = this->LeafItems.data();
+  view.NumberOfLevels = this->GetNumberOfLevels();
+  view.Kind = this->Kind;
+  view.BlockBits = this->BlockBits;
+  view.SuperBits = this->SuperBits;
+  return view;
+}
+
+//------------------------------------------------------------------------------
+mt::f32::mtTreeView mtMatrixTree::ViewFloat() const
+{
+  // Cell sizes are powers of two and convert exactly; splits round to the nearest float (the
+  // margin covers that, see mtMatrixTreeBuilder).
+  this->FloatLevels.resize(this->Levels.size());
+  for (std::size_t l = 0; l < this->Levels.size(); ++l)
+  {
+    const Level& in = this->Levels[l];
+    mt::f32::mtTreeLevel& out = this->FloatLevels[l];
+    for (int a = 0; a < 3; ++a)
+    {
+      out.Grid.CellSize[a] = static_cast<float>(in.Grid.CellSize[a]);
+      out.Grid.InvCellSize[a] = static_cast<float>(in.Grid.InvCellSize[a]);
+      out.Grid.Dims[a] = in.Grid.Dims[a];
+      out.Grid.Depth[a] = in.Grid.Depth[a];
+      out.BlockDims[a] = in.BlockDims[a];
+      out.TopDims[a] = in.TopDims[a];
+    }
+    out.TopOffset = in.TopOffset;
+    out.DirectoryDepth = in.DirectoryDepth;
+    out.SplitAxis = in.SplitAxis;
+    out.Pad0 = 0;
+  }
+  this->FloatSplits.assign(this->Splits.begin(), this->Splits.end());
+  mt::f32::mtTreeView view;
+  view.Levels = this->FloatLevels.data();
+  view.Directory = this->Directory.data();
+  view.Tables = this->Tables.data();
+  view.Nodes = this->Nodes.data();
+  view.Splits = this->FloatSplits.data();
+  view.LeafStart = this->LeafStart.data();
+  view.LeafItems = this->LeafItems.data();
+  view.NumberOfLevels = this->GetNumberOfLevels();
+  view.Kind = this->Kind;
+  view.BlockBits = this->BlockBits;
+  view.SuperBits = this->SuperBits;
+  return view;
+}
+
+//------------------------------------------------------------------------------
+std::size_t mtMatrixTree::GetNumberOfNodes() const
+{
+  return static_cast<std::size_t>(std::count_if(
+    this->Nodes.begin(), this->Nodes.end(), [](mt_i32 e) { return e != MT_NODE_ABSENT; }));
+}
+
+//------------------------------------------------------------------------------
+std::size_t mtMatrixTree::GetMemorySize() const
+{
+  return sizeof(Level) * this->Levels.size() + sizeof(mt_i32) * this->Directory.size() +
+    sizeof(mt_i32) * this->Tables.size() + sizeof(mt_i32) * this->Nodes.size() +
+    sizeof(double) * this->Splits.size() + sizeof(mt_i32) * this->LeafStart.size() +
+    sizeof(mt_i32) * this->LeafItems.size();
+}
+
+//------------------------------------------------------------------------------
+std::size_t mtMatrixTree::GetDenseIndirectionMemorySize() const
+{
+  std::size_t dense = 0;
+  for (const Level& level : this->Levels)
+  {
+    dense += sizeof(mt_i32) * static_cast<std::size_t>(level.BlockDims[0]) *
+      static_cast<std::size_t>(level.BlockDims[1]) * static_cast<std::size_t>(level.BlockDims[2]);
+  }
+  return this->GetMemorySize() - sizeof(mt_i32) * (this->Directory.size() + this->Tables.size()) +
+    dense;
+}
+
+//------------------------------------------------------------------------------
+std::size_t mtMatrixTree::GetPointerTreeMemorySize() const
+{
+  // A conventional node: child pointers (8 for octrees, 2 for kd-trees), an item offset and
+  // count (two 32-bit ints), a split (one float) for kd-trees; 64-bit pointers.
+  const std::size_t node = this->Kind == MT_OCTREE ? 8 * 8 + 8 : 2 * 8 + 8 + 4;
+  return node * this->GetNumberOfNodes() + sizeof(mt_i32) * this->LeafItems.size();
+}
+
+//------------------------------------------------------------------------------
+void mtMatrixTree::VisitNodes(
+  int level, const std::function<void(int, const mt_i32[3], mt_i32, mt_i32)>& visit) const
+{
+  const Level& L = this->Levels[level];
+  const int b = this->BlockBits;
+  const int s = this->SuperBits;
+  const int edge = 1 << b;
+  const int superEdge = 1 << s;
+  // Walk the directory tree: (unit index, coordinates of its first block, depth).
+  struct Unit
+  {
+    mt_i32 Index;
+    mt_i32 Block[3];
+    int Depth;
+  };
+  std::vector<Unit> stack;
+  for (mt_i32 z = 0; z < L.TopDims[2]; ++z)
+  {
+    for (mt_i32 y = 0; y < L.TopDims[1]; ++y)
+    {
+      for (mt_i32 x = 0; x < L.TopDims[0]; ++x)
+      {
+        const mt_i32 index =
+          this->Directory[L.TopOffset + (z * L.TopDims[1] + y) * L.TopDims[0] + x];
+        if (index >= 0)
+        {
+          const int shift = s * (L.DirectoryDepth - 1);
+          stack.push_back({ index, { x << shift, y << shift, z << shift }, L.DirectoryDepth - 1 });
+        }
+      }
+    }
+  }
+  while (!stack.empty())
+  {
+    const Unit unit = stack.back();
+    stack.pop_back();
+    if (unit.Depth > 0)
+    {
+      const int shift = s * (unit.Depth - 1);
+      for (int slot = 0; slot < superEdge * superEdge * superEdge; ++slot)
+      {
+        const mt_i32 index = this->Tables[(static_cast<std::size_t>(unit.Index) << (3 * s)) + slot];
+        if (index >= 0)
+        {
+          const mt_i32 d[3] = { slot & (superEdge - 1), (slot >> s) & (superEdge - 1), slot >> (2 * s) };
+          stack.push_back({ index,
+            { unit.Block[0] + (d[0] << shift), unit.Block[1] + (d[1] << shift),
+              unit.Block[2] + (d[2] << shift) },
+            unit.Depth - 1 });
+        }
+      }
+      continue;
+    }
+    for (int local = 0; local < edge * edge * edge; ++local)
+    {
+      const mt_i32 slot = (unit.Index << (3 * b)) + local;
+      const mt_i32 entry = this->Nodes[slot];
+      if (entry == MT_NODE_ABSENT)
+      {
+        continue;
+      }
+      const mt_i32 ijk[3] = { (unit.Block[0] << b) + (local & (edge - 1)),
+        (unit.Block[1] << b) + ((local >> b) & (edge - 1)), (unit.Block[2] << b) + (local >> (2 * b)) };
+      visit(level, ijk, entry, slot);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+mt::f64::mtBounds mtMatrixTree::NodeBounds(int level, const mt_i32 ijk[3]) const
+{
+  mt::f64::mtBounds box;
+  if (this->Kind != MT_GENERAL_KD_TREE)
+  {
+    mt::f64::mtLevelNodeBounds(&this->Levels[level].Grid, ijk, &box);
+    return box;
+  }
+  // Descend from the root cell along the ancestors of ijk, narrowing by each split.
+  mt_i32 root[3];
+  mt::f64::mtLevelAncestorIndex(&this->Levels[level].Grid, &this->Levels[0].Grid, ijk, root);
+  mt::f64::mtLevelNodeBounds(&this->Levels[0].Grid, root, &box);
+  const mt::f64::mtTreeView view = this->View();
+  for (int l = 0; l < level; ++l)
+  {
+    mt_i32 up[3];
+    mt::f64::mtLevelAncestorIndex(&this->Levels[level].Grid, &this->Levels[l].Grid, ijk, up);
+    mt_i32 down[3];
+    mt::f64::mtLevelAncestorIndex(&this->Levels[level].Grid, &this->Levels[l + 1].Grid, ijk, down);
+    const int axis = this->Levels[l].SplitAxis;
+    const mt_i32 slot = mt::f64::mtTreeSlot(&view, l, up);
+    const double split = slot >= 0 ? this->Splits[slot] : 0.5 * (box.Min[axis] + box.Max[axis]);
+    if (down[axis] & 1)
+    {
+      box.Min[axis] = split;
+    }
+    else
+    {
+      box.Max[axis] = split;
+    }
+  }
+  return box;
+}
+
+//------------------------------------------------------------------------------
+void mtMatrixTree::Clear()
+{
+  this->Levels.clear();
+  this->Directory.clear();
+  this->Tables.clear();
+  this->Nodes.clear();
+  this->Splits.clear();
+  this->LeafStart.clear();
+  this->LeafItems.clear();
+  this->FloatLevels.clear();
+  this->FloatSplits.clear();
+  this->NumberOfPrimitives = 0;
+  this->Times = mtBuildTimes();
+}
+
+//------------------------------------------------------------------------------
+std::string mtMatrixTree::Describe() const
+{
+  static const char* kinds[] = { "octree", "kd-tree", "general kd-tree" };
+  std::ostringstream os;
+  os << kinds[std::max(0, std::min(2, this->Kind))] << ", height " << this->GetHeight() << ", "
+     << this->GetNumberOfNodes() << " nodes, " << this->GetNumberOfLeaves() << " leaves, "
+     << this->GetNumberOfBlocks() << " blocks, " << this->LeafItems.size() << " leaf items, "
+     << this->GetMemorySize() << " bytes";
+  return os.str();
+}

@@ -1,0 +1,152 @@
+/**
+ * @file mtMatrixTree.h
+ * @brief A built matrix tree on the host: the flat buffers of mtSharedTree.h and what they mean.
+ *
+ * The tree lives in a handful of flat arrays (levels, directory, directory tables, node blocks,
+ * split positions, leaf offsets, leaf items) that host code reads through mtTreeView and that
+ * are copied as they are into OpenCL buffers for kernels. Geometry is not part of the tree: the
+ * tree names primitives by their index.
+ *
+ * Coordinates are local: a point x of the input is x - Origin (computed in double), so that a
+ * mesh far from the origin keeps its digits. The domain is [0, Extent] with Extent =
+ * RootDims * RootCellSize, and RootCellSize is a power of two (see mtSharedLevel.h).
+ *
+ * Not wrapped for Python; include it only from C++ sources.
+ */
+#ifndef mtMatrixTree_h
+#define mtMatrixTree_h
+
+#include "mtShared.h"
+#include "vtkMatrixTreeCoreModule.h" // for export macro
+
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+/** How a tree is built. Zero for LeafBudget, MaxHeight or Margin means "choose from the input". */
+struct mtMatrixTreeSettings
+{
+  int Kind = MT_OCTREE; // MT_OCTREE, MT_KD_TREE or MT_GENERAL_KD_TREE
+  int LeafBudget = 0;   // a node is split while it holds more primitives than this
+  int MaxHeight = 0;    // levels below the root, at most
+  int BlockBits = 3;    // blocks of (1 << BlockBits)^3 entries (8^3)
+  int SuperBits = 3;    // directory tables of (1 << SuperBits)^3 slots
+  int MaxTopDirectoryEntries = 1 << 15; // a larger top directory becomes sparse in turn
+  double Margin = 0.0;  // node boxes are enlarged by this many cells (0: automatic)
+  bool FloatQueries = true; // the margin also covers float local coordinates of query points
+};
+
+/** Seconds per build step (the poster's breakdown), summed over levels. */
+struct mtBuildTimes
+{
+  static constexpr int NumberOfSteps = 9;
+  static const char* StepName(int step);
+  double Step[NumberOfSteps] = {};
+  double Total = 0.0;
+  double Upload = 0.0;   // geometry to the device (part of Total)
+  double Download = 0.0; // the finished tree back to the host (part of Total)
+};
+
+class VTKMATRIXTREECORE_EXPORT mtMatrixTree
+{
+public:
+  using Level = mt::f64::mtTreeLevel;
+
+  //@{
+  /** What was built: kind, domain and the settings actually used (automatic ones resolved). */
+  int Kind = MT_OCTREE;
+  int BlockBits = 3;
+  int SuperBits = 3;
+  int LeafBudget = 0;
+  int MaxHeight = 0;
+  double Margin = 0.0;
+  double Origin[3] = { 0.0, 0.0, 0.0 };
+  double Extent[3] = { 0.0, 0.0, 0.0 };
+  int VerticesPerPrimitive = 0; // 3 triangles, 4 tetrahedra
+  std::size_t NumberOfPrimitives = 0;
+  //@}
+
+  //@{
+  /** The buffers (see mtSharedTree.h). */
+  std::vector<Level> Levels;
+  std::vector<mt_i32> Directory;
+  std::vector<mt_i32> Tables;
+  std::vector<mt_i32> Nodes;
+  std::vector<double> Splits; // general kd-trees: parallel to Nodes
+  std::vector<mt_i32> LeafStart;
+  std::vector<mt_i32> LeafItems;
+  //@}
+
+  mtBuildTimes Times;
+
+  /** The host view of the buffers, in double or in float (levels and splits converted). */
+  mt::f64::mtTreeView View() const;
+  mt::f32::mtTreeView ViewFloat() const;
+
+  int GetNumberOfLevels() const { return static_cast<int>(this->Levels.size()); }
+  int GetHeight() const { return this->GetNumberOfLevels() - 1; }
+  std::size_t GetNumberOfLeaves() const
+  {
+    return this->LeafStart.empty() ? 0 : this->LeafStart.size() - 1;
+  }
+  /** Existing nodes (inner and leaves), counted from the node blocks. */
+  std::size_t GetNumberOfNodes() const;
+  std::size_t GetNumberOfBlocks() const { return this->Nodes.size() >> (3 * this->BlockBits); }
+
+  /** Bytes of the structure's buffers, exactly. */
+  std::size_t GetMemorySize() const;
+  /** What dense per-level indirection arrays (one entry per block of every level) would take
+   * instead of the directories, plus the same node blocks and leaf arrays. */
+  std::size_t GetDenseIndirectionMemorySize() const;
+  /** Bytes of a conventional pointer-based tree with the same nodes: per node 8 child pointers
+   * (octree) or 2 (kd-trees), a box (6 floats for general kd-trees), a leaf's item offset and
+   * count; plus the same leaf items. */
+  std::size_t GetPointerTreeMemorySize() const;
+
+  /** Local coordinates of a global point. */
+  void ToLocal(const double global[3], double local[3]) const
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      local[a] = global[a] - this->Origin[a];
+    }
+  }
+
+  /** Calls visit(level, ijk, entry, slot) for every existing node of `level`, block by block. */
+  void VisitNodes(int level,
+    const std::function<void(int, const mt_i32[3], mt_i32, mt_i32)>& visit) const;
+
+  /** The exact box (local coordinates) of node ijk of `level`; for general kd-trees the box is
+   * found by descending the splits from the root. */
+  mt::f64::mtBounds NodeBounds(int level, const mt_i32 ijk[3]) const;
+
+  /** Clears everything (FreeSearchStructure). */
+  void Clear();
+
+  /** Short description: kind, levels, nodes, leaves, bytes. */
+  std::string Describe() const;
+
+private:
+  mutable std::vector<mt::f32::mtTreeLevel> FloatLevels; // for ViewFloat()
+  mutable std::vector<float> FloatSplits;
+};
+
+//------------------------------------------------------------------------------
+/**
+ * The domain and level table of a tree over `bounds` (global coordinates of the input):
+ * the bounds padded by a small relative margin (an axis of zero extent gets a nonzero width),
+ * a root grid of cubic cells whose size is a power of two (at most 8 along the longest axis, so
+ * that a long thin domain starts from several root cells), and `height` levels below it: every
+ * axis halves per level for octrees, one axis per level (the one whose cells are the largest,
+ * lowest axis first on ties) for kd-trees. Fills Origin, Extent, Levels (with no directories
+ * yet) and Kind, BlockBits, SuperBits of `tree`.
+ */
+VTKMATRIXTREECORE_EXPORT void mtMatrixTreeLayout(const double bounds[6], int kind, int height,
+  int blockBits, int superBits, mtMatrixTree& tree);
+
+/** The largest height a tree may have for `kind` over a root grid (node keys fit 62 bits). */
+VTKMATRIXTREECORE_EXPORT int mtMatrixTreeMaxHeight(int kind);
+
+#endif

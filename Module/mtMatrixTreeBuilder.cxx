@@ -1,0 +1,1038 @@
+/*=============================================================================
+  The matrix tree build
+
+  The poster builds a tree in nine data-parallel steps at a target level. We run that pipeline
+  level by level, each level only over the nodes still being split, which gives adaptive depth.
+  For the transition from level l to l+1 (level 0: from the primitives to the root cells):
+
+   1. Level properties: the grid of level l+1 (host, mtMatrixTreeLayout) and, per new node, its
+      parent, the counts of its ancestors and its box (mtPassChildInfo).
+   2. Per candidate pair (a primitive of a node being split): which children it meets, by the
+      separating-axis tests on conservative child boxes (mtPassChildMask; level 0: the root
+      cells within the primitive's bounds, mtPassCountRoots).
+   3. Scan the counts: where each candidate writes its pairs.
+   6. Emit the (child key, primitive) pairs (mtPassEmitChildren).
+   7. Sort the pairs by key: a stable radix sort over the significant key bits only, so a leaf
+      lists its primitives in increasing id order.
+   8. Where the key changes a node begins: the node list of level l+1 (keys, first pair, count).
+   4. Blocks and directory tables are marked where the key prefixes that name them change, and
+      the marks scanned: every allocated block or table gets its index. (The poster marks blocks
+      while counting; with directories that are themselves sparse the prefixes of the sorted
+      keys give the same marks without a dense mark array.)
+   5. Write the indirection: each block's and table's index into the directory entry or table
+      slot above it (mtPassWriteDirectory), and each node's slot in its block (mtPassSlots).
+   9. Decide, per node of level l+1, leaf or split (mtShouldSplit: over the budget, below the
+      maximum height, and still reducing the count), and write the entries: a leaf's index and
+      its items, or MT_NODE_INNER ("mark parents as non-null"); general kd-trees choose the
+      split position of every node being split (mtPassChooseSplit).
+
+  Steps 4 and 5 run after the sort here; the step numbers in mtBuildTimes are the poster's.
+  Every pass is a per-item function of mtSharedBuild.h run by an executor: HostExecutor runs it
+  in a vtkSMPTools loop, DeviceExecutor as the matching kernel of Kernels/mtBuild.cl. The
+  pipeline below is written once for both.
+
+  Sizes: pairs and primitives are 32-bit (a build of more than 2^32 pairs reports an error);
+  keys are 64-bit and sorted over their significant bits only.
+=============================================================================*/
+#include "mtMatrixTreeBuilder.h"
+
+#include "mtBuildSource.h"
+#include "mtOpenCL.h"
+#include "mtOpenCLPrimitives.h"
+
+#include "vtkSMPTools.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace
+{
+//==============================================================================
+// The passes: the name of the kernel and the host's per-item function.
+#define MT_PASS(NAME)                                                                              \
+  struct NAME                                                                                      \
+  {                                                                                                \
+    static constexpr const char* Kernel = "mt" #NAME "Kernel";                                     \
+    template <typename... A>                                                                       \
+    static void Host(mt_i64 i, A... a)                                                             \
+    {                                                                                              \
+      mt::f64::mt##NAME(i, a...);                                                                  \
+    }                                                                                              \
+  }
+MT_PASS(PassCountRoots);
+MT_PASS(PassEmitRoots);
+MT_PASS(PassSegmentFlags);
+MT_PASS(PassSegmentIndex);
+MT_PASS(PassSegmentStarts);
+MT_PASS(PassNodeCounts);
+MT_PASS(PassClassify);
+MT_PASS(PassSlots);
+MT_PASS(PassWriteDirectory);
+MT_PASS(PassWriteNodes);
+MT_PASS(PassCandidateFlags);
+MT_PASS(PassRootInfo);
+MT_PASS(PassChildInfo);
+MT_PASS(PassChooseSplit);
+MT_PASS(PassChildMask);
+MT_PASS(PassEmitChildren);
+#undef MT_PASS
+
+// The shared types of one precision.
+template <typename Real>
+struct Types;
+template <>
+struct Types<double>
+{
+  using Level = mt::f64::mtTreeLevel;
+};
+template <>
+struct Types<float>
+{
+  using Level = mt::f32::mtTreeLevel;
+};
+
+template <typename Real>
+typename Types<Real>::Level ConvertLevel(const mtMatrixTree::Level& in)
+{
+  typename Types<Real>::Level out;
+  std::memset(&out, 0, sizeof(out));
+  for (int a = 0; a < 3; ++a)
+  {
+    out.Grid.CellSize[a] = static_cast<Real>(in.Grid.CellSize[a]);
+    out.Grid.InvCellSize[a] = static_cast<Real>(in.Grid.InvCellSize[a]);
+    out.Grid.Dims[a] = in.Grid.Dims[a];
+    out.Grid.Depth[a] = in.Grid.Depth[a];
+    out.BlockDims[a] = in.BlockDims[a];
+    out.TopDims[a] = in.TopDims[a];
+  }
+  out.TopOffset = in.TopOffset;
+  out.DirectoryDepth = in.DirectoryDepth;
+  out.SplitAxis = in.SplitAxis;
+  return out;
+}
+
+using Clock = std::chrono::steady_clock;
+
+//==============================================================================
+// Host executor: std::vector arrays, vtkSMPTools loops, serial scans, a stable radix sort.
+class HostExecutor
+{
+public:
+  template <typename T>
+  using Array = std::vector<T>;
+
+  template <typename T>
+  Array<T>& Get(const std::string& name, std::size_t n)
+  {
+    auto& slot = this->Pool<T>()[name];
+    if (slot.capacity() < n)
+    {
+      ++this->Allocations;
+      slot.reserve(n + n / 4);
+    }
+    slot.resize(n);
+    return slot;
+  }
+
+  template <typename T>
+  Array<T>& Existing(const std::string& name)
+  {
+    return this->Pool<T>()[name];
+  }
+
+  template <typename T>
+  void Fill(Array<T>& a, T value, std::size_t n)
+  {
+    std::fill(a.begin(), a.begin() + n, value);
+  }
+
+  template <typename T>
+  void Upload(Array<T>& a, const std::vector<T>& data)
+  {
+    std::copy(data.begin(), data.end(), a.begin());
+  }
+
+  template <typename T>
+  void Download(const Array<T>& a, std::size_t n, std::vector<T>& out)
+  {
+    out.assign(a.begin(), a.begin() + n);
+  }
+
+  template <typename T>
+  T Read(const Array<T>& a, std::size_t i)
+  {
+    return a[i];
+  }
+
+  template <typename Pass, typename... Args>
+  void Run(std::size_t n, Args&... args)
+  {
+    if (n == 0)
+    {
+      return;
+    }
+    vtkSMPTools::For(0, static_cast<vtkIdType>(n), [&](vtkIdType begin, vtkIdType end) {
+      for (vtkIdType i = begin; i < end; ++i)
+      {
+        Pass::Host(static_cast<mt_i64>(i), HostArgument(args)...);
+      }
+    });
+  }
+
+  mt_u64 Scan(Array<mt_u32>& in, Array<mt_u32>& out, std::size_t n)
+  {
+    mt_u64 total = 0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const mt_u32 value = in[i];
+      out[i] = static_cast<mt_u32>(total);
+      total += value;
+    }
+    return total;
+  }
+
+  std::size_t Compact(Array<mt_u32>& flags, Array<mt_u32>& out, std::size_t n)
+  {
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      if (flags[i])
+      {
+        out[count++] = static_cast<mt_u32>(i);
+      }
+    }
+    return count;
+  }
+
+  // Stable LSD radix sort by the low `bits` bits of the keys, 8 bits per pass.
+  void Sort(Array<mt_u64>& keys, Array<mt_u32>& values, std::size_t n, int bits)
+  {
+    auto& k2 = this->Get<mt_u64>("sort.keys", n);
+    auto& v2 = this->Get<mt_u32>("sort.values", n);
+    mt_u64* srcK = keys.data();
+    mt_u32* srcV = values.data();
+    mt_u64* dstK = k2.data();
+    mt_u32* dstV = v2.data();
+    int passes = 0;
+    for (int shift = 0; shift < bits; shift += 8, ++passes)
+    {
+      std::size_t histogram[257] = {};
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        ++histogram[((srcK[i] >> shift) & 0xff) + 1];
+      }
+      for (int d = 0; d < 256; ++d)
+      {
+        histogram[d + 1] += histogram[d];
+      }
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        const std::size_t at = histogram[(srcK[i] >> shift) & 0xff]++;
+        dstK[at] = srcK[i];
+        dstV[at] = srcV[i];
+      }
+      std::swap(srcK, dstK);
+      std::swap(srcV, dstV);
+    }
+    if (passes % 2 == 1)
+    {
+      std::copy(k2.begin(), k2.begin() + n, keys.begin());
+      std::copy(v2.begin(), v2.begin() + n, values.begin());
+    }
+  }
+
+  void Finish() {}
+
+  int Allocations = 0;
+
+private:
+  template <typename T>
+  static T* HostArgument(Array<T>& a)
+  {
+    return a.data();
+  }
+  template <typename T, typename = std::enable_if_t<!std::is_class<T>::value || std::is_same<T, mt::f64::mtTreeLevel>::value>>
+  static T HostArgument(T& value)
+  {
+    return value;
+  }
+
+  template <typename T>
+  std::map<std::string, std::vector<T>>& Pool();
+  std::map<std::string, std::vector<mt_u32>> PoolU32;
+  std::map<std::string, std::vector<mt_i32>> PoolI32;
+  std::map<std::string, std::vector<mt_u64>> PoolU64;
+  std::map<std::string, std::vector<double>> PoolReal;
+};
+
+template <>
+std::map<std::string, std::vector<mt_u32>>& HostExecutor::Pool<mt_u32>()
+{
+  return this->PoolU32;
+}
+template <>
+std::map<std::string, std::vector<mt_i32>>& HostExecutor::Pool<mt_i32>()
+{
+  return this->PoolI32;
+}
+template <>
+std::map<std::string, std::vector<mt_u64>>& HostExecutor::Pool<mt_u64>()
+{
+  return this->PoolU64;
+}
+template <>
+std::map<std::string, std::vector<double>>& HostExecutor::Pool<double>()
+{
+  return this->PoolReal;
+}
+
+//==============================================================================
+// Device executor: cl::Buffer arrays, one kernel per pass, mtOpenCLPrimitives.
+template <typename T>
+struct DeviceArray
+{
+  cl::Buffer Buffer;
+  std::size_t Capacity = 0;
+  std::size_t Size = 0;
+};
+
+class DeviceExecutor
+{
+public:
+  template <typename T>
+  using Array = DeviceArray<T>;
+
+  DeviceExecutor(mtOpenCLDevice& device, bool useFloat64)
+    : Device(device)
+    , Primitives(device)
+    , Program(device.GetSharedProgram("mtBuild", mtBuildSource, useFloat64))
+  {
+  }
+
+  template <typename T>
+  Array<T>& Get(const std::string& name, std::size_t n)
+  {
+    auto& slot = this->Pool<T>()[name];
+    if (slot.Capacity < n || slot.Capacity == 0)
+    {
+      ++this->Allocations;
+      slot.Capacity = std::max<std::size_t>(1, n + n / 4);
+      slot.Buffer = cl::Buffer(this->Device.Context(), CL_MEM_READ_WRITE, sizeof(T) * slot.Capacity);
+    }
+    slot.Size = n;
+    return slot;
+  }
+
+  template <typename T>
+  Array<T>& Existing(const std::string& name)
+  {
+    return this->Pool<T>()[name];
+  }
+
+  template <typename T>
+  void Fill(Array<T>& a, T value, std::size_t n)
+  {
+    if (n > 0)
+    {
+      this->Device.Queue().enqueueFillBuffer(a.Buffer, value, 0, sizeof(T) * n);
+    }
+  }
+
+  template <typename T>
+  void Upload(Array<T>& a, const std::vector<T>& data)
+  {
+    if (!data.empty())
+    {
+      this->Device.Queue().enqueueWriteBuffer(
+        a.Buffer, CL_TRUE, 0, sizeof(T) * data.size(), data.data());
+    }
+  }
+
+  template <typename T>
+  void Download(const Array<T>& a, std::size_t n, std::vector<T>& out)
+  {
+    out.resize(n);
+    if (n > 0)
+    {
+      this->Device.Queue().enqueueReadBuffer(a.Buffer, CL_TRUE, 0, sizeof(T) * n, out.data());
+    }
+  }
+
+  template <typename T>
+  T Read(const Array<T>& a, std::size_t i)
+  {
+    T value;
+    this->Device.Queue().enqueueReadBuffer(a.Buffer, CL_TRUE, sizeof(T) * i, sizeof(T), &value);
+    return value;
+  }
+
+  template <typename Pass, typename... Args>
+  void Run(std::size_t n, Args&... args)
+  {
+    if (n == 0)
+    {
+      return;
+    }
+    auto it = this->Kernels.find(Pass::Kernel);
+    if (it == this->Kernels.end())
+    {
+      it = this->Kernels.emplace(Pass::Kernel, cl::Kernel(this->Program, Pass::Kernel)).first;
+    }
+    cl::Kernel& kernel = it->second;
+    cl_uint index = 0;
+    int unused[] = { (this->SetArgument(kernel, index++, args), 0)... };
+    (void)unused;
+    kernel.setArg(index, static_cast<cl_long>(n));
+    this->Device.Queue().enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(n));
+  }
+
+  mt_u64 Scan(Array<mt_u32>& in, Array<mt_u32>& out, std::size_t n)
+  {
+    return n == 0 ? 0 : this->Primitives.ExclusiveScan(in.Buffer, out.Buffer, n);
+  }
+
+  std::size_t Compact(Array<mt_u32>& flags, Array<mt_u32>& out, std::size_t n)
+  {
+    return n == 0 ? 0 : this->Primitives.Compact(flags.Buffer, out.Buffer, n);
+  }
+
+  void Sort(Array<mt_u64>& keys, Array<mt_u32>& values, std::size_t n, int bits)
+  {
+    if (n > 1)
+    {
+      this->Primitives.SortPairs64(keys.Buffer, values.Buffer, n, bits);
+    }
+  }
+
+  void Finish() { this->Device.Queue().finish(); }
+
+  int Allocations = 0;
+
+private:
+  template <typename T>
+  void SetArgument(cl::Kernel& kernel, cl_uint index, Array<T>& a)
+  {
+    kernel.setArg(index, a.Buffer);
+  }
+  template <typename T>
+  void SetArgument(cl::Kernel& kernel, cl_uint index, T& value)
+  {
+    kernel.setArg(index, sizeof(T), &value);
+  }
+
+  template <typename T>
+  std::map<std::string, DeviceArray<T>>& Pool();
+
+  mtOpenCLDevice& Device;
+  mtOpenCLPrimitives Primitives;
+  cl::Program Program;
+  std::map<std::string, cl::Kernel> Kernels;
+  std::map<std::string, DeviceArray<mt_u32>> PoolU32;
+  std::map<std::string, DeviceArray<mt_i32>> PoolI32;
+  std::map<std::string, DeviceArray<mt_u64>> PoolU64;
+  std::map<std::string, DeviceArray<double>> PoolDouble;
+  std::map<std::string, DeviceArray<float>> PoolFloat;
+};
+
+template <>
+std::map<std::string, DeviceArray<mt_u32>>& DeviceExecutor::Pool<mt_u32>()
+{
+  return this->PoolU32;
+}
+template <>
+std::map<std::string, DeviceArray<mt_i32>>& DeviceExecutor::Pool<mt_i32>()
+{
+  return this->PoolI32;
+}
+template <>
+std::map<std::string, DeviceArray<mt_u64>>& DeviceExecutor::Pool<mt_u64>()
+{
+  return this->PoolU64;
+}
+template <>
+std::map<std::string, DeviceArray<double>>& DeviceExecutor::Pool<double>()
+{
+  return this->PoolDouble;
+}
+template <>
+std::map<std::string, DeviceArray<float>>& DeviceExecutor::Pool<float>()
+{
+  return this->PoolFloat;
+}
+
+//==============================================================================
+// The pipeline, written once for both executors.
+template <typename Executor, typename Real>
+class Pipeline
+{
+public:
+  using Level = typename Types<Real>::Level;
+  template <typename T>
+  using Array = typename Executor::template Array<T>;
+
+  Pipeline(Executor& executor, mtMatrixTree& tree, const mtMatrixTreeSettings& settings)
+    : X(executor)
+    , Tree(tree)
+    , Settings(settings)
+  {
+  }
+
+  void Run(const std::vector<Real>& geometry)
+  {
+    const auto start = Clock::now();
+    const int n = this->Tree.VerticesPerPrimitive;
+    const std::size_t primitives = this->Tree.NumberOfPrimitives;
+    const int b = this->Tree.BlockBits;
+    const int s = this->Tree.SuperBits;
+    const int height = this->Tree.GetHeight();
+    const int window = this->Tree.Kind == MT_OCTREE ? 1 : 3;
+    const mt_u32 budget = static_cast<mt_u32>(this->Tree.LeafBudget);
+    const int kind = this->Tree.Kind;
+
+    auto time = [&](int step, auto&& work) {
+      const auto t0 = Clock::now();
+      work();
+      this->X.Finish();
+      this->Tree.Times.Step[step - 1] +=
+        std::chrono::duration<double>(Clock::now() - t0).count();
+    };
+
+    Array<Real>& geo = this->X.template Get<Real>("geometry", geometry.size());
+    {
+      const auto t0 = Clock::now();
+      this->X.Upload(geo, geometry);
+      this->Tree.Times.Upload = std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+
+    // Level 0: the root cells each primitive meets.
+    Level root;
+    Real margin;
+    time(1, [&] {
+      this->AssignTopOffsets();
+      root = ConvertLevel<Real>(this->Tree.Levels[0]);
+      margin = static_cast<Real>(mtMatrixTreeBuilder::LevelMargin(this->Tree, 0, this->Settings));
+    });
+    int cur = 0; // the arrays of the current level are "<name>.<cur>", of the next "<name>.<1-cur>"
+    Array<mt_u32>& counts = this->X.template Get<mt_u32>("counts", primitives);
+    Array<mt_u32>& offsets = this->X.template Get<mt_u32>("offsets", primitives);
+    time(2, [&] { this->X.template Run<PassCountRoots>(primitives, root, geo, n, margin, counts); });
+    mt_u64 pairs = 0;
+    time(3, [&] { pairs = this->X.Scan(counts, offsets, primitives); });
+    this->CheckPairs(pairs);
+    Array<mt_u64>* keys = &this->X.template Get<mt_u64>(Name("keys", cur), pairs);
+    Array<mt_u32>* values = &this->X.template Get<mt_u32>(Name("values", cur), pairs);
+    time(6, [&] {
+      this->X.template Run<PassEmitRoots>(primitives, root, geo, n, margin, b, s, offsets, *keys, *values);
+    });
+    time(7, [&] { this->X.Sort(*keys, *values, pairs, this->KeyBits(0)); });
+    std::size_t nodes = this->MakeNodes(0, cur, *keys, pairs);
+    this->Allocate(0, cur, nodes);
+    time(1, [&] {
+      Array<mt_u64>& nodeKeys = this->X.template Get<mt_u64>(Name("nodeKeys", cur), nodes);
+      Array<mt_u32>& history = this->X.template Get<mt_u32>(Name("history", cur), 3 * nodes);
+      Array<Real>& boxes = this->X.template Get<Real>(Name("boxes", cur), 6 * nodes);
+      this->X.template Run<PassRootInfo>(nodes, root, nodeKeys, b, s, history, boxes);
+    });
+
+    for (int l = 0;; ++l)
+    {
+      Level level = ConvertLevel<Real>(this->Tree.Levels[l]);
+      Array<mt_u32>& nodeCounts = this->X.template Get<mt_u32>(Name("counts", cur), nodes);
+      Array<mt_u32>& history = this->X.template Get<mt_u32>(Name("history", cur), 3 * nodes);
+      Array<mt_u32>& first = this->X.template Get<mt_u32>(Name("first", cur), nodes);
+      Array<mt_u64>& nodeKeys = this->X.template Get<mt_u64>(Name("nodeKeys", cur), nodes);
+      Array<mt_i32>& slots = this->X.template Get<mt_i32>(Name("slots", cur), nodes);
+      Array<Real>& boxes = this->X.template Get<Real>(Name("boxes", cur), 6 * nodes);
+      Array<mt_u32>& split = this->X.template Get<mt_u32>(Name("split", cur), nodes);
+      Array<mt_u32>& leafFlags = this->X.template Get<mt_u32>("leafFlags", nodes);
+      Array<mt_u32>& leafSizes = this->X.template Get<mt_u32>("leafSizes", nodes);
+      Array<mt_u32>& leafScan = this->X.template Get<mt_u32>("leafScan", nodes);
+      Array<mt_u32>& itemScan = this->X.template Get<mt_u32>("itemScan", nodes);
+      Array<Real>& nodeSplits = this->X.template Get<Real>(Name("nodeSplits", cur), nodes);
+
+      // Step 9: leaf or split, then the entries.
+      mt_u64 leaves = 0, items = 0;
+      time(9, [&] {
+        this->X.template Run<PassClassify>(nodes, nodeCounts, history, l, window, budget, height,
+          split, leafFlags, leafSizes);
+        leaves = this->X.Scan(leafFlags, leafScan, nodes);
+        items = this->X.Scan(leafSizes, itemScan, nodes);
+      });
+      Array<mt_i32>& levelNodes = this->X.template Existing<mt_i32>(Name("out.nodes", l));
+      Array<Real>& levelSplits = this->X.template Existing<Real>(Name("out.splits", l));
+      Array<mt_i32>& leafStart = this->X.template Get<mt_i32>(Name("out.leafStart", l), leaves);
+      Array<mt_i32>& leafItems = this->X.template Get<mt_i32>(Name("out.leafItems", l), items);
+      this->LevelLeaves.push_back(static_cast<std::size_t>(leaves));
+      this->LevelItems.push_back(static_cast<std::size_t>(items));
+      time(9, [&] {
+        if (kind == MT_GENERAL_KD_TREE)
+        {
+          this->X.template Run<PassChooseSplit>(nodes, level, geo, n, split, first, nodeCounts,
+            *values, boxes, slots, nodeSplits, levelSplits);
+        }
+        const mt_i32 leafBase = static_cast<mt_i32>(this->TotalLeaves);
+        const mt_i32 itemBase = static_cast<mt_i32>(this->TotalItems);
+        this->X.template Run<PassWriteNodes>(nodes, split, leafScan, itemScan, first, nodeCounts,
+          *values, slots, leafBase, itemBase, levelNodes, leafStart, leafItems);
+      });
+      this->TotalLeaves += leaves;
+      this->TotalItems += items;
+      if (leaves == nodes || l == height)
+      {
+        this->Finalize(l + 1);
+        break;
+      }
+
+      // Step 2: the candidates (the pairs of the nodes being split) and the children they meet.
+      const int nxt = 1 - cur;
+      Level child = ConvertLevel<Real>(this->Tree.Levels[l + 1]);
+      const Real childMargin =
+        static_cast<Real>(mtMatrixTreeBuilder::LevelMargin(this->Tree, l + 1, this->Settings));
+      Array<mt_u32>& nodeOf = this->X.template Get<mt_u32>("nodeOf", pairs);
+      Array<mt_u32>& flags = this->X.template Get<mt_u32>("pairFlags", pairs);
+      Array<mt_u32>& candidates = this->X.template Get<mt_u32>("candidates", pairs);
+      std::size_t numCandidates = 0;
+      Array<mt_u32>& masks = this->X.template Get<mt_u32>("masks", pairs);
+      Array<mt_u32>& childCounts = this->X.template Get<mt_u32>("childCounts", pairs);
+      Array<mt_u32>& childOffsets = this->X.template Get<mt_u32>("childOffsets", pairs);
+      time(2, [&] {
+        this->X.template Run<PassCandidateFlags>(pairs, nodeOf, split, flags);
+        numCandidates = this->X.Compact(flags, candidates, pairs);
+        this->X.template Run<PassChildMask>(numCandidates, level, child, kind, geo, n,
+          childMargin, b, s, candidates, nodeOf, *values, nodeKeys, boxes, nodeSplits, masks,
+          childCounts);
+      });
+      mt_u64 childPairs = 0;
+      time(3, [&] { childPairs = this->X.Scan(childCounts, childOffsets, numCandidates); });
+      this->CheckPairs(childPairs);
+      Array<mt_u64>* childKeys = &this->X.template Get<mt_u64>(Name("keys", nxt), childPairs);
+      Array<mt_u32>* childValues = &this->X.template Get<mt_u32>(Name("values", nxt), childPairs);
+      time(6, [&] {
+        this->X.template Run<PassEmitChildren>(numCandidates, level, child, b, s, candidates,
+          nodeOf, *values, nodeKeys, masks, childOffsets, *childKeys, *childValues);
+      });
+      time(7, [&] { this->X.Sort(*childKeys, *childValues, childPairs, this->KeyBits(l + 1)); });
+      const std::size_t childNodes = this->MakeNodes(l + 1, nxt, *childKeys, childPairs);
+      this->Allocate(l + 1, nxt, childNodes);
+      time(1, [&] {
+        Array<mt_u64>& childNodeKeys = this->X.template Get<mt_u64>(Name("nodeKeys", nxt), childNodes);
+        Array<mt_u32>& childHistory = this->X.template Get<mt_u32>(Name("history", nxt), 3 * childNodes);
+        Array<Real>& childBoxes = this->X.template Get<Real>(Name("boxes", nxt), 6 * childNodes);
+        const mt_i64 parents = static_cast<mt_i64>(nodes);
+        this->X.template Run<PassChildInfo>(childNodes, level, child, kind, childNodeKeys,
+          nodeKeys, parents, nodeCounts, history, boxes, nodeSplits, b, s, childHistory,
+          childBoxes);
+      });
+      cur = nxt;
+      keys = childKeys;
+      values = childValues;
+      pairs = childPairs;
+      nodes = childNodes;
+    }
+    this->Tree.Times.Total = std::chrono::duration<double>(Clock::now() - start).count();
+  }
+
+private:
+  static std::string Name(const char* base, int index) { return std::string(base) + "." + std::to_string(index); }
+
+  void CheckPairs(mt_u64 pairs)
+  {
+    if (pairs >= std::numeric_limits<mt_u32>::max())
+    {
+      throw std::runtime_error("the matrix tree build needs " + std::to_string(pairs) +
+        " (node, primitive) pairs at one level, more than 2^32 - 1; lower MaxHeight or raise "
+        "the leaf budget");
+    }
+  }
+
+  // Significant bits of the level's keys.
+  int KeyBits(int l) const
+  {
+    const auto& L = this->Tree.Levels[l];
+    const double top = static_cast<double>(L.TopDims[0]) * L.TopDims[1] * L.TopDims[2];
+    int bits = 0;
+    while (std::ldexp(1.0, bits) < top)
+    {
+      ++bits;
+    }
+    return bits + 3 * this->Tree.SuperBits * (L.DirectoryDepth - 1) + 3 * this->Tree.BlockBits;
+  }
+
+  void AssignTopOffsets()
+  {
+    mt_i32 offset = 0;
+    for (auto& level : this->Tree.Levels)
+    {
+      level.TopOffset = offset;
+      offset += level.TopDims[0] * level.TopDims[1] * level.TopDims[2];
+    }
+  }
+
+  // Step 8: the node list of a level from its sorted pairs.
+  std::size_t MakeNodes(int l, int set, Array<mt_u64>& keys, mt_u64 pairs)
+  {
+    std::size_t nodes = 0;
+    const auto t0 = Clock::now();
+    Array<mt_u32>& flags = this->X.template Get<mt_u32>("pairFlags", pairs);
+    Array<mt_u32>& scan = this->X.template Get<mt_u32>("pairScan", pairs);
+    Array<mt_u32>& nodeOf = this->X.template Get<mt_u32>("nodeOf", pairs);
+    const int zero = 0;
+    int shift = zero;
+    this->X.template Run<PassSegmentFlags>(pairs, keys, shift, flags);
+    nodes = static_cast<std::size_t>(this->X.Scan(flags, scan, pairs));
+    this->X.template Run<PassSegmentIndex>(pairs, flags, scan, nodeOf);
+    Array<mt_u32>& first = this->X.template Get<mt_u32>(Name("first", set), nodes);
+    Array<mt_u64>& nodeKeys = this->X.template Get<mt_u64>(Name("nodeKeys", set), nodes);
+    Array<mt_u32>& counts = this->X.template Get<mt_u32>(Name("counts", set), nodes);
+    this->X.template Run<PassSegmentStarts>(pairs, flags, scan, keys, first, nodeKeys);
+    mt_i64 numNodes = static_cast<mt_i64>(nodes);
+    mt_u32 numPairs = static_cast<mt_u32>(pairs);
+    this->X.template Run<PassNodeCounts>(nodes, first, numNodes, numPairs, counts);
+    this->X.Finish();
+    this->Tree.Times.Step[7] += std::chrono::duration<double>(Clock::now() - t0).count();
+    (void)l;
+    return nodes;
+  }
+
+  // Steps 4 and 5: blocks and directory tables of a level, the directory, the nodes' slots.
+  void Allocate(int l, int set, std::size_t nodes)
+  {
+    const int b = this->Tree.BlockBits;
+    const int s = this->Tree.SuperBits;
+    Level level = ConvertLevel<Real>(this->Tree.Levels[l]);
+    const int depthCount = level.DirectoryDepth;
+    Array<mt_u64>& nodeKeys = this->X.template Get<mt_u64>(Name("nodeKeys", set), nodes);
+    std::vector<Array<mt_u32>*> flags(depthCount), units(depthCount);
+    std::vector<std::size_t> counts(depthCount);
+    auto t0 = Clock::now();
+    for (int depth = 0; depth < depthCount; ++depth)
+    {
+      flags[depth] = &this->X.template Get<mt_u32>(Name("unitFlags", depth), nodes);
+      Array<mt_u32>& scan = this->X.template Get<mt_u32>(Name("unitScan", depth), nodes);
+      units[depth] = &this->X.template Get<mt_u32>(Name("unitIndex", depth), nodes);
+      int shift = 3 * b + 3 * s * depth;
+      this->X.template Run<PassSegmentFlags>(nodes, nodeKeys, shift, *flags[depth]);
+      counts[depth] = static_cast<std::size_t>(this->X.Scan(*flags[depth], scan, nodes));
+      this->X.template Run<PassSegmentIndex>(nodes, *flags[depth], scan, *units[depth]);
+    }
+    this->X.Finish();
+    this->Tree.Times.Step[3] += std::chrono::duration<double>(Clock::now() - t0).count();
+
+    t0 = Clock::now();
+    const std::size_t topEntries =
+      static_cast<std::size_t>(level.TopDims[0]) * level.TopDims[1] * level.TopDims[2];
+    std::size_t tables = 0;
+    std::vector<std::size_t> localBase(depthCount + 1, 0);
+    for (int depth = 1; depth < depthCount; ++depth)
+    {
+      localBase[depth] = tables;
+      tables += counts[depth];
+    }
+    const std::size_t blocks = counts[0];
+    if (this->TotalBlocks + blocks >= (std::size_t(1) << (31 - 3 * b)))
+    {
+      throw std::runtime_error("the matrix tree needs more than 2^31 node entries");
+    }
+    Array<mt_i32>& directory = this->X.template Get<mt_i32>(Name("out.directory", l), topEntries);
+    Array<mt_i32>& levelTables =
+      this->X.template Get<mt_i32>(Name("out.tables", l), tables << (3 * s));
+    Array<mt_i32>& levelNodes = this->X.template Get<mt_i32>(Name("out.nodes", l), blocks << (3 * b));
+    Array<Real>& levelSplits = this->X.template Get<Real>(
+      Name("out.splits", l), this->Tree.Kind == MT_GENERAL_KD_TREE ? blocks << (3 * b) : 0);
+    this->X.Fill(directory, mt_i32(-1), topEntries);
+    this->X.Fill(levelTables, mt_i32(-1), tables << (3 * s));
+    this->X.Fill(levelNodes, mt_i32(MT_NODE_ABSENT), blocks << (3 * b));
+    if (this->Tree.Kind == MT_GENERAL_KD_TREE)
+    {
+      this->X.Fill(levelSplits, Real(0), blocks << (3 * b));
+    }
+    for (int depth = 0; depth < depthCount; ++depth)
+    {
+      const mt_i32 unitBase = depth == 0
+        ? static_cast<mt_i32>(this->TotalBlocks)
+        : static_cast<mt_i32>(this->TotalTables + localBase[depth]);
+      const mt_i32 parentLocalBase = static_cast<mt_i32>(localBase[depth + 1]);
+      Array<mt_u32>& parentIndex = depth + 1 < depthCount ? *units[depth + 1] : *units[depth];
+      int d = depth;
+      this->X.template Run<PassWriteDirectory>(nodes, level, nodeKeys, d, *flags[depth],
+        *units[depth], parentIndex, unitBase, parentLocalBase, b, s, directory, levelTables);
+    }
+    Array<mt_i32>& slots = this->X.template Get<mt_i32>(Name("slots", set), nodes);
+    int blockBits = b;
+    this->X.template Run<PassSlots>(nodes, nodeKeys, *units[0], blockBits, slots);
+    this->X.Finish();
+    this->Tree.Times.Step[4] += std::chrono::duration<double>(Clock::now() - t0).count();
+
+    this->LevelBlocks.push_back(blocks);
+    this->LevelTables.push_back(tables);
+    this->LevelTop.push_back(topEntries);
+    this->TotalBlocks += blocks;
+    this->TotalTables += tables;
+  }
+
+  // The per-level arrays, one after the other, into the tree.
+  void Finalize(int levels)
+  {
+    const auto t0 = Clock::now();
+    // Levels that were never reached do not exist in the tree.
+    this->Tree.Levels.resize(levels);
+    if (!this->Tree.Levels.empty())
+    {
+      this->Tree.Levels.back().SplitAxis = -1;
+    }
+    std::vector<mt_i32> buffer;
+    std::vector<Real> reals;
+    for (int l = 0; l < levels; ++l)
+    {
+      const int b = this->Tree.BlockBits;
+      const int s = this->Tree.SuperBits;
+      this->X.Download(
+        this->X.template Get<mt_i32>(Name("out.directory", l), this->LevelTop[l]), this->LevelTop[l], buffer);
+      this->Tree.Directory.insert(this->Tree.Directory.end(), buffer.begin(), buffer.end());
+      const std::size_t tables = this->LevelTables[l] << (3 * s);
+      this->X.Download(this->X.template Get<mt_i32>(Name("out.tables", l), tables), tables, buffer);
+      this->Tree.Tables.insert(this->Tree.Tables.end(), buffer.begin(), buffer.end());
+      const std::size_t entries = this->LevelBlocks[l] << (3 * b);
+      this->X.Download(this->X.template Get<mt_i32>(Name("out.nodes", l), entries), entries, buffer);
+      this->Tree.Nodes.insert(this->Tree.Nodes.end(), buffer.begin(), buffer.end());
+      if (this->Tree.Kind == MT_GENERAL_KD_TREE)
+      {
+        this->X.Download(this->X.template Get<Real>(Name("out.splits", l), entries), entries, reals);
+        this->Tree.Splits.insert(this->Tree.Splits.end(), reals.begin(), reals.end());
+      }
+      this->X.Download(this->X.template Get<mt_i32>(Name("out.leafStart", l), this->LevelLeaves[l]),
+        this->LevelLeaves[l], buffer);
+      this->Tree.LeafStart.insert(this->Tree.LeafStart.end(), buffer.begin(), buffer.end());
+      this->X.Download(this->X.template Get<mt_i32>(Name("out.leafItems", l), this->LevelItems[l]),
+        this->LevelItems[l], buffer);
+      this->Tree.LeafItems.insert(this->Tree.LeafItems.end(), buffer.begin(), buffer.end());
+    }
+    this->Tree.LeafStart.push_back(static_cast<mt_i32>(this->Tree.LeafItems.size()));
+    this->Tree.Times.Download = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
+  Executor& X;
+  mtMatrixTree& Tree;
+  const mtMatrixTreeSettings& Settings;
+  std::vector<std::size_t> LevelBlocks, LevelTables, LevelTop, LevelLeaves, LevelItems;
+  std::size_t TotalBlocks = 0, TotalTables = 0, TotalLeaves = 0, TotalItems = 0;
+};
+} // namespace
+
+//==============================================================================
+struct mtMatrixTreeBuilder::Internals
+{
+  mtOpenCLDevice* Device = nullptr;
+  std::unique_ptr<HostExecutor> Host;
+  std::unique_ptr<DeviceExecutor> DeviceDouble;
+  std::unique_ptr<DeviceExecutor> DeviceFloat;
+  int Allocations = 0;
+};
+
+mtMatrixTreeBuilder::mtMatrixTreeBuilder()
+  : Impl(new Internals)
+{
+}
+
+mtMatrixTreeBuilder::~mtMatrixTreeBuilder() = default;
+
+void mtMatrixTreeBuilder::SetDevice(mtOpenCLDevice* device)
+{
+  if (device != this->Impl->Device)
+  {
+    this->Impl->DeviceDouble.reset();
+    this->Impl->DeviceFloat.reset();
+  }
+  this->Impl->Device = device;
+}
+
+int mtMatrixTreeBuilder::GetNumberOfAllocations() const
+{
+  return this->Impl->Allocations;
+}
+
+void mtMatrixTreeBuilder::ReleaseWorkingMemory()
+{
+  this->Impl->Host.reset();
+  this->Impl->DeviceDouble.reset();
+  this->Impl->DeviceFloat.reset();
+}
+
+//------------------------------------------------------------------------------
+int mtMatrixTreeBuilder::AutomaticLeafBudget(int verticesPerPrimitive)
+{
+  // Point location tests every cell of a leaf; rays test a leaf's triangles until the closest
+  // hit, and step through several leaves: smaller leaves for triangles.
+  return verticesPerPrimitive == 4 ? 8 : 4;
+}
+
+//------------------------------------------------------------------------------
+int mtMatrixTreeBuilder::AutomaticHeight(const double* vertices, std::size_t numberOfPrimitives,
+  int verticesPerPrimitive, int kind, const double bounds[6])
+{
+  // Deep enough that the finest cells are about a quarter of the median primitive's largest
+  // extent; subdivision stops earlier where leaves get small enough or stop shrinking.
+  std::vector<double> sizes;
+  const std::size_t stride = std::max<std::size_t>(1, numberOfPrimitives / 65536);
+  for (std::size_t p = 0; p < numberOfPrimitives; p += stride)
+  {
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = hi[a] = vertices[3 * verticesPerPrimitive * p + a];
+    }
+    for (int k = 1; k < verticesPerPrimitive; ++k)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        const double x = vertices[3 * (verticesPerPrimitive * p + k) + a];
+        lo[a] = std::min(lo[a], x);
+        hi[a] = std::max(hi[a], x);
+      }
+    }
+    sizes.push_back(std::max({ hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2] }));
+  }
+  if (sizes.empty())
+  {
+    return 1;
+  }
+  std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
+  const double median = sizes[sizes.size() / 2];
+  mtMatrixTree layout;
+  mtMatrixTreeLayout(bounds, MT_OCTREE, 0, 3, 3, layout);
+  const double rootCell = layout.Levels[0].Grid.CellSize[0];
+  const double finest = std::max(median, 1e-12 * rootCell) / 4.0;
+  const int octreeHeight =
+    std::max(1, static_cast<int>(std::ceil(std::log2(rootCell / finest))));
+  const int height = kind == MT_OCTREE ? octreeHeight : 3 * octreeHeight;
+  return std::min(height, mtMatrixTreeMaxHeight(kind));
+}
+
+//------------------------------------------------------------------------------
+double mtMatrixTreeBuilder::LevelMargin(
+  const mtMatrixTree& tree, int level, const mtMatrixTreeSettings& settings)
+{
+  const double relative = settings.Margin > 0.0 ? settings.Margin : 1.0 / 1024.0;
+  // The local coordinates of query points round by half an ulp of the domain's extent: 2^-24
+  // in float, 2^-53 in double; the overlap tests (in double) are far below that. Eight ulps.
+  const double extent = std::max({ tree.Extent[0], tree.Extent[1], tree.Extent[2] });
+  const double ulp = settings.FloatQueries ? std::ldexp(1.0, -24) : std::ldexp(1.0, -53);
+  const double absolute = 8.0 * ulp * extent;
+  const auto& size = tree.Levels[level].Grid.CellSize;
+  return relative + absolute / std::min({ size[0], size[1], size[2] });
+}
+
+//------------------------------------------------------------------------------
+void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrimitives,
+  int verticesPerPrimitive, const mtMatrixTreeSettings& settings, Backend backend,
+  mtMatrixTree& tree)
+{
+  if (verticesPerPrimitive != 3 && verticesPerPrimitive != 4)
+  {
+    throw std::invalid_argument("matrix trees hold triangles (3 points) or tetrahedra (4 points), "
+                                "not primitives of " +
+      std::to_string(verticesPerPrimitive) + " points");
+  }
+  if (numberOfPrimitives == 0)
+  {
+    throw std::invalid_argument("no primitives to build a matrix tree over");
+  }
+  if (numberOfPrimitives >= static_cast<std::size_t>(std::numeric_limits<mt_i32>::max()))
+  {
+    throw std::invalid_argument("too many primitives for 32-bit primitive ids");
+  }
+  double bounds[6] = { VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX,
+    VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+  const std::size_t points = numberOfPrimitives * verticesPerPrimitive;
+  for (std::size_t i = 0; i < points; ++i)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      const double x = vertices[3 * i + a];
+      if (!std::isfinite(x))
+      {
+        throw std::invalid_argument("primitive " + std::to_string(i / verticesPerPrimitive) +
+          " has a non-finite coordinate");
+      }
+      bounds[2 * a] = std::min(bounds[2 * a], x);
+      bounds[2 * a + 1] = std::max(bounds[2 * a + 1], x);
+    }
+  }
+
+  const int height = settings.MaxHeight > 0
+    ? std::min(settings.MaxHeight, mtMatrixTreeMaxHeight(settings.Kind))
+    : AutomaticHeight(vertices, numberOfPrimitives, verticesPerPrimitive, settings.Kind, bounds);
+  mtMatrixTreeLayout(bounds, settings.Kind, height, settings.BlockBits, settings.SuperBits, tree);
+  tree.VerticesPerPrimitive = verticesPerPrimitive;
+  tree.NumberOfPrimitives = numberOfPrimitives;
+  tree.MaxHeight = height;
+  tree.LeafBudget =
+    settings.LeafBudget > 0 ? settings.LeafBudget : AutomaticLeafBudget(verticesPerPrimitive);
+  tree.Margin = LevelMargin(tree, 0, settings);
+
+  auto localGeometry = [&](auto zero) {
+    using Real = decltype(zero);
+    std::vector<Real> local(3 * points);
+    vtkSMPTools::For(0, static_cast<vtkIdType>(points), [&](vtkIdType begin, vtkIdType end) {
+      for (vtkIdType i = begin; i < end; ++i)
+      {
+        for (int a = 0; a < 3; ++a)
+        {
+          local[3 * i + a] = static_cast<Real>(vertices[3 * i + a] - tree.Origin[a]);
+        }
+      }
+    });
+    return local;
+  };
+
+  if (backend == Backend::Host)
+  {
+    if (!this->Impl->Host)
+    {
+      this->Impl->Host.reset(new HostExecutor);
+    }
+    HostExecutor& executor = *this->Impl->Host;
+    executor.Allocations = 0;
+    Pipeline<HostExecutor, double>(executor, tree, settings).Run(localGeometry(0.0));
+    this->Impl->Allocations = executor.Allocations;
+    return;
+  }
+
+  if (!this->Impl->Device)
+  {
+    throw mtOpenCLError("the matrix tree build has no OpenCL device", CL_INVALID_DEVICE);
+  }
+  const bool useFloat64 = this->Impl->Device->Info().SupportsFloat64;
+  auto& slot = useFloat64 ? this->Impl->DeviceDouble : this->Impl->DeviceFloat;
+  if (!slot)
+  {
+    slot.reset(new DeviceExecutor(*this->Impl->Device, useFloat64));
+  }
+  DeviceExecutor& executor = *slot;
+  executor.Allocations = 0;
+  try
+  {
+    if (useFloat64)
+    {
+      Pipeline<DeviceExecutor, double>(executor, tree, settings).Run(localGeometry(0.0));
+    }
+    else
+    {
+      Pipeline<DeviceExecutor, float>(executor, tree, settings).Run(localGeometry(0.0f));
+    }
+  }
+  catch (const cl::Error& e)
+  {
+    throw mtOpenCLError(std::string("matrix tree build: ") + e.what() + " failed", e.err());
+  }
+  this->Impl->Allocations = executor.Allocations;
+}
