@@ -29,8 +29,8 @@ int mtMatrixTreeMaxHeight(int kind)
 }
 
 //------------------------------------------------------------------------------
-void mtMatrixTreeLayout(const double bounds[6], int kind, int height, int blockBits,
-  int superBits, mtMatrixTree& tree)
+void mtMatrixTreeLayout(
+  const double bounds[6], int kind, int height, int blockBits, int superBits, mtMatrixTree& tree)
 {
   tree.Clear();
   tree.Kind = kind;
@@ -101,8 +101,8 @@ void mtMatrixTreeLayout(const double bounds[6], int kind, int height, int blockB
         level.TopDims[a] = (level.BlockDims[a] + (1 << shift) - 1) >> shift;
         entries *= level.TopDims[a];
       }
-      if (entries <= 4096.0 || (level.TopDims[0] == 1 && level.TopDims[1] == 1 &&
-                                 level.TopDims[2] == 1))
+      if (entries <= 4096.0 ||
+        (level.TopDims[0] == 1 && level.TopDims[1] == 1 && level.TopDims[2] == 1))
       {
         break;
       }
@@ -280,7 +280,8 @@ void mtMatrixTree::VisitNodes(
         const mt_i32 index = this->Tables[(static_cast<std::size_t>(unit.Index) << (3 * s)) + slot];
         if (index >= 0)
         {
-          const mt_i32 d[3] = { slot & (superEdge - 1), (slot >> s) & (superEdge - 1), slot >> (2 * s) };
+          const mt_i32 d[3] = { slot & (superEdge - 1), (slot >> s) & (superEdge - 1),
+            slot >> (2 * s) };
           stack.push_back({ index,
             { unit.Block[0] + (d[0] << shift), unit.Block[1] + (d[1] << shift),
               unit.Block[2] + (d[2] << shift) },
@@ -298,7 +299,8 @@ void mtMatrixTree::VisitNodes(
         continue;
       }
       const mt_i32 ijk[3] = { (unit.Block[0] << b) + (local & (edge - 1)),
-        (unit.Block[1] << b) + ((local >> b) & (edge - 1)), (unit.Block[2] << b) + (local >> (2 * b)) };
+        (unit.Block[1] << b) + ((local >> b) & (edge - 1)),
+        (unit.Block[2] << b) + (local >> (2 * b)) };
       visit(level, ijk, entry, slot);
     }
   }

@@ -28,13 +28,13 @@
 /** How a tree is built. Zero for LeafBudget, MaxHeight or Margin means "choose from the input". */
 struct mtMatrixTreeSettings
 {
-  int Kind = MT_OCTREE; // MT_OCTREE, MT_KD_TREE or MT_GENERAL_KD_TREE
-  int LeafBudget = 0;   // a node is split while it holds more primitives than this
-  int MaxHeight = 0;    // levels below the root, at most
-  int BlockBits = 3;    // blocks of (1 << BlockBits)^3 entries (8^3)
-  int SuperBits = 3;    // directory tables of (1 << SuperBits)^3 slots
+  int Kind = MT_OCTREE;                 // MT_OCTREE, MT_KD_TREE or MT_GENERAL_KD_TREE
+  int LeafBudget = 0;                   // a node is split while it holds more primitives than this
+  int MaxHeight = 0;                    // levels below the root, at most
+  int BlockBits = 3;                    // blocks of (1 << BlockBits)^3 entries (8^3)
+  int SuperBits = 3;                    // directory tables of (1 << SuperBits)^3 slots
   int MaxTopDirectoryEntries = 1 << 15; // a larger top directory becomes sparse in turn
-  double Margin = 0.0;  // node boxes are enlarged by this many cells (0: automatic)
+  double Margin = 0.0;                  // node boxes are enlarged by this many cells (0: automatic)
   bool FloatQueries = true; // the margin also covers float local coordinates of query points
 };
 
@@ -115,8 +115,8 @@ public:
   }
 
   /** Calls visit(level, ijk, entry, slot) for every existing node of `level`, block by block. */
-  void VisitNodes(int level,
-    const std::function<void(int, const mt_i32[3], mt_i32, mt_i32)>& visit) const;
+  void VisitNodes(
+    int level, const std::function<void(int, const mt_i32[3], mt_i32, mt_i32)>& visit) const;
 
   /** The exact box (local coordinates) of node ijk of `level`; for general kd-trees the box is
    * found by descending the splits from the root. */
@@ -143,8 +143,8 @@ private:
  * lowest axis first on ties) for kd-trees. Fills Origin, Extent, Levels (with no directories
  * yet) and Kind, BlockBits, SuperBits of `tree`.
  */
-VTKMATRIXTREECORE_EXPORT void mtMatrixTreeLayout(const double bounds[6], int kind, int height,
-  int blockBits, int superBits, mtMatrixTree& tree);
+VTKMATRIXTREECORE_EXPORT void mtMatrixTreeLayout(
+  const double bounds[6], int kind, int height, int blockBits, int superBits, mtMatrixTree& tree);
 
 /** The largest height a tree may have for `kind` over a root grid (node keys fit 62 bits). */
 VTKMATRIXTREECORE_EXPORT int mtMatrixTreeMaxHeight(int kind);

@@ -44,8 +44,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -180,12 +180,14 @@ public:
     {
       return;
     }
-    vtkSMPTools::For(0, static_cast<vtkIdType>(n), [&](vtkIdType begin, vtkIdType end) {
-      for (vtkIdType i = begin; i < end; ++i)
+    vtkSMPTools::For(0, static_cast<vtkIdType>(n),
+      [&](vtkIdType begin, vtkIdType end)
       {
-        Pass::Host(static_cast<mt_i64>(i), HostArgument(args)...);
-      }
-    });
+        for (vtkIdType i = begin; i < end; ++i)
+        {
+          Pass::Host(static_cast<mt_i64>(i), HostArgument(args)...);
+        }
+      });
   }
 
   mt_u64 Scan(Array<mt_u32>& in, Array<mt_u32>& out, std::size_t n)
@@ -260,7 +262,9 @@ private:
   {
     return a.data();
   }
-  template <typename T, typename = std::enable_if_t<!std::is_class<T>::value || std::is_same<T, mt::f64::mtTreeLevel>::value>>
+  template <typename T,
+    typename =
+      std::enable_if_t<!std::is_class<T>::value || std::is_same<T, mt::f64::mtTreeLevel>::value>>
   static T HostArgument(T& value)
   {
     return value;
@@ -315,6 +319,7 @@ public:
     : Device(device)
     , Primitives(device)
     , Program(device.GetSharedProgram("mtBuild", mtBuildSource, useFloat64))
+    , WorkGroupSize(std::min<std::size_t>(64, device.Info().MaxWorkGroupSize))
   {
   }
 
@@ -326,7 +331,8 @@ public:
     {
       ++this->Allocations;
       slot.Capacity = std::max<std::size_t>(1, n + n / 4);
-      slot.Buffer = cl::Buffer(this->Device.Context(), CL_MEM_READ_WRITE, sizeof(T) * slot.Capacity);
+      slot.Buffer =
+        cl::Buffer(this->Device.Context(), CL_MEM_READ_WRITE, sizeof(T) * slot.Capacity);
     }
     slot.Size = n;
     return slot;
@@ -392,7 +398,11 @@ public:
     int unused[] = { (this->SetArgument(kernel, index++, args), 0)... };
     (void)unused;
     kernel.setArg(index, static_cast<cl_long>(n));
-    this->Device.Queue().enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(n));
+    // A fixed work-group size: PoCL compiles a kernel once per work-group size, and leaving the
+    // choice to the runtime gives a new size (and a compile) for many global sizes.
+    const std::size_t group = this->WorkGroupSize;
+    this->Device.Queue().enqueueNDRangeKernel(
+      kernel, cl::NullRange, cl::NDRange((n + group - 1) / group * group), cl::NDRange(group));
   }
 
   mt_u64 Scan(Array<mt_u32>& in, Array<mt_u32>& out, std::size_t n)
@@ -435,6 +445,7 @@ private:
   mtOpenCLDevice& Device;
   mtOpenCLPrimitives Primitives;
   cl::Program Program;
+  std::size_t WorkGroupSize;
   std::map<std::string, cl::Kernel> Kernels;
   std::map<std::string, DeviceArray<mt_u32>> PoolU32;
   std::map<std::string, DeviceArray<mt_i32>> PoolI32;
@@ -498,12 +509,12 @@ public:
     const mt_u32 budget = static_cast<mt_u32>(this->Tree.LeafBudget);
     const int kind = this->Tree.Kind;
 
-    auto time = [&](int step, auto&& work) {
+    auto time = [&](int step, auto&& work)
+    {
       const auto t0 = Clock::now();
       work();
       this->X.Finish();
-      this->Tree.Times.Step[step - 1] +=
-        std::chrono::duration<double>(Clock::now() - t0).count();
+      this->Tree.Times.Step[step - 1] += std::chrono::duration<double>(Clock::now() - t0).count();
     };
 
     Array<Real>& geo = this->X.template Get<Real>("geometry", geometry.size());
@@ -516,32 +527,40 @@ public:
     // Level 0: the root cells each primitive meets.
     Level root;
     Real margin;
-    time(1, [&] {
-      this->AssignTopOffsets();
-      root = ConvertLevel<Real>(this->Tree.Levels[0]);
-      margin = static_cast<Real>(mtMatrixTreeBuilder::LevelMargin(this->Tree, 0, this->Settings));
-    });
+    time(1,
+      [&]
+      {
+        this->AssignTopOffsets();
+        root = ConvertLevel<Real>(this->Tree.Levels[0]);
+        margin = static_cast<Real>(mtMatrixTreeBuilder::LevelMargin(this->Tree, 0, this->Settings));
+      });
     int cur = 0; // the arrays of the current level are "<name>.<cur>", of the next "<name>.<1-cur>"
     Array<mt_u32>& counts = this->X.template Get<mt_u32>("counts", primitives);
     Array<mt_u32>& offsets = this->X.template Get<mt_u32>("offsets", primitives);
-    time(2, [&] { this->X.template Run<PassCountRoots>(primitives, root, geo, n, margin, counts); });
+    time(
+      2, [&] { this->X.template Run<PassCountRoots>(primitives, root, geo, n, margin, counts); });
     mt_u64 pairs = 0;
     time(3, [&] { pairs = this->X.Scan(counts, offsets, primitives); });
     this->CheckPairs(pairs);
     Array<mt_u64>* keys = &this->X.template Get<mt_u64>(Name("keys", cur), pairs);
     Array<mt_u32>* values = &this->X.template Get<mt_u32>(Name("values", cur), pairs);
-    time(6, [&] {
-      this->X.template Run<PassEmitRoots>(primitives, root, geo, n, margin, b, s, offsets, *keys, *values);
-    });
+    time(6,
+      [&]
+      {
+        this->X.template Run<PassEmitRoots>(
+          primitives, root, geo, n, margin, b, s, offsets, *keys, *values);
+      });
     time(7, [&] { this->X.Sort(*keys, *values, pairs, this->KeyBits(0)); });
     std::size_t nodes = this->MakeNodes(0, cur, *keys, pairs);
     this->Allocate(0, cur, nodes);
-    time(1, [&] {
-      Array<mt_u64>& nodeKeys = this->X.template Get<mt_u64>(Name("nodeKeys", cur), nodes);
-      Array<mt_u32>& history = this->X.template Get<mt_u32>(Name("history", cur), 3 * nodes);
-      Array<Real>& boxes = this->X.template Get<Real>(Name("boxes", cur), 6 * nodes);
-      this->X.template Run<PassRootInfo>(nodes, root, nodeKeys, b, s, history, boxes);
-    });
+    time(1,
+      [&]
+      {
+        Array<mt_u64>& nodeKeys = this->X.template Get<mt_u64>(Name("nodeKeys", cur), nodes);
+        Array<mt_u32>& history = this->X.template Get<mt_u32>(Name("history", cur), 3 * nodes);
+        Array<Real>& boxes = this->X.template Get<Real>(Name("boxes", cur), 6 * nodes);
+        this->X.template Run<PassRootInfo>(nodes, root, nodeKeys, b, s, history, boxes);
+      });
 
     for (int l = 0;; ++l)
     {
@@ -561,29 +580,33 @@ public:
 
       // Step 9: leaf or split, then the entries.
       mt_u64 leaves = 0, items = 0;
-      time(9, [&] {
-        this->X.template Run<PassClassify>(nodes, nodeCounts, history, l, window, budget, height,
-          split, leafFlags, leafSizes);
-        leaves = this->X.Scan(leafFlags, leafScan, nodes);
-        items = this->X.Scan(leafSizes, itemScan, nodes);
-      });
+      time(9,
+        [&]
+        {
+          this->X.template Run<PassClassify>(
+            nodes, nodeCounts, history, l, window, budget, height, split, leafFlags, leafSizes);
+          leaves = this->X.Scan(leafFlags, leafScan, nodes);
+          items = this->X.Scan(leafSizes, itemScan, nodes);
+        });
       Array<mt_i32>& levelNodes = this->X.template Existing<mt_i32>(Name("out.nodes", l));
       Array<Real>& levelSplits = this->X.template Existing<Real>(Name("out.splits", l));
       Array<mt_i32>& leafStart = this->X.template Get<mt_i32>(Name("out.leafStart", l), leaves);
       Array<mt_i32>& leafItems = this->X.template Get<mt_i32>(Name("out.leafItems", l), items);
       this->LevelLeaves.push_back(static_cast<std::size_t>(leaves));
       this->LevelItems.push_back(static_cast<std::size_t>(items));
-      time(9, [&] {
-        if (kind == MT_GENERAL_KD_TREE)
+      time(9,
+        [&]
         {
-          this->X.template Run<PassChooseSplit>(nodes, level, geo, n, split, first, nodeCounts,
-            *values, boxes, slots, nodeSplits, levelSplits);
-        }
-        const mt_i32 leafBase = static_cast<mt_i32>(this->TotalLeaves);
-        const mt_i32 itemBase = static_cast<mt_i32>(this->TotalItems);
-        this->X.template Run<PassWriteNodes>(nodes, split, leafScan, itemScan, first, nodeCounts,
-          *values, slots, leafBase, itemBase, levelNodes, leafStart, leafItems);
-      });
+          if (kind == MT_GENERAL_KD_TREE)
+          {
+            this->X.template Run<PassChooseSplit>(nodes, level, geo, n, split, first, nodeCounts,
+              *values, boxes, slots, nodeSplits, levelSplits);
+          }
+          const mt_i32 leafBase = static_cast<mt_i32>(this->TotalLeaves);
+          const mt_i32 itemBase = static_cast<mt_i32>(this->TotalItems);
+          this->X.template Run<PassWriteNodes>(nodes, split, leafScan, itemScan, first, nodeCounts,
+            *values, slots, leafBase, itemBase, levelNodes, leafStart, leafItems);
+        });
       this->TotalLeaves += leaves;
       this->TotalItems += items;
       if (leaves == nodes || l == height)
@@ -604,34 +627,42 @@ public:
       Array<mt_u32>& masks = this->X.template Get<mt_u32>("masks", pairs);
       Array<mt_u32>& childCounts = this->X.template Get<mt_u32>("childCounts", pairs);
       Array<mt_u32>& childOffsets = this->X.template Get<mt_u32>("childOffsets", pairs);
-      time(2, [&] {
-        this->X.template Run<PassCandidateFlags>(pairs, nodeOf, split, flags);
-        numCandidates = this->X.Compact(flags, candidates, pairs);
-        this->X.template Run<PassChildMask>(numCandidates, level, child, kind, geo, n,
-          childMargin, b, s, candidates, nodeOf, *values, nodeKeys, boxes, nodeSplits, masks,
-          childCounts);
-      });
+      time(2,
+        [&]
+        {
+          this->X.template Run<PassCandidateFlags>(pairs, nodeOf, split, flags);
+          numCandidates = this->X.Compact(flags, candidates, pairs);
+          this->X.template Run<PassChildMask>(numCandidates, level, child, kind, geo, n,
+            childMargin, b, s, candidates, nodeOf, *values, nodeKeys, boxes, nodeSplits, masks,
+            childCounts);
+        });
       mt_u64 childPairs = 0;
       time(3, [&] { childPairs = this->X.Scan(childCounts, childOffsets, numCandidates); });
       this->CheckPairs(childPairs);
       Array<mt_u64>* childKeys = &this->X.template Get<mt_u64>(Name("keys", nxt), childPairs);
       Array<mt_u32>* childValues = &this->X.template Get<mt_u32>(Name("values", nxt), childPairs);
-      time(6, [&] {
-        this->X.template Run<PassEmitChildren>(numCandidates, level, child, b, s, candidates,
-          nodeOf, *values, nodeKeys, masks, childOffsets, *childKeys, *childValues);
-      });
+      time(6,
+        [&]
+        {
+          this->X.template Run<PassEmitChildren>(numCandidates, level, child, b, s, candidates,
+            nodeOf, *values, nodeKeys, masks, childOffsets, *childKeys, *childValues);
+        });
       time(7, [&] { this->X.Sort(*childKeys, *childValues, childPairs, this->KeyBits(l + 1)); });
       const std::size_t childNodes = this->MakeNodes(l + 1, nxt, *childKeys, childPairs);
       this->Allocate(l + 1, nxt, childNodes);
-      time(1, [&] {
-        Array<mt_u64>& childNodeKeys = this->X.template Get<mt_u64>(Name("nodeKeys", nxt), childNodes);
-        Array<mt_u32>& childHistory = this->X.template Get<mt_u32>(Name("history", nxt), 3 * childNodes);
-        Array<Real>& childBoxes = this->X.template Get<Real>(Name("boxes", nxt), 6 * childNodes);
-        const mt_i64 parents = static_cast<mt_i64>(nodes);
-        this->X.template Run<PassChildInfo>(childNodes, level, child, kind, childNodeKeys,
-          nodeKeys, parents, nodeCounts, history, boxes, nodeSplits, b, s, childHistory,
-          childBoxes);
-      });
+      time(1,
+        [&]
+        {
+          Array<mt_u64>& childNodeKeys =
+            this->X.template Get<mt_u64>(Name("nodeKeys", nxt), childNodes);
+          Array<mt_u32>& childHistory =
+            this->X.template Get<mt_u32>(Name("history", nxt), 3 * childNodes);
+          Array<Real>& childBoxes = this->X.template Get<Real>(Name("boxes", nxt), 6 * childNodes);
+          const mt_i64 parents = static_cast<mt_i64>(nodes);
+          this->X.template Run<PassChildInfo>(childNodes, level, child, kind, childNodeKeys,
+            nodeKeys, parents, nodeCounts, history, boxes, nodeSplits, b, s, childHistory,
+            childBoxes);
+        });
       cur = nxt;
       keys = childKeys;
       values = childValues;
@@ -642,7 +673,10 @@ public:
   }
 
 private:
-  static std::string Name(const char* base, int index) { return std::string(base) + "." + std::to_string(index); }
+  static std::string Name(const char* base, int index)
+  {
+    return std::string(base) + "." + std::to_string(index);
+  }
 
   void CheckPairs(mt_u64 pairs)
   {
@@ -745,7 +779,8 @@ private:
     Array<mt_i32>& directory = this->X.template Get<mt_i32>(Name("out.directory", l), topEntries);
     Array<mt_i32>& levelTables =
       this->X.template Get<mt_i32>(Name("out.tables", l), tables << (3 * s));
-    Array<mt_i32>& levelNodes = this->X.template Get<mt_i32>(Name("out.nodes", l), blocks << (3 * b));
+    Array<mt_i32>& levelNodes =
+      this->X.template Get<mt_i32>(Name("out.nodes", l), blocks << (3 * b));
     Array<Real>& levelSplits = this->X.template Get<Real>(
       Name("out.splits", l), this->Tree.Kind == MT_GENERAL_KD_TREE ? blocks << (3 * b) : 0);
     this->X.Fill(directory, mt_i32(-1), topEntries);
@@ -795,18 +830,20 @@ private:
     {
       const int b = this->Tree.BlockBits;
       const int s = this->Tree.SuperBits;
-      this->X.Download(
-        this->X.template Get<mt_i32>(Name("out.directory", l), this->LevelTop[l]), this->LevelTop[l], buffer);
+      this->X.Download(this->X.template Get<mt_i32>(Name("out.directory", l), this->LevelTop[l]),
+        this->LevelTop[l], buffer);
       this->Tree.Directory.insert(this->Tree.Directory.end(), buffer.begin(), buffer.end());
       const std::size_t tables = this->LevelTables[l] << (3 * s);
       this->X.Download(this->X.template Get<mt_i32>(Name("out.tables", l), tables), tables, buffer);
       this->Tree.Tables.insert(this->Tree.Tables.end(), buffer.begin(), buffer.end());
       const std::size_t entries = this->LevelBlocks[l] << (3 * b);
-      this->X.Download(this->X.template Get<mt_i32>(Name("out.nodes", l), entries), entries, buffer);
+      this->X.Download(
+        this->X.template Get<mt_i32>(Name("out.nodes", l), entries), entries, buffer);
       this->Tree.Nodes.insert(this->Tree.Nodes.end(), buffer.begin(), buffer.end());
       if (this->Tree.Kind == MT_GENERAL_KD_TREE)
       {
-        this->X.Download(this->X.template Get<Real>(Name("out.splits", l), entries), entries, reals);
+        this->X.Download(
+          this->X.template Get<Real>(Name("out.splits", l), entries), entries, reals);
         this->Tree.Splits.insert(this->Tree.Splits.end(), reals.begin(), reals.end());
       }
       this->X.Download(this->X.template Get<mt_i32>(Name("out.leafStart", l), this->LevelLeaves[l]),
@@ -872,7 +909,7 @@ int mtMatrixTreeBuilder::AutomaticLeafBudget(int verticesPerPrimitive)
 {
   // Point location tests every cell of a leaf; rays test a leaf's triangles until the closest
   // hit, and step through several leaves: smaller leaves for triangles.
-  return verticesPerPrimitive == 4 ? 8 : 4;
+  return verticesPerPrimitive == 4 ? 16 : 8;
 }
 
 //------------------------------------------------------------------------------
@@ -911,8 +948,7 @@ int mtMatrixTreeBuilder::AutomaticHeight(const double* vertices, std::size_t num
   mtMatrixTreeLayout(bounds, MT_OCTREE, 0, 3, 3, layout);
   const double rootCell = layout.Levels[0].Grid.CellSize[0];
   const double finest = std::max(median, 1e-12 * rootCell) / 4.0;
-  const int octreeHeight =
-    std::max(1, static_cast<int>(std::ceil(std::log2(rootCell / finest))));
+  const int octreeHeight = std::max(1, static_cast<int>(std::ceil(std::log2(rootCell / finest))));
   const int height = kind == MT_OCTREE ? octreeHeight : 3 * octreeHeight;
   return std::min(height, mtMatrixTreeMaxHeight(kind));
 }
@@ -960,8 +996,8 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
       const double x = vertices[3 * i + a];
       if (!std::isfinite(x))
       {
-        throw std::invalid_argument("primitive " + std::to_string(i / verticesPerPrimitive) +
-          " has a non-finite coordinate");
+        throw std::invalid_argument(
+          "primitive " + std::to_string(i / verticesPerPrimitive) + " has a non-finite coordinate");
       }
       bounds[2 * a] = std::min(bounds[2 * a], x);
       bounds[2 * a + 1] = std::max(bounds[2 * a + 1], x);
@@ -979,18 +1015,21 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
     settings.LeafBudget > 0 ? settings.LeafBudget : AutomaticLeafBudget(verticesPerPrimitive);
   tree.Margin = LevelMargin(tree, 0, settings);
 
-  auto localGeometry = [&](auto zero) {
+  auto localGeometry = [&](auto zero)
+  {
     using Real = decltype(zero);
     std::vector<Real> local(3 * points);
-    vtkSMPTools::For(0, static_cast<vtkIdType>(points), [&](vtkIdType begin, vtkIdType end) {
-      for (vtkIdType i = begin; i < end; ++i)
+    vtkSMPTools::For(0, static_cast<vtkIdType>(points),
+      [&](vtkIdType begin, vtkIdType end)
       {
-        for (int a = 0; a < 3; ++a)
+        for (vtkIdType i = begin; i < end; ++i)
         {
-          local[3 * i + a] = static_cast<Real>(vertices[3 * i + a] - tree.Origin[a]);
+          for (int a = 0; a < 3; ++a)
+          {
+            local[3 * i + a] = static_cast<Real>(vertices[3 * i + a] - tree.Origin[a]);
+          }
         }
-      }
-    });
+      });
     return local;
   };
 

@@ -11,22 +11,23 @@
     return;                                                                                        \
   }
 
-__kernel void mtPassCountRootsKernel(mtTreeLevel root, __global const mt_real* geometry, int vertices,
-  mt_real margin, __global uint* counts, long n)
+__kernel void mtPassCountRootsKernel(mtTreeLevel root, __global const mt_real* geometry,
+  int vertices, mt_real margin, __global uint* counts, long n)
 {
   MT_ITEM
   mtPassCountRoots(i, root, geometry, vertices, margin, counts);
 }
 
-__kernel void mtPassEmitRootsKernel(mtTreeLevel root, __global const mt_real* geometry, int vertices,
-  mt_real margin, int blockBits, int superBits, __global const uint* offsets,
+__kernel void mtPassEmitRootsKernel(mtTreeLevel root, __global const mt_real* geometry,
+  int vertices, mt_real margin, int blockBits, int superBits, __global const uint* offsets,
   __global ulong* keys, __global uint* values, long n)
 {
   MT_ITEM
   mtPassEmitRoots(i, root, geometry, vertices, margin, blockBits, superBits, offsets, keys, values);
 }
 
-__kernel void mtPassSegmentFlagsKernel(__global const ulong* keys, int shift, __global uint* flags, long n)
+__kernel void mtPassSegmentFlagsKernel(
+  __global const ulong* keys, int shift, __global uint* flags, long n)
 {
   MT_ITEM
   mtPassSegmentFlags(i, keys, shift, flags);
@@ -53,8 +54,8 @@ __kernel void mtPassNodeCountsKernel(
   mtPassNodeCounts(i, first, nodes, pairs, counts);
 }
 
-__kernel void mtPassClassifyKernel(__global const uint* counts, __global const uint* history, int level,
-  int window, uint budget, int maxLevel, __global uint* split, __global uint* leafFlags,
+__kernel void mtPassClassifyKernel(__global const uint* counts, __global const uint* history,
+  int level, int window, uint budget, int maxLevel, __global uint* split, __global uint* leafFlags,
   __global uint* leafSizes, long n)
 {
   MT_ITEM
@@ -68,10 +69,10 @@ __kernel void mtPassSlotsKernel(__global const ulong* nodeKeys, __global const u
   mtPassSlots(i, nodeKeys, blockIndex, blockBits, slots);
 }
 
-__kernel void mtPassWriteDirectoryKernel(mtTreeLevel level, __global const ulong* nodeKeys, int depth,
-  __global const uint* flags, __global const uint* unitIndex, __global const uint* parentIndex,
-  int unitBase, int parentLocalBase, int blockBits, int superBits, __global int* directory,
-  __global int* tables, long n)
+__kernel void mtPassWriteDirectoryKernel(mtTreeLevel level, __global const ulong* nodeKeys,
+  int depth, __global const uint* flags, __global const uint* unitIndex,
+  __global const uint* parentIndex, int unitBase, int parentLocalBase, int blockBits, int superBits,
+  __global int* directory, __global int* tables, long n)
 {
   MT_ITEM
   mtPassWriteDirectory(i, level, nodeKeys, depth, flags, unitIndex, parentIndex, unitBase,
@@ -113,8 +114,8 @@ __kernel void mtPassChildInfoKernel(mtTreeLevel level, mtTreeLevel child, int ki
     parentHistory, parentBoxes, parentSplits, blockBits, superBits, history, boxes);
 }
 
-__kernel void mtPassChooseSplitKernel(mtTreeLevel level, __global const mt_real* geometry, int vertices,
-  __global const uint* split, __global const uint* first, __global const uint* counts,
+__kernel void mtPassChooseSplitKernel(mtTreeLevel level, __global const mt_real* geometry,
+  int vertices, __global const uint* split, __global const uint* first, __global const uint* counts,
   __global const uint* values, __global const mt_real* boxes, __global const int* slots,
   __global mt_real* nodeSplits, __global mt_real* splits, long n)
 {
@@ -126,8 +127,8 @@ __kernel void mtPassChooseSplitKernel(mtTreeLevel level, __global const mt_real*
 __kernel void mtPassChildMaskKernel(mtTreeLevel level, mtTreeLevel child, int kind,
   __global const mt_real* geometry, int vertices, mt_real margin, int blockBits, int superBits,
   __global const uint* candidates, __global const uint* nodeOf, __global const uint* values,
-  __global const ulong* nodeKeys, __global const mt_real* boxes,
-  __global const mt_real* nodeSplits, __global uint* masks, __global uint* counts, long n)
+  __global const ulong* nodeKeys, __global const mt_real* boxes, __global const mt_real* nodeSplits,
+  __global uint* masks, __global uint* counts, long n)
 {
   MT_ITEM
   mtPassChildMask(i, level, child, kind, geometry, vertices, margin, blockBits, superBits,

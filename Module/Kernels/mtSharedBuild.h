@@ -15,7 +15,8 @@
  */
 
 /* The primitive's n (3 or 4) vertices, local coordinates, from a flat array of n*3 per item. */
-MT_FN void mtLoadPrimitive(MT_GLOBAL const mt_real* geometry, int n, mt_i64 primitive, mt_real v[4][3])
+MT_FN void mtLoadPrimitive(
+  MT_GLOBAL const mt_real* geometry, int n, mt_i64 primitive, mt_real v[4][3])
 {
   MT_GLOBAL const mt_real* g = geometry + (mt_i64)(3 * n) * primitive;
   for (int k = 0; k < n; ++k)
@@ -101,7 +102,8 @@ MT_FN mt_u64 mtNodeKey(const mtTreeLevel* level, const mt_i32 ijk[3], int blockB
   const mt_i32 smask = (1 << superBits) - 1;
   const mt_i32 bx = ijk[0] >> blockBits, by = ijk[1] >> blockBits, bz = ijk[2] >> blockBits;
   int shift = superBits * (level->DirectoryDepth - 1);
-  mt_u64 key = (mt_u64)((bz >> shift) * level->TopDims[1] + (by >> shift)) * (mt_u64)level->TopDims[0] +
+  mt_u64 key =
+    (mt_u64)((bz >> shift) * level->TopDims[1] + (by >> shift)) * (mt_u64)level->TopDims[0] +
     (mt_u64)(bx >> shift);
   for (int j = level->DirectoryDepth - 1; j >= 1; --j)
   {
@@ -111,7 +113,8 @@ MT_FN mt_u64 mtNodeKey(const mtTreeLevel* level, const mt_i32 ijk[3], int blockB
         ((bx >> shift) & smask));
   }
   return (key << (3 * blockBits)) |
-    (mt_u64)(((((ijk[2] & bmask) << blockBits) | (ijk[1] & bmask)) << blockBits) | (ijk[0] & bmask));
+    (mt_u64)(((((ijk[2] & bmask) << blockBits) | (ijk[1] & bmask)) << blockBits) |
+      (ijk[0] & bmask));
 }
 
 /* The node index ijk of a key (the inverse of mtNodeKey). */
@@ -172,8 +175,8 @@ MT_FN mt_i32 mtNodeKeyDigit(mt_u64 key, int depth, int blockBits, int superBits)
  * node holds fewer primitives than its ancestor `window` levels up (one level for octrees, which
  * halve every axis per level; three for kd-trees, one split per axis), so that a point shared
  * by many primitives (a vertex of valence 60) does not drive the tree to its maximum height. */
-MT_FN int mtShouldSplit(mt_u32 count, const mt_u32 history[3], int level, int window, mt_u32 budget,
-  int maxLevel)
+MT_FN int mtShouldSplit(
+  mt_u32 count, const mt_u32 history[3], int level, int window, mt_u32 budget, int maxLevel)
 {
   if (count <= budget || level >= maxLevel)
   {
@@ -182,9 +185,11 @@ MT_FN int mtShouldSplit(mt_u32 count, const mt_u32 history[3], int level, int wi
   return level < window || count < history[window - 1];
 }
 
-/* Level 0, per primitive: how many root cells it meets (conservatively). */
-MT_FN mt_u32 mtCountRootCells(
-  const mtTreeLevel* root, MT_GLOBAL const mt_real* geometry, int n, mt_i64 primitive, mt_real margin)
+/* Level 0, per primitive: visits the root cells it meets (conservatively): counts them, or,
+ * when `keys` is not null, writes their (key, primitive) pairs from `offset` on. */
+MT_FN mt_u32 mtVisitRootCells(const mtTreeLevel* root, MT_GLOBAL const mt_real* geometry, int n,
+  mt_i64 primitive, mt_real margin, int blockBits, int superBits, mt_u64 offset,
+  MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
 {
   mt_real v[4][3];
   mtLoadPrimitive(geometry, n, primitive, v);
@@ -192,6 +197,10 @@ MT_FN mt_u32 mtCountRootCells(
   mtPrimitiveBounds(v, n, &b);
   mt_i32 lo[3], hi[3];
   mtRootCellRange(&root->Grid, &b, margin, lo, hi);
+  mt_real origin[3];
+  mtBoundsCenter(&b, origin);
+  mtSeparatingAxes axes;
+  mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
   mt_u32 count = 0;
   mt_i32 ijk[3];
   for (ijk[2] = lo[2]; ijk[2] <= hi[2]; ++ijk[2])
@@ -202,53 +211,33 @@ MT_FN mt_u32 mtCountRootCells(
       {
         mtBounds cell;
         mtLevelNodeBoundsConservative(&root->Grid, ijk, margin, &cell);
-        count += (mt_u32)mtPrimitiveOverlapsBox(v, n, &cell);
+        if (mtSeparatingAxesOverlap(&axes, &cell))
+        {
+          if (keys)
+          {
+            keys[offset + count] = mtNodeKey(root, ijk, blockBits, superBits);
+            values[offset + count] = (mt_u32)primitive;
+          }
+          ++count;
+        }
       }
     }
   }
   return count;
 }
 
-/* Level 0, per primitive: writes its (root cell key, primitive) pairs from `offset` on, in the
- * same order as mtCountRootCells counts them. */
-MT_FN void mtEmitRootCells(const mtTreeLevel* root, MT_GLOBAL const mt_real* geometry, int n,
-  mt_i64 primitive, mt_real margin, int blockBits, int superBits, mt_u64 offset,
-  MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
-{
-  mt_real v[4][3];
-  mtLoadPrimitive(geometry, n, primitive, v);
-  mtBounds b;
-  mtPrimitiveBounds(v, n, &b);
-  mt_i32 lo[3], hi[3];
-  mtRootCellRange(&root->Grid, &b, margin, lo, hi);
-  mt_i32 ijk[3];
-  for (ijk[2] = lo[2]; ijk[2] <= hi[2]; ++ijk[2])
-  {
-    for (ijk[1] = lo[1]; ijk[1] <= hi[1]; ++ijk[1])
-    {
-      for (ijk[0] = lo[0]; ijk[0] <= hi[0]; ++ijk[0])
-      {
-        mtBounds cell;
-        mtLevelNodeBoundsConservative(&root->Grid, ijk, margin, &cell);
-        if (mtPrimitiveOverlapsBox(v, n, &cell))
-        {
-          keys[offset] = mtNodeKey(root, ijk, blockBits, superBits);
-          values[offset] = (mt_u32)primitive;
-          ++offset;
-        }
-      }
-    }
-  }
-}
-
 /* Step 2, per candidate pair (a primitive of a node being split): which children it meets, as a
- * bit mask (bit c: child c). `parentBox` is only read for general kd-trees. */
+ * bit mask (bit c: child c). `parentBox` is the parent's exact box. */
 MT_FN mt_u32 mtChildOverlapMask(const mtTreeLevel* level, const mtTreeLevel* child, int kind,
   MT_GLOBAL const mt_real* geometry, int n, mt_i64 primitive, const mt_i32 parentIndex[3],
   const mtBounds* parentBox, mt_real split, mt_real margin)
 {
   mt_real v[4][3];
   mtLoadPrimitive(geometry, n, primitive, v);
+  mt_real origin[3];
+  mtBoundsCenter(parentBox, origin);
+  mtSeparatingAxes axes;
+  mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
   const int children = mtLevelNumberOfChildren(&level->Grid, &child->Grid);
   mt_u32 mask = 0;
   for (int c = 0; c < children; ++c)
@@ -256,7 +245,7 @@ MT_FN mt_u32 mtChildOverlapMask(const mtTreeLevel* level, const mtTreeLevel* chi
     mt_i32 childIndex[3];
     mtBounds box;
     mtChildBounds(level, child, kind, parentIndex, parentBox, split, c, margin, childIndex, &box);
-    if (mtPrimitiveOverlapsBox(v, n, &box))
+    if (mtSeparatingAxesOverlap(&axes, &box))
     {
       mask |= (mt_u32)1 << c;
     }
@@ -345,8 +334,8 @@ MT_FN mt_real mtChooseSplit(MT_GLOBAL const mt_real* geometry, int n,
       right -= ends[k - 1];
       const mt_real wl = width * (mt_real)k / (mt_real)MT_SPLIT_BINS;
       const mt_real wr = width - wl;
-      const mt_real cost = (du * dw + (du + dw) * wl) * (mt_real)left +
-        (du * dw + (du + dw) * wr) * (mt_real)right;
+      const mt_real cost =
+        (du * dw + (du + dw) * wl) * (mt_real)left + (du * dw + (du + dw) * wr) * (mt_real)right;
       if (bestCost < (mt_real)0 || cost < bestCost)
       {
         bestCost = cost;
@@ -378,7 +367,7 @@ MT_FN mt_real mtChooseSplit(MT_GLOBAL const mt_real* geometry, int n,
 MT_FN void mtPassCountRoots(mt_i64 i, mtTreeLevel root, MT_GLOBAL const mt_real* geometry, int n,
   mt_real margin, MT_GLOBAL mt_u32* counts)
 {
-  counts[i] = mtCountRootCells(&root, geometry, n, i, margin);
+  counts[i] = mtVisitRootCells(&root, geometry, n, i, margin, 0, 0, 0, 0, 0);
 }
 
 /* Root level, per primitive: its (root key, primitive) pairs at offsets[i]. */
@@ -386,7 +375,7 @@ MT_FN void mtPassEmitRoots(mt_i64 i, mtTreeLevel root, MT_GLOBAL const mt_real* 
   mt_real margin, int blockBits, int superBits, MT_GLOBAL const mt_u32* offsets,
   MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
 {
-  mtEmitRootCells(&root, geometry, n, i, margin, blockBits, superBits, offsets[i], keys, values);
+  mtVisitRootCells(&root, geometry, n, i, margin, blockBits, superBits, offsets[i], keys, values);
 }
 
 /* Sorted keys: 1 where key >> shift differs from the previous key's (the start of a node when
@@ -398,8 +387,8 @@ MT_FN void mtPassSegmentFlags(
 }
 
 /* The index of the segment item i is in, from the flags and their exclusive scan. */
-MT_FN void mtPassSegmentIndex(mt_i64 i, MT_GLOBAL const mt_u32* flags,
-  MT_GLOBAL const mt_u32* scan, MT_GLOBAL mt_u32* index)
+MT_FN void mtPassSegmentIndex(
+  mt_i64 i, MT_GLOBAL const mt_u32* flags, MT_GLOBAL const mt_u32* scan, MT_GLOBAL mt_u32* index)
 {
   index[i] = scan[i] + flags[i] - 1u;
 }
@@ -417,8 +406,8 @@ MT_FN void mtPassSegmentStarts(mt_i64 i, MT_GLOBAL const mt_u32* flags,
 }
 
 /* Per node: its primitive count, from the first pairs of consecutive nodes. */
-MT_FN void mtPassNodeCounts(mt_i64 j, MT_GLOBAL const mt_u32* first, mt_i64 nodes, mt_u32 pairs,
-  MT_GLOBAL mt_u32* counts)
+MT_FN void mtPassNodeCounts(
+  mt_i64 j, MT_GLOBAL const mt_u32* first, mt_i64 nodes, mt_u32 pairs, MT_GLOBAL mt_u32* counts)
 {
   counts[j] = (j + 1 < nodes ? first[j + 1] : pairs) - first[j];
 }
@@ -439,8 +428,8 @@ MT_FN void mtPassClassify(mt_i64 j, MT_GLOBAL const mt_u32* counts, MT_GLOBAL co
 }
 
 /* Per node: where its entry lives in the level's node blocks (level-local block index). */
-MT_FN void mtPassSlots(mt_i64 j, MT_GLOBAL const mt_u64* nodeKeys, MT_GLOBAL const mt_u32* blockIndex,
-  int blockBits, MT_GLOBAL mt_i32* slots)
+MT_FN void mtPassSlots(mt_i64 j, MT_GLOBAL const mt_u64* nodeKeys,
+  MT_GLOBAL const mt_u32* blockIndex, int blockBits, MT_GLOBAL mt_i32* slots)
 {
   slots[j] = (mt_i32)((blockIndex[j] << (3 * blockBits)) |
     (mt_u32)(nodeKeys[j] & (((mt_u64)1 << (3 * blockBits)) - 1)));
@@ -466,17 +455,18 @@ MT_FN void mtPassWriteDirectory(mt_i64 j, mtTreeLevel level, MT_GLOBAL const mt_
   else
   {
     const mt_i64 table = (mt_i64)parentLocalBase + (mt_i64)parentIndex[j];
-    tables[(table << (3 * superBits)) + mtNodeKeyDigit(key, depth + 1, blockBits, superBits)] = value;
+    tables[(table << (3 * superBits)) + mtNodeKeyDigit(key, depth + 1, blockBits, superBits)] =
+      value;
   }
 }
 
 /* Steps 8-9, per node: its entry (a leaf's index, or MT_NODE_INNER for a node being split) and,
  * for a leaf, its items: the primitives of its pairs, in pair order. */
 MT_FN void mtPassWriteNodes(mt_i64 j, MT_GLOBAL const mt_u32* split,
-  MT_GLOBAL const mt_u32* leafScan, MT_GLOBAL const mt_u32* itemScan,
-  MT_GLOBAL const mt_u32* first, MT_GLOBAL const mt_u32* counts, MT_GLOBAL const mt_u32* values,
-  MT_GLOBAL const mt_i32* slots, mt_i32 leafBase, mt_i32 itemBase, MT_GLOBAL mt_i32* nodes,
-  MT_GLOBAL mt_i32* leafStart, MT_GLOBAL mt_i32* leafItems)
+  MT_GLOBAL const mt_u32* leafScan, MT_GLOBAL const mt_u32* itemScan, MT_GLOBAL const mt_u32* first,
+  MT_GLOBAL const mt_u32* counts, MT_GLOBAL const mt_u32* values, MT_GLOBAL const mt_i32* slots,
+  mt_i32 leafBase, mt_i32 itemBase, MT_GLOBAL mt_i32* nodes, MT_GLOBAL mt_i32* leafStart,
+  MT_GLOBAL mt_i32* leafItems)
 {
   if (split[j])
   {
@@ -603,9 +593,8 @@ MT_FN void mtPassChooseSplit(mt_i64 j, mtTreeLevel level, MT_GLOBAL const mt_rea
 MT_FN void mtPassChildMask(mt_i64 c, mtTreeLevel level, mtTreeLevel child, int kind,
   MT_GLOBAL const mt_real* geometry, int n, mt_real margin, int blockBits, int superBits,
   MT_GLOBAL const mt_u32* candidates, MT_GLOBAL const mt_u32* nodeOf,
-  MT_GLOBAL const mt_u32* values, MT_GLOBAL const mt_u64* nodeKeys,
-  MT_GLOBAL const mt_real* boxes, MT_GLOBAL const mt_real* nodeSplits, MT_GLOBAL mt_u32* masks,
-  MT_GLOBAL mt_u32* counts)
+  MT_GLOBAL const mt_u32* values, MT_GLOBAL const mt_u64* nodeKeys, MT_GLOBAL const mt_real* boxes,
+  MT_GLOBAL const mt_real* nodeSplits, MT_GLOBAL mt_u32* masks, MT_GLOBAL mt_u32* counts)
 {
   const mt_u32 pair = candidates[c];
   const mt_u32 node = nodeOf[pair];
@@ -633,6 +622,6 @@ MT_FN void mtPassEmitChildren(mt_i64 c, mtTreeLevel level, mtTreeLevel child, in
   const mt_u32 pair = candidates[c];
   mt_i32 ijk[3];
   mtNodeKeyIndex(&level, nodeKeys[nodeOf[pair]], blockBits, superBits, ijk);
-  mtEmitChildren(&level, &child, ijk, masks[c], values[pair], blockBits, superBits, offsets[c],
-    keys, outValues);
+  mtEmitChildren(
+    &level, &child, ijk, masks[c], values[pair], blockBits, superBits, offsets[c], keys, outValues);
 }

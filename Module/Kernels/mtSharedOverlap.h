@@ -7,26 +7,33 @@
  * triangle (Akenine-Moeller 2001) the candidates are the 3 box normals, the triangle's normal
  * and the 9 cross products of box and triangle edges; for a box and a tetrahedron, the 3 box
  * normals, the 4 face normals and the 18 cross products of box and tetrahedron edges. The box is
- * closed: touching counts as overlap. Work is done relative to the box center, which keeps the
- * numbers small; the rounding that is left is covered by the caller, who enlarges the box
- * (mtLevelNodeBoundsConservative), so the test as used by the build never misses an overlap.
- * Degenerate primitives (zero area or volume) are handled: a zero axis never separates.
+ * closed: touching counts as overlap. Degenerate primitives (zero area or volume) are handled:
+ * a zero axis never separates.
+ *
+ * The axes and the primitive's projections on them depend on the primitive only, so they are
+ * computed once (mtSeparatingAxesInit) and then tested against many boxes — the 2 or 8 children
+ * of a node in the build — at the cost of one dot product per axis and box
+ * (mtSeparatingAxesOverlap). Coordinates are taken relative to an origin near the boxes (the
+ * parent's center), which keeps the numbers small; the rounding that is left is covered by the
+ * caller, who enlarges the boxes (mtLevelNodeBoundsConservative), so the test as used by the
+ * build never misses an overlap.
  */
 
-/* Whether `axis` separates the points v[0..n) from the box of half-size h centered at 0. */
-MT_FN int mtSeparatedOnAxis(const mt_real axis[3], const mt_real (*v)[3], int n, const mt_real h[3])
+/* mtSeparatingAxes Definition: a primitive's candidate axes and its projections on them. The
+ * edge axes e_a x edge are kept as the edges (the products are permutations of their
+ * components, with a sign), so the record stays small enough for a GPU's private memory. */
+typedef struct mtSeparatingAxes
 {
-  const mt_real r = h[0] * MT_FABS(axis[0]) + h[1] * MT_FABS(axis[1]) + h[2] * MT_FABS(axis[2]);
-  mt_real lo = axis[0] * v[0][0] + axis[1] * v[0][1] + axis[2] * v[0][2];
-  mt_real hi = lo;
-  for (int k = 1; k < n; ++k)
-  {
-    const mt_real d = axis[0] * v[k][0] + axis[1] * v[k][1] + axis[2] * v[k][2];
-    lo = MT_MIN(lo, d);
-    hi = MT_MAX(hi, d);
-  }
-  return lo > r || hi < -r;
-}
+  mt_real Origin[3]; /* the projections below are relative to it */
+  mt_real Lo[3];     /* the primitive's bounds (absolute: compared exactly) */
+  mt_real Hi[3];
+  mt_real Edge[6][3];   /* 3 (triangle) or 6 (tetrahedron) edges */
+  mt_real Normal[4][3]; /* 1 or 4 face normals */
+  mt_real Min[22]; /* the primitive's projection on each axis: edge axes (3 per edge), normals */
+  mt_real Max[22];
+  int Edges;
+  int Normals;
+} mtSeparatingAxes;
 
 MT_FN void mtCross(const mt_real a[3], const mt_real b[3], mt_real out[3])
 {
@@ -42,140 +49,183 @@ MT_FN void mtSub(const mt_real a[3], const mt_real b[3], mt_real out[3])
   out[2] = a[2] - b[2];
 }
 
-/* Moves the n points into the frame of the box (center at 0) and gives its half-size; returns
- * whether the box axes already separate (the points' bounds miss the box). */
-MT_FN int mtBoxFrame(
-  const mtBounds* box, const mt_real (*in)[3], int n, mt_real (*v)[3], mt_real h[3])
+/* The interval of the n points projected on `axis`, into Min[k], Max[k]. */
+MT_FN void mtProjectPoints(
+  mtSeparatingAxes* s, int k, const mt_real axis[3], const mt_real (*v)[3], int n)
 {
-  int separated = 0;
-  for (int a = 0; a < 3; ++a)
+  mt_real lo = axis[0] * v[0][0] + axis[1] * v[0][1] + axis[2] * v[0][2];
+  mt_real hi = lo;
+  for (int p = 1; p < n; ++p)
   {
-    const mt_real c = (box->Min[a] + box->Max[a]) * (mt_real)0.5;
-    h[a] = (box->Max[a] - box->Min[a]) * (mt_real)0.5;
-    mt_real lo = in[0][a];
-    mt_real hi = lo;
-    for (int k = 0; k < n; ++k)
-    {
-      v[k][a] = in[k][a] - c;
-      lo = MT_MIN(lo, in[k][a]);
-      hi = MT_MAX(hi, in[k][a]);
-    }
-    /* Compared in the input frame: exact, and the box is closed. */
-    separated |= lo > box->Max[a] || hi < box->Min[a];
+    const mt_real d = axis[0] * v[p][0] + axis[1] * v[p][1] + axis[2] * v[p][2];
+    lo = MT_MIN(lo, d);
+    hi = MT_MAX(hi, d);
   }
-  return separated;
+  s->Min[k] = lo;
+  s->Max[k] = hi;
 }
 
-/* Whether the axes e_a x edge (a = x, y, z) separate the points from the box. */
-MT_FN int mtEdgeAxesSeparate(
-  const mt_real edge[3], const mt_real (*v)[3], int n, const mt_real h[3])
+/* The axis e_a x edge. */
+MT_FN void mtEdgeAxis(const mt_real edge[3], int a, mt_real axis[3])
 {
-  mt_real axis[3];
-  axis[0] = (mt_real)0; /* e_x x edge */
-  axis[1] = -edge[2];
-  axis[2] = edge[1];
-  if (mtSeparatedOnAxis(axis, v, n, h))
+  axis[a] = (mt_real)0;
+  axis[(a + 1) % 3] = -edge[(a + 2) % 3];
+  axis[(a + 2) % 3] = edge[(a + 1) % 3];
+}
+
+/* The separating axes of a triangle (n = 3) or tetrahedron (n = 4), relative to `origin`. */
+MT_FN void mtSeparatingAxesInit(
+  const mt_real (*in)[3], int n, const mt_real origin[3], mtSeparatingAxes* s)
+{
+  mt_real v[4][3];
+  for (int a = 0; a < 3; ++a)
   {
-    return 1;
+    s->Origin[a] = origin[a];
+    for (int k = 0; k < n; ++k)
+    {
+      v[k][a] = in[k][a] - origin[a];
+    }
+    s->Lo[a] = in[0][a];
+    s->Hi[a] = in[0][a];
+    for (int k = 1; k < n; ++k)
+    {
+      s->Lo[a] = MT_MIN(s->Lo[a], in[k][a]);
+      s->Hi[a] = MT_MAX(s->Hi[a], in[k][a]);
+    }
   }
-  axis[0] = edge[2]; /* e_y x edge */
-  axis[1] = (mt_real)0;
-  axis[2] = -edge[0];
-  if (mtSeparatedOnAxis(axis, v, n, h))
+  if (n == 3)
   {
-    return 1;
+    s->Edges = 3;
+    s->Normals = 1;
+    mtSub(v[1], v[0], s->Edge[0]);
+    mtSub(v[2], v[1], s->Edge[1]);
+    mtSub(v[0], v[2], s->Edge[2]);
+    mtCross(s->Edge[0], s->Edge[1], s->Normal[0]);
   }
-  axis[0] = -edge[1]; /* e_z x edge */
-  axis[1] = edge[0];
-  axis[2] = (mt_real)0;
-  return mtSeparatedOnAxis(axis, v, n, h);
+  else
+  {
+    /* The six edges 01 02 03 12 13 23 and the four faces 012, 013, 023, 123. */
+    s->Edges = 6;
+    s->Normals = 4;
+    mtSub(v[1], v[0], s->Edge[0]);
+    mtSub(v[2], v[0], s->Edge[1]);
+    mtSub(v[3], v[0], s->Edge[2]);
+    mtSub(v[2], v[1], s->Edge[3]);
+    mtSub(v[3], v[1], s->Edge[4]);
+    mtSub(v[3], v[2], s->Edge[5]);
+    mtCross(s->Edge[0], s->Edge[1], s->Normal[0]);
+    mtCross(s->Edge[0], s->Edge[2], s->Normal[1]);
+    mtCross(s->Edge[1], s->Edge[2], s->Normal[2]);
+    mtCross(s->Edge[3], s->Edge[4], s->Normal[3]);
+  }
+  const mt_real(*cv)[3] = (const mt_real(*)[3])v;
+  int k = 0;
+  for (int e = 0; e < s->Edges; ++e)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      mt_real axis[3];
+      mtEdgeAxis(s->Edge[e], a, axis);
+      mtProjectPoints(s, k++, axis, cv, n);
+    }
+  }
+  for (int f = 0; f < s->Normals; ++f)
+  {
+    mtProjectPoints(s, k++, s->Normal[f], cv, n);
+  }
+}
+
+/* Whether axis k (with direction `axis`) separates the primitive from the box of center c and
+ * half-size h (relative to the origin). */
+MT_FN int mtAxisSeparates(
+  const mtSeparatingAxes* s, int k, const mt_real axis[3], const mt_real c[3], const mt_real h[3])
+{
+  const mt_real center = axis[0] * c[0] + axis[1] * c[1] + axis[2] * c[2];
+  const mt_real r = h[0] * MT_FABS(axis[0]) + h[1] * MT_FABS(axis[1]) + h[2] * MT_FABS(axis[2]);
+  return s->Min[k] > center + r || s->Max[k] < center - r;
+}
+
+/* Whether the closed box meets the primitive whose axes are `s`. */
+MT_FN int mtSeparatingAxesOverlap(const mtSeparatingAxes* s, const mtBounds* box)
+{
+  mt_real c[3];
+  mt_real h[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    if (s->Lo[a] > box->Max[a] || s->Hi[a] < box->Min[a]) /* the box normals, exactly */
+    {
+      return 0;
+    }
+    const mt_real lo = box->Min[a] - s->Origin[a];
+    const mt_real hi = box->Max[a] - s->Origin[a];
+    c[a] = (lo + hi) * (mt_real)0.5;
+    h[a] = (hi - lo) * (mt_real)0.5;
+  }
+  int k = 0;
+  for (int e = 0; e < s->Edges; ++e)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      mt_real axis[3];
+      mtEdgeAxis(s->Edge[e], a, axis);
+      if (mtAxisSeparates(s, k++, axis, c, h))
+      {
+        return 0;
+      }
+    }
+  }
+  for (int f = 0; f < s->Normals; ++f)
+  {
+    if (mtAxisSeparates(s, k++, s->Normal[f], c, h))
+    {
+      return 0;
+    }
+  }
+  return 1;
+}
+
+/* The center of a box: the origin the tests of a primitive against it and its children use. */
+MT_FN void mtBoundsCenter(const mtBounds* box, mt_real c[3])
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    c[a] = (box->Min[a] + box->Max[a]) * (mt_real)0.5;
+  }
 }
 
 /* Whether the closed box and the triangle (v0, v1, v2) intersect. */
 MT_FN int mtBoxTriangleOverlap(
   const mtBounds* box, const mt_real v0[3], const mt_real v1[3], const mt_real v2[3])
 {
-  mt_real in[3][3];
   mt_real v[3][3];
-  mt_real h[3];
   for (int a = 0; a < 3; ++a)
   {
-    in[0][a] = v0[a];
-    in[1][a] = v1[a];
-    in[2][a] = v2[a];
+    v[0][a] = v0[a];
+    v[1][a] = v1[a];
+    v[2][a] = v2[a];
   }
-  if (mtBoxFrame(box, (const mt_real(*)[3])in, 3, v, h))
-  {
-    return 0;
-  }
-  const mt_real(*cv)[3] = (const mt_real(*)[3])v;
-  mt_real e[3][3];
-  mtSub(v[1], v[0], e[0]);
-  mtSub(v[2], v[1], e[1]);
-  mtSub(v[0], v[2], e[2]);
-  for (int k = 0; k < 3; ++k)
-  {
-    if (mtEdgeAxesSeparate(e[k], cv, 3, h))
-    {
-      return 0;
-    }
-  }
-  mt_real normal[3];
-  mtCross(e[0], e[1], normal);
-  return !mtSeparatedOnAxis(normal, cv, 3, h);
+  mt_real origin[3];
+  mtBoundsCenter(box, origin);
+  mtSeparatingAxes s;
+  mtSeparatingAxesInit((const mt_real(*)[3])v, 3, origin, &s);
+  return mtSeparatingAxesOverlap(&s, box);
 }
 
 /* Whether the closed box and the tetrahedron (v0, v1, v2, v3) intersect. */
 MT_FN int mtBoxTetrahedronOverlap(const mtBounds* box, const mt_real v0[3], const mt_real v1[3],
   const mt_real v2[3], const mt_real v3[3])
 {
-  mt_real in[4][3];
   mt_real v[4][3];
-  mt_real h[3];
   for (int a = 0; a < 3; ++a)
   {
-    in[0][a] = v0[a];
-    in[1][a] = v1[a];
-    in[2][a] = v2[a];
-    in[3][a] = v3[a];
+    v[0][a] = v0[a];
+    v[1][a] = v1[a];
+    v[2][a] = v2[a];
+    v[3][a] = v3[a];
   }
-  if (mtBoxFrame(box, (const mt_real(*)[3])in, 4, v, h))
-  {
-    return 0;
-  }
-  const mt_real(*cv)[3] = (const mt_real(*)[3])v;
-  /* The six edges: 01 02 03 12 13 23. */
-  mt_real e[6][3];
-  mtSub(v[1], v[0], e[0]);
-  mtSub(v[2], v[0], e[1]);
-  mtSub(v[3], v[0], e[2]);
-  mtSub(v[2], v[1], e[3]);
-  mtSub(v[3], v[1], e[4]);
-  mtSub(v[3], v[2], e[5]);
-  for (int k = 0; k < 6; ++k)
-  {
-    if (mtEdgeAxesSeparate(e[k], cv, 4, h))
-    {
-      return 0;
-    }
-  }
-  /* The four face normals: faces 012, 013, 023 (edges from v0) and 123. */
-  mt_real normal[3];
-  mtCross(e[0], e[1], normal);
-  if (mtSeparatedOnAxis(normal, cv, 4, h))
-  {
-    return 0;
-  }
-  mtCross(e[0], e[2], normal);
-  if (mtSeparatedOnAxis(normal, cv, 4, h))
-  {
-    return 0;
-  }
-  mtCross(e[1], e[2], normal);
-  if (mtSeparatedOnAxis(normal, cv, 4, h))
-  {
-    return 0;
-  }
-  mtCross(e[3], e[4], normal);
-  return !mtSeparatedOnAxis(normal, cv, 4, h);
+  mt_real origin[3];
+  mtBoundsCenter(box, origin);
+  mtSeparatingAxes s;
+  mtSeparatingAxesInit((const mt_real(*)[3])v, 4, origin, &s);
+  return mtSeparatingAxesOverlap(&s, box);
 }

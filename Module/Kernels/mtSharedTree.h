@@ -102,7 +102,8 @@ MT_FN mt_i32 mtTreeSlot(const mtTreeView* tree, int level, const mt_i32 ijk[3])
   {
     shift -= s;
     unit = tree->Tables[((mt_i64)unit << (3 * s)) +
-      ((((((bz >> shift) & smask) << s) | ((by >> shift) & smask)) << s) | ((bx >> shift) & smask))];
+      ((((((bz >> shift) & smask) << s) | ((by >> shift) & smask)) << s) |
+        ((bx >> shift) & smask))];
   }
   if (unit < 0)
   {
@@ -134,8 +135,8 @@ MT_FN void mtTreeAncestor(
  * that leaf), MT_FOUND_INNER (the cell itself is an inner node) or MT_FOUND_EMPTY (node is the
  * largest empty node containing the cell: the child, on the chain, of the deepest existing
  * node, or a root cell). */
-MT_FN int mtTreeLocateCell(const mtTreeView* tree, int level, const mt_i32 ijk[3], mtNodeRef* node,
-  mtTraversalCounters* c)
+MT_FN int mtTreeLocateCell(
+  const mtTreeView* tree, int level, const mt_i32 ijk[3], mtNodeRef* node, mtTraversalCounters* c)
 {
   mt_i32 slot;
   mt_i32 entry = mtTreeEntry(tree, level, ijk, &slot, c);
@@ -288,10 +289,10 @@ typedef struct mtRayTraversal
   mt_real Org[3]; /* local coordinates */
   mt_real Dir[3];
   mt_real InvDir[3];
-  mt_real T;           /* where the next node begins */
-  mt_real TEnd;        /* where the ray leaves the domain (or its tMax) */
-  mt_real Next[3];     /* the point where the next node begins */
-  mt_real Extent[3];   /* the domain: [0, Extent] */
+  mt_real T;         /* where the next node begins */
+  mt_real TEnd;      /* where the ray leaves the domain (or its tMax) */
+  mt_real Next[3];   /* the point where the next node begins */
+  mt_real Extent[3]; /* the domain: [0, Extent] */
   mt_i32 Done;
   mt_i32 Pad0;
 } mtRayTraversal;

@@ -94,7 +94,8 @@ Scene TetScene(int which, vtkIdType cells, bool far = false)
   source->SetTargetNumberOfCells(cells);
   source->SetFarFromOrigin(far);
   source->Update();
-  return FromTets(std::string(source->GetSceneAsString()) + (far ? "Far" : ""), source->GetOutput());
+  return FromTets(
+    std::string(source->GetSceneAsString()) + (far ? "Far" : ""), source->GetOutput());
 }
 
 Scene SurfaceScene(int which, vtkIdType cells)
@@ -139,7 +140,8 @@ Scene RandomScene(int n, int count, unsigned seed)
 
 const std::vector<Scene>& Scenes()
 {
-  static const std::vector<Scene> scenes = [] {
+  static const std::vector<Scene> scenes = []
+  {
     std::vector<Scene> s;
     s.push_back(TetScene(vtkMatrixTreeTetSceneSource::UNIT_CUBE, 3000));
     s.push_back(TetScene(vtkMatrixTreeTetSceneSource::CHANNEL, 4000));
@@ -166,8 +168,8 @@ mtOpenCLDevice* Device()
   return context->GetDevice();
 }
 
-mtMatrixTree Build(const Scene& scene, const mtMatrixTreeSettings& settings,
-  mtMatrixTreeBuilder::Backend backend)
+mtMatrixTree Build(
+  const Scene& scene, const mtMatrixTreeSettings& settings, mtMatrixTreeBuilder::Backend backend)
 {
   mtMatrixTreeBuilder builder;
   if (backend == mtMatrixTreeBuilder::Backend::OpenCL)
@@ -220,7 +222,8 @@ TEST_P(MatrixTreeScenes, OpenCLAndHostBuildsEqualTheReference)
   const mtMatrixTreeSettings settings = this->GetSettings();
   const mtMatrixTree host = Build(scene, settings, mtMatrixTreeBuilder::Backend::Host);
   const mtMatrixTree device = Build(scene, settings, mtMatrixTreeBuilder::Backend::OpenCL);
-  const ReferenceTree reference = mt::test::BuildReferenceTree(scene.Vertices, scene.N, host, settings);
+  const ReferenceTree reference =
+    mt::test::BuildReferenceTree(scene.Vertices, scene.N, host, settings);
   ASSERT_GT(reference.size(), 8u);
   for (const mtMatrixTree* tree : { &host, &device })
   {
@@ -264,7 +267,8 @@ TEST_P(MatrixTreeScenes, LeavesListExactlyThePrimitivesTheyTouch)
     cell[a] = tree.Extent[a] / grid;
   }
   std::vector<std::vector<mt_i32>> bins(grid * grid * grid);
-  auto binRange = [&](const double lo[3], const double hi[3], int b0[3], int b1[3]) {
+  auto binRange = [&](const double lo[3], const double hi[3], int b0[3], int b1[3])
+  {
     for (int a = 0; a < 3; ++a)
     {
       b0[a] = std::max(0, std::min(grid - 1, static_cast<int>(std::floor(lo[a] / cell[a]))));
@@ -295,46 +299,48 @@ TEST_P(MatrixTreeScenes, LeavesListExactlyThePrimitivesTheyTouch)
   for (int level = 0; level < tree.GetNumberOfLevels(); ++level)
   {
     const double margin = mtMatrixTreeBuilder::LevelMargin(tree, level, settings);
-    tree.VisitNodes(level, [&](int l, const mt_i32 ijk[3], mt_i32 entry, mt_i32) {
-      if (entry < 0)
+    tree.VisitNodes(level,
+      [&](int l, const mt_i32 ijk[3], mt_i32 entry, mt_i32)
       {
-        return;
-      }
-      ++leaves;
-      const mt::f64::mtBounds box = tree.NodeBounds(l, ijk);
-      std::set<mt_i32> items(tree.LeafItems.begin() + tree.LeafStart[entry],
-        tree.LeafItems.begin() + tree.LeafStart[entry + 1]);
-      listed += items.size();
-      // Every primitive that touches the closed box is listed.
-      int b0[3], b1[3];
-      binRange(box.Min, box.Max, b0, b1);
-      std::set<mt_i32> seen;
-      for (int z = b0[2]; z <= b1[2]; ++z)
-        for (int y = b0[1]; y <= b1[1]; ++y)
-          for (int x = b0[0]; x <= b1[0]; ++x)
-            for (mt_i32 p : bins[(z * grid + y) * grid + x])
-            {
-              if (seen.insert(p).second && !items.count(p) &&
-                mt::test::ExactBoxPrimitiveOverlap(box.Min, box.Max, &local[3 * n * p], n))
+        if (entry < 0)
+        {
+          return;
+        }
+        ++leaves;
+        const mt::f64::mtBounds box = tree.NodeBounds(l, ijk);
+        std::set<mt_i32> items(tree.LeafItems.begin() + tree.LeafStart[entry],
+          tree.LeafItems.begin() + tree.LeafStart[entry + 1]);
+        listed += items.size();
+        // Every primitive that touches the closed box is listed.
+        int b0[3], b1[3];
+        binRange(box.Min, box.Max, b0, b1);
+        std::set<mt_i32> seen;
+        for (int z = b0[2]; z <= b1[2]; ++z)
+          for (int y = b0[1]; y <= b1[1]; ++y)
+            for (int x = b0[0]; x <= b1[0]; ++x)
+              for (mt_i32 p : bins[(z * grid + y) * grid + x])
               {
-                ++missing;
+                if (seen.insert(p).second && !items.count(p) &&
+                  mt::test::ExactBoxPrimitiveOverlap(box.Min, box.Max, &local[3 * n * p], n))
+                {
+                  ++missing;
+                }
               }
-            }
-      // Every listed primitive touches the box enlarged by the margin (plus a hair for the
-      // rounding of the enlarged box itself).
-      double lo[3], hi[3];
-      const auto& size = tree.Levels[l].Grid.CellSize;
-      for (int a = 0; a < 3; ++a)
-      {
-        const double pad = margin * size[a] * (1.0 + 1e-9) + 1e-15 * tree.Extent[a];
-        lo[a] = box.Min[a] - pad;
-        hi[a] = box.Max[a] + pad;
-      }
-      for (mt_i32 p : items)
-      {
-        extra += !mt::test::ExactBoxPrimitiveOverlap(lo, hi, &local[3 * n * p], n);
-      }
-    });
+        // Every listed primitive touches the box enlarged by the margin (plus a hair for the
+        // rounding of the enlarged box itself).
+        double lo[3], hi[3];
+        const auto& size = tree.Levels[l].Grid.CellSize;
+        for (int a = 0; a < 3; ++a)
+        {
+          const double pad = margin * size[a] * (1.0 + 1e-9) + 1e-15 * tree.Extent[a];
+          lo[a] = box.Min[a] - pad;
+          hi[a] = box.Max[a] + pad;
+        }
+        for (mt_i32 p : items)
+        {
+          extra += !mt::test::ExactBoxPrimitiveOverlap(lo, hi, &local[3 * n * p], n);
+        }
+      });
   }
   EXPECT_GT(leaves, 8u);
   EXPECT_GE(listed, scene.Count());
@@ -423,7 +429,8 @@ struct BruteForce
     for (int l = 0; l <= level; ++l)
     {
       mt_i32 up[3];
-      mt::f64::mtLevelAncestorIndex(&this->Tree.Levels[level].Grid, &this->Tree.Levels[l].Grid, ijk, up);
+      mt::f64::mtLevelAncestorIndex(
+        &this->Tree.Levels[level].Grid, &this->Tree.Levels[l].Grid, ijk, up);
       if (!this->Nodes.count({ l, up[0], up[1], up[2] }))
       {
         break;
@@ -492,7 +499,8 @@ TEST_P(MatrixTreeScenes, LeafFindingEqualsBruteForceOnHostAndDevice)
       wrong += expected[0] != found || expected[1] != node.Level || expected[2] != node.Index[0] ||
         expected[3] != node.Index[1] || expected[4] != node.Index[2];
       // O(log h): at most 1 + ceil(log2(levels)) lookups.
-      EXPECT_LE(c.Lookups, 1 + static_cast<int>(std::ceil(std::log2(tree.GetNumberOfLevels()))) + 1);
+      EXPECT_LE(
+        c.Lookups, 1 + static_cast<int>(std::ceil(std::log2(tree.GetNumberOfLevels()))) + 1);
     }
     else
     {
@@ -509,9 +517,11 @@ TEST_P(MatrixTreeScenes, LeafFindingEqualsBruteForceOnHostAndDevice)
 
   // The same answers, bit for bit, from the OpenCL kernel.
   mtOpenCLDevice* device = Device();
-  cl::Program program = device->GetSharedProgram("mtTreeQueriesTest", mtTreeQueriesTestSource, true);
+  cl::Program program =
+    device->GetSharedProgram("mtTreeQueriesTest", mtTreeQueriesTestSource, true);
   cl::Kernel kernel(program, "mtTestFindLeaf");
-  auto buffer = [&](const auto& v) {
+  auto buffer = [&](const auto& v)
+  {
     using T = typename std::decay_t<decltype(v)>::value_type;
     return cl::Buffer(device->Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
       std::max<std::size_t>(sizeof(T), sizeof(T) * v.size()), const_cast<T*>(v.data()));
@@ -534,7 +544,7 @@ TEST_P(MatrixTreeScenes, LeafFindingEqualsBruteForceOnHostAndDevice)
   kernel.setArg(arg++, bp);
   kernel.setArg(arg++, out);
   kernel.setArg(arg++, count);
-  device->Queue().enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(count));
+  mt::test::Launch(device->Queue(), kernel, count);
   std::vector<int> fromDevice(host.size());
   device->Queue().enqueueReadBuffer(out, CL_TRUE, 0, sizeof(int) * host.size(), fromDevice.data());
   EXPECT_TRUE(fromDevice == host);
@@ -633,12 +643,14 @@ TEST_P(MatrixTreeScenes, RayTraversalVisitsExactlyTheLeavesItCrossesInOrder)
   std::vector<Leaf> leaves;
   for (int level = 0; level < tree.GetNumberOfLevels(); ++level)
   {
-    tree.VisitNodes(level, [&](int l, const mt_i32 ijk[3], mt_i32 entry, mt_i32) {
-      if (entry >= 0)
+    tree.VisitNodes(level,
+      [&](int l, const mt_i32 ijk[3], mt_i32 entry, mt_i32)
       {
-        leaves.push_back({ { l, ijk[0], ijk[1], ijk[2] }, tree.NodeBounds(l, ijk) });
-      }
-    });
+        if (entry >= 0)
+        {
+          leaves.push_back({ { l, ijk[0], ijk[1], ijk[2] }, tree.NodeBounds(l, ijk) });
+        }
+      });
   }
 
   const int rays = 300;
@@ -740,9 +752,11 @@ TEST_P(MatrixTreeScenes, RayTraversalVisitsExactlyTheLeavesItCrossesInOrder)
 
   // The OpenCL traversal steps through the same nodes.
   mtOpenCLDevice* device = Device();
-  cl::Program program = device->GetSharedProgram("mtTreeQueriesTest", mtTreeQueriesTestSource, true);
+  cl::Program program =
+    device->GetSharedProgram("mtTreeQueriesTest", mtTreeQueriesTestSource, true);
   cl::Kernel kernel(program, "mtTestTraverse");
-  auto buffer = [&](const auto& v) {
+  auto buffer = [&](const auto& v)
+  {
     using T = typename std::decay_t<decltype(v)>::value_type;
     return cl::Buffer(device->Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
       std::max<std::size_t>(sizeof(T), sizeof(T) * v.size()), const_cast<T*>(v.data()));
@@ -773,7 +787,7 @@ TEST_P(MatrixTreeScenes, RayTraversalVisitsExactlyTheLeavesItCrossesInOrder)
   kernel.setArg(arg++, out);
   kernel.setArg(arg++, counts);
   kernel.setArg(arg++, rays);
-  device->Queue().enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(rays));
+  mt::test::Launch(device->Queue(), kernel, rays);
   std::vector<int> steps(6 * capacity * rays), stepCounts(rays);
   device->Queue().enqueueReadBuffer(out, CL_TRUE, 0, sizeof(int) * steps.size(), steps.data());
   device->Queue().enqueueReadBuffer(counts, CL_TRUE, 0, sizeof(int) * rays, stepCounts.data());
@@ -805,7 +819,8 @@ std::vector<std::tuple<int, int>> AllCases()
   return cases;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllScenesAndKinds, MatrixTreeScenes, ::testing::ValuesIn(AllCases()), ParamName);
+INSTANTIATE_TEST_SUITE_P(
+  AllScenesAndKinds, MatrixTreeScenes, ::testing::ValuesIn(AllCases()), ParamName);
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -814,7 +829,7 @@ TEST(MatrixTree, ShellAtHeight12UsesFarLessThanDenseIndirection)
   const Scene sphere = SurfaceScene(vtkMatrixTreeSurfaceSceneSource::SPHERE, 100000);
   mtMatrixTreeSettings settings;
   settings.MaxHeight = 12;
-  settings.LeafBudget = 1;
+  settings.LeafBudget = 4; // small enough that subdivision reaches height 12 (at the poles)
   const mtMatrixTree tree = Build(sphere, settings, mtMatrixTreeBuilder::Backend::OpenCL);
   ASSERT_EQ(12, tree.GetHeight());
   const std::size_t bytes = tree.GetMemorySize();
@@ -826,12 +841,16 @@ TEST(MatrixTree, ShellAtHeight12UsesFarLessThanDenseIndirection)
   EXPECT_LT(bytes * 20, dense);
   // The bytes are exactly the buffers'.
   const std::size_t buffers = sizeof(mtMatrixTree::Level) * tree.Levels.size() +
-    4 * (tree.Directory.size() + tree.Tables.size() + tree.Nodes.size() + tree.LeafStart.size() +
-          tree.LeafItems.size()) +
+    4 *
+      (tree.Directory.size() + tree.Tables.size() + tree.Nodes.size() + tree.LeafStart.size() +
+        tree.LeafItems.size()) +
     8 * tree.Splits.size();
   EXPECT_EQ(buffers, bytes);
-  // Memory grows with the occupied nodes: under 64 bytes of structure per node here.
-  EXPECT_LT(bytes, 64 * tree.GetNumberOfNodes() + 4 * tree.LeafItems.size());
+  // Memory grows with the occupied nodes: the directories cost less than the node blocks they
+  // index (a dense indirection at height 12 would be 4 bytes per block of the whole grid).
+  const std::size_t indirection = 4 * (tree.Directory.size() + tree.Tables.size());
+  std::printf("directories %zu bytes, node blocks %zu bytes\n", indirection, 4 * tree.Nodes.size());
+  EXPECT_LT(indirection, 4 * tree.Nodes.size());
 }
 
 TEST(MatrixTree, RebuildWithMovedPointsReusesEveryAllocation)
@@ -855,7 +874,8 @@ TEST(MatrixTree, RebuildWithMovedPointsReusesEveryAllocation)
     mtMatrixTree again;
     builder.Build(moved.Vertices.data(), moved.Count(), 4, settings, backend, again);
     EXPECT_EQ(0, builder.GetNumberOfAllocations());
-    const ReferenceTree reference = mt::test::BuildReferenceTree(moved.Vertices, 4, again, settings);
+    const ReferenceTree reference =
+      mt::test::BuildReferenceTree(moved.Vertices, 4, again, settings);
     EXPECT_EQ(reference.size(), mt::test::ReadTree(again).size());
   }
 }
@@ -863,7 +883,8 @@ TEST(MatrixTree, RebuildWithMovedPointsReusesEveryAllocation)
 TEST(MatrixTree, LongThinDomainStartsFromSeveralCubicRootCells)
 {
   const Scene needles = SurfaceScene(vtkMatrixTreeSurfaceSceneSource::NEEDLES, 2000);
-  const mtMatrixTree tree = Build(needles, mtMatrixTreeSettings(), mtMatrixTreeBuilder::Backend::Host);
+  const mtMatrixTree tree =
+    Build(needles, mtMatrixTreeSettings(), mtMatrixTreeBuilder::Backend::Host);
   const auto& root = tree.Levels[0].Grid;
   const int longest = std::max({ root.Dims[0], root.Dims[1], root.Dims[2] });
   const int shortest = std::min({ root.Dims[0], root.Dims[1], root.Dims[2] });

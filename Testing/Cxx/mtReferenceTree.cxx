@@ -23,7 +23,8 @@ void Corners(const double lo[3], const double hi[3], double corners[8][3])
 }
 
 // Whether all corners are strictly on the side `side` (+1 or -1) of the plane (a, b, c).
-bool CornersStrictly(const double* a, const double* b, const double* c, double corners[8][3], int side)
+bool CornersStrictly(
+  const double* a, const double* b, const double* c, double corners[8][3], int side)
 {
   for (int k = 0; k < 8; ++k)
   {
@@ -201,8 +202,8 @@ struct Recursion
     if (this->Tree.Kind == MT_GENERAL_KD_TREE)
     {
       std::vector<mt_u32> ids(items.begin(), items.end());
-      split =
-        mt::f64::mtChooseSplit(this->Local.data(), this->N, ids.data(), count, &box, parent.SplitAxis);
+      split = mt::f64::mtChooseSplit(
+        this->Local.data(), this->N, ids.data(), count, &box, parent.SplitAxis);
       node.Split = split;
     }
     const double margin = mtMatrixTreeBuilder::LevelMargin(this->Tree, level + 1, this->Settings);
@@ -295,20 +296,22 @@ ReferenceTree ReadTree(const mtMatrixTree& tree)
   ReferenceTree result;
   for (int level = 0; level < tree.GetNumberOfLevels(); ++level)
   {
-    tree.VisitNodes(level, [&](int l, const mt_i32 ijk[3], mt_i32 entry, mt_i32 slot) {
-      ReferenceNode& node = result[{ l, ijk[0], ijk[1], ijk[2] }];
-      node.Leaf = entry >= 0;
-      if (node.Leaf)
+    tree.VisitNodes(level,
+      [&](int l, const mt_i32 ijk[3], mt_i32 entry, mt_i32 slot)
       {
-        node.Items.assign(tree.LeafItems.begin() + tree.LeafStart[entry],
-          tree.LeafItems.begin() + tree.LeafStart[entry + 1]);
-        std::sort(node.Items.begin(), node.Items.end());
-      }
-      else if (tree.Kind == MT_GENERAL_KD_TREE)
-      {
-        node.Split = tree.Splits[slot];
-      }
-    });
+        ReferenceNode& node = result[{ l, ijk[0], ijk[1], ijk[2] }];
+        node.Leaf = entry >= 0;
+        if (node.Leaf)
+        {
+          node.Items.assign(tree.LeafItems.begin() + tree.LeafStart[entry],
+            tree.LeafItems.begin() + tree.LeafStart[entry + 1]);
+          std::sort(node.Items.begin(), node.Items.end());
+        }
+        else if (tree.Kind == MT_GENERAL_KD_TREE)
+        {
+          node.Split = tree.Splits[slot];
+        }
+      });
   }
   return result;
 }

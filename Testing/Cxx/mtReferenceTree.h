@@ -45,8 +45,8 @@ ReferenceTree BuildReferenceTree(const std::vector<double>& vertices, int vertic
 ReferenceTree ReadTree(const mtMatrixTree& tree);
 
 /** Exact: whether the closed box meets the triangle / tetrahedron (no rounding anywhere). */
-bool ExactBoxTriangleOverlap(const double lo[3], const double hi[3], const double* v0,
-  const double* v1, const double* v2);
+bool ExactBoxTriangleOverlap(
+  const double lo[3], const double hi[3], const double* v0, const double* v1, const double* v2);
 bool ExactBoxTetrahedronOverlap(const double lo[3], const double hi[3], const double* v0,
   const double* v1, const double* v2, const double* v3);
 bool ExactBoxPrimitiveOverlap(
