@@ -907,9 +907,11 @@ void mtMatrixTreeBuilder::ReleaseWorkingMemory()
 //------------------------------------------------------------------------------
 int mtMatrixTreeBuilder::AutomaticLeafBudget(int verticesPerPrimitive)
 {
-  // Point location tests every cell of a leaf; rays test a leaf's triangles until the closest
-  // hit, and step through several leaves: smaller leaves for triangles.
-  return verticesPerPrimitive == 4 ? 16 : 8;
+  // A cell around a vertex of a tetrahedral mesh meets the vertex's whole star (about 26
+  // tetrahedra in a Delaunay mesh); a smaller budget only refines around every vertex until the
+  // count stops falling, multiplying leaves and items. A vertex of a triangle mesh has about 6
+  // triangles. (The benchmark sweeps the budget against query speed.)
+  return verticesPerPrimitive == 4 ? 32 : 8;
 }
 
 //------------------------------------------------------------------------------

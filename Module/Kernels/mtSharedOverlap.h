@@ -33,6 +33,9 @@ typedef struct mtSeparatingAxes
   mt_real Max[22];
   int Edges;
   int Normals;
+  int EdgesProjected; /* edge axes are projected when a box first needs them */
+  int Pad0;
+  mt_real V[4][3]; /* the vertices, relative: for projecting the edge axes later */
 } mtSeparatingAxes;
 
 MT_FN void mtCross(const mt_real a[3], const mt_real b[3], mt_real out[3])
@@ -119,6 +122,25 @@ MT_FN void mtSeparatingAxesInit(
     mtCross(s->Edge[3], s->Edge[4], s->Normal[3]);
   }
   const mt_real(*cv)[3] = (const mt_real(*)[3])v;
+  for (int f = 0; f < s->Normals; ++f)
+  {
+    mtProjectPoints(s, 3 * s->Edges + f, s->Normal[f], cv, n);
+  }
+  for (int k = 0; k < n; ++k)
+  {
+    s->V[k][0] = v[k][0];
+    s->V[k][1] = v[k][1];
+    s->V[k][2] = v[k][2];
+  }
+  s->EdgesProjected = 0;
+  s->Pad0 = 0;
+}
+
+/* Projects the primitive on its edge axes (3 per edge). */
+MT_FN void mtProjectEdgeAxes(mtSeparatingAxes* s)
+{
+  const int n = s->Normals == 4 ? 4 : 3;
+  const mt_real(*cv)[3] = (const mt_real(*)[3])s->V;
   int k = 0;
   for (int e = 0; e < s->Edges; ++e)
   {
@@ -129,24 +151,29 @@ MT_FN void mtSeparatingAxesInit(
       mtProjectPoints(s, k++, axis, cv, n);
     }
   }
-  for (int f = 0; f < s->Normals; ++f)
-  {
-    mtProjectPoints(s, k++, s->Normal[f], cv, n);
-  }
+  s->EdgesProjected = 1;
 }
 
-/* Whether axis k (with direction `axis`) separates the primitive from the box of center c and
- * half-size h (relative to the origin). */
-MT_FN int mtAxisSeparates(
+/* How axis k (with direction `axis`) sees the primitive and the box of center c and half-size
+ * h (relative to the origin): 0 separated, 1 overlapping, 2 the box's projection inside the
+ * primitive's. */
+MT_FN int mtAxisClass(
   const mtSeparatingAxes* s, int k, const mt_real axis[3], const mt_real c[3], const mt_real h[3])
 {
   const mt_real center = axis[0] * c[0] + axis[1] * c[1] + axis[2] * c[2];
   const mt_real r = h[0] * MT_FABS(axis[0]) + h[1] * MT_FABS(axis[1]) + h[2] * MT_FABS(axis[2]);
-  return s->Min[k] > center + r || s->Max[k] < center - r;
+  if (s->Min[k] > center + r || s->Max[k] < center - r)
+  {
+    return 0;
+  }
+  return s->Min[k] <= center - r && center + r <= s->Max[k] ? 2 : 1;
 }
 
-/* Whether the closed box meets the primitive whose axes are `s`. */
-MT_FN int mtSeparatingAxesOverlap(const mtSeparatingAxes* s, const mtBounds* box)
+/* Whether the closed box meets the primitive whose axes are `s`. The face normals go first:
+ * they separate most often, and when the box lies inside all four faces' slabs of a
+ * tetrahedron it lies inside the tetrahedron, and the 18 edge axes need not be looked at (the
+ * common case deep in a tetrahedral mesh, where cells are smaller than the tetrahedra). */
+MT_FN int mtSeparatingAxesOverlap(mtSeparatingAxes* s, const mtBounds* box)
 {
   mt_real c[3];
   mt_real h[3];
@@ -161,6 +188,25 @@ MT_FN int mtSeparatingAxesOverlap(const mtSeparatingAxes* s, const mtBounds* box
     c[a] = (lo + hi) * (mt_real)0.5;
     h[a] = (hi - lo) * (mt_real)0.5;
   }
+  const int normals = 3 * s->Edges;
+  int inside = s->Normals == 4;
+  for (int f = 0; f < s->Normals; ++f)
+  {
+    const int seen = mtAxisClass(s, normals + f, s->Normal[f], c, h);
+    if (seen == 0)
+    {
+      return 0;
+    }
+    inside &= seen == 2;
+  }
+  if (inside)
+  {
+    return 1;
+  }
+  if (!s->EdgesProjected)
+  {
+    mtProjectEdgeAxes(s);
+  }
   int k = 0;
   for (int e = 0; e < s->Edges; ++e)
   {
@@ -168,17 +214,10 @@ MT_FN int mtSeparatingAxesOverlap(const mtSeparatingAxes* s, const mtBounds* box
     {
       mt_real axis[3];
       mtEdgeAxis(s->Edge[e], a, axis);
-      if (mtAxisSeparates(s, k++, axis, c, h))
+      if (mtAxisClass(s, k++, axis, c, h) == 0)
       {
         return 0;
       }
-    }
-  }
-  for (int f = 0; f < s->Normals; ++f)
-  {
-    if (mtAxisSeparates(s, k++, s->Normal[f], c, h))
-    {
-      return 0;
     }
   }
   return 1;

@@ -11,3 +11,5 @@ function (matrixtree_add_benchmark name)
 endfunction ()
 
 matrixtree_add_benchmark(BenchPrimitives SOURCES BenchPrimitives.cxx)
+matrixtree_add_benchmark(BenchMatrixTree SOURCES BenchMatrixTree.cxx
+  LIBRARIES MatrixTree::Filters VTK::FiltersGeneral VTK::CommonDataModel)
