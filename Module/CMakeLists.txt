@@ -3,6 +3,7 @@ include(MatrixTreeEmbed)
 vtk_module_find_package(PACKAGE OpenCL)
 
 set(classes
+  vtkMatrixTreeLocator
   vtkMatrixTreeOpenCLContext)
 
 # Shared host/device headers: compiled into host code (mtShared.h) and embedded as text for
@@ -13,13 +14,15 @@ set(shared_kernel_headers
   Kernels/mtSharedLevel.h
   Kernels/mtSharedOverlap.h
   Kernels/mtSharedTree.h
-  Kernels/mtSharedBuild.h)
+  Kernels/mtSharedBuild.h
+  Kernels/mtSharedQuery.h)
 
 # OpenCL programs of the library, embedded as text.
 set(kernels
   Kernels/mtScan.cl
   Kernels/mtRadixSort.cl
-  Kernels/mtBuild.cl)
+  Kernels/mtBuild.cl
+  Kernels/mtLocate.cl)
 
 set(embedded_sources)
 set(embedded_headers)

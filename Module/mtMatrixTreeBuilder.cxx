@@ -319,7 +319,6 @@ public:
     : Device(device)
     , Primitives(device)
     , Program(device.GetSharedProgram("mtBuild", mtBuildSource, useFloat64))
-    , WorkGroupSize(std::min<std::size_t>(64, device.Info().MaxWorkGroupSize))
   {
   }
 
@@ -398,11 +397,7 @@ public:
     int unused[] = { (this->SetArgument(kernel, index++, args), 0)... };
     (void)unused;
     kernel.setArg(index, static_cast<cl_long>(n));
-    // A fixed work-group size: PoCL compiles a kernel once per work-group size, and leaving the
-    // choice to the runtime gives a new size (and a compile) for many global sizes.
-    const std::size_t group = this->WorkGroupSize;
-    this->Device.Queue().enqueueNDRangeKernel(
-      kernel, cl::NullRange, cl::NDRange((n + group - 1) / group * group), cl::NDRange(group));
+    this->Device.Launch(kernel, n);
   }
 
   mt_u64 Scan(Array<mt_u32>& in, Array<mt_u32>& out, std::size_t n)
@@ -445,7 +440,6 @@ private:
   mtOpenCLDevice& Device;
   mtOpenCLPrimitives Primitives;
   cl::Program Program;
-  std::size_t WorkGroupSize;
   std::map<std::string, cl::Kernel> Kernels;
   std::map<std::string, DeviceArray<mt_u32>> PoolU32;
   std::map<std::string, DeviceArray<mt_i32>> PoolI32;

@@ -4,6 +4,7 @@
 #include "mtSharedLevelSource.h"
 #include "mtSharedOverlapSource.h"
 #include "mtSharedPreludeSource.h"
+#include "mtSharedQuerySource.h"
 #include "mtSharedRealSource.h"
 #include "mtSharedTreeSource.h"
 
@@ -276,6 +277,19 @@ cl::Program mtOpenCLDevice::GetSharedProgram(const std::string& name,
 }
 
 //------------------------------------------------------------------------------
+void mtOpenCLDevice::Launch(const cl::Kernel& kernel, std::size_t n) const
+{
+  if (n == 0)
+  {
+    return;
+  }
+  const std::size_t group =
+    std::min<std::size_t>(64, std::max<std::size_t>(1, this->DeviceInfo.MaxWorkGroupSize));
+  this->CLQueue.enqueueNDRangeKernel(
+    kernel, cl::NullRange, cl::NDRange((n + group - 1) / group * group), cl::NDRange(group));
+}
+
+//------------------------------------------------------------------------------
 int mtOpenCLDevice::GetNumberOfCompilations() const
 {
   std::lock_guard<std::mutex> lock(this->CacheMutex);
@@ -301,6 +315,7 @@ const std::string& mtSharedKernelSource()
       { "mtSharedOverlap.h", mtSharedOverlapSource },
       { "mtSharedTree.h", mtSharedTreeSource },
       { "mtSharedBuild.h", mtSharedBuildSource },
+      { "mtSharedQuery.h", mtSharedQuerySource },
     };
     std::string joined;
     for (const auto& part : parts)

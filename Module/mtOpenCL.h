@@ -99,6 +99,15 @@ public:
   cl::Program GetSharedProgram(const std::string& name, const std::string& kernelSource,
     bool useFloat64, const std::string& extraOptions = std::string());
 
+  /**
+   * Runs a 1-D kernel over n items (the kernel must skip ids >= n) in work-groups of a fixed
+   * size (64, or the device's maximum if smaller). PoCL compiles a kernel once per work-group
+   * size and runs a work-group's private memory on one thread's stack: letting the runtime pick
+   * the size recompiles for many global sizes, and a size it picks (4000 was seen) can overflow
+   * that stack.
+   */
+  void Launch(const cl::Kernel& kernel, std::size_t n) const;
+
   /** How many programs this device compiled (not served from the cache) so far. */
   int GetNumberOfCompilations() const;
 

@@ -22,8 +22,8 @@ constexpr std::size_t DeviceRadix = std::size_t(1) << DeviceRadixBits;
 constexpr int HostRadixBits = 8; // fewer passes; 256 counters per chunk stay in L1
 
 // Defaults by device type; see BenchPrimitives and the header for the measurements.
-constexpr std::size_t DefaultCPUWorkGroupSize = 256;
-constexpr int DefaultCPUItems = 16;
+constexpr std::size_t DefaultCPUWorkGroupSize = 8;
+constexpr int DefaultCPUItems = 128;
 constexpr std::size_t DefaultOtherWorkGroupSize = 256;
 constexpr int DefaultOtherItems = 8;
 
@@ -110,8 +110,8 @@ template <typename T>
 class Mapped
 {
 public:
-  Mapped(const cl::CommandQueue& queue, const cl::Buffer& buffer, cl_map_flags flags,
-    std::size_t count)
+  Mapped(
+    const cl::CommandQueue& queue, const cl::Buffer& buffer, cl_map_flags flags, std::size_t count)
     : Queue(queue)
     , Buffer(buffer)
   {
@@ -251,13 +251,14 @@ std::size_t HostCompact(const cl_uint* flags, cl_uint* outIndices, std::size_t n
   chunks.For(
     [&](std::size_t c)
     {
+      // Branch-free (random flags mispredict): every index is written at the next free slot
+      // and kept only if flagged; stopping at the chunk's end leaves later slots alone.
       std::size_t position = offsets[c];
-      for (std::size_t i = chunks.Begin(c); i < chunks.End(c); ++i)
+      const std::size_t end = offsets[c + 1];
+      for (std::size_t i = chunks.Begin(c); i < chunks.End(c) && position < end; ++i)
       {
-        if (flags[i] != 0)
-        {
-          outIndices[position++] = static_cast<cl_uint>(i);
-        }
+        outIndices[position] = static_cast<cl_uint>(i);
+        position += flags[i] != 0;
       }
     });
   return offsets.back();
@@ -312,11 +313,14 @@ void HostRadixSort(
     chunks.For(
       [&](std::size_t c)
       {
-        std::size_t* position = offsets.data() + c * radix;
+        // A local copy: the compiler need not reload it after every store through dst.
+        std::size_t position[radix];
+        std::copy(offsets.data() + c * radix, offsets.data() + (c + 1) * radix, position);
         for (std::size_t i = chunks.Begin(c); i < chunks.End(c); ++i)
         {
-          const std::size_t p = position[(srcKeys[i] >> shift) & mask]++;
-          dstKeys[p] = srcKeys[i];
+          const Key key = srcKeys[i];
+          const std::size_t p = position[(key >> shift) & mask]++;
+          dstKeys[p] = key;
           dstValues[p] = srcValues[i];
         }
       });
@@ -329,8 +333,7 @@ void HostRadixSort(
       [&](std::size_t c)
       {
         std::copy(srcKeys + chunks.Begin(c), srcKeys + chunks.End(c), keys + chunks.Begin(c));
-        std::copy(
-          srcValues + chunks.Begin(c), srcValues + chunks.End(c), values + chunks.Begin(c));
+        std::copy(srcValues + chunks.Begin(c), srcValues + chunks.End(c), values + chunks.Begin(c));
       });
   }
 }
@@ -464,8 +467,7 @@ struct mtOpenCLPrimitives::Internals
       const std::string options = "-cl-std=CL1.2 -DMT_WG=" + std::to_string(size) +
         " -DMT_ITEMS=" + std::to_string(items) + " -DMT_KEY=" + (keys64 ? "ulong" : "uint");
       cl::Program program = this->Device.GetProgram(name,
-        { "#line 1 \"mtScan.cl\"", mtScanSource, "#line 1 \"mtRadixSort.cl\"",
-          mtRadixSortSource },
+        { "#line 1 \"mtScan.cl\"", mtScanSource, "#line 1 \"mtRadixSort.cl\"", mtRadixSortSource },
         options);
       std::size_t kernelLimit = size;
       try
@@ -562,9 +564,27 @@ struct mtOpenCLPrimitives::Internals
   std::pair<bool, cl_uint> ReadStatus()
   {
     cl_uint status[2] = { 0, 0 };
-    this->Device.Queue().enqueueReadBuffer(
-      this->Status.Buffer, CL_TRUE, 0, sizeof(status), status);
+    this->Device.Queue().enqueueReadBuffer(this->Status.Buffer, CL_TRUE, 0, sizeof(status), status);
     return { status[0] != 0, status[1] };
+  }
+
+  std::size_t DeviceCompact(const cl::Buffer& flags, const cl::Buffer& outIndices, std::size_t n)
+  {
+    ProgramSet& set = this->Program(false);
+    const std::size_t blocks = DivUp(n, set.Block());
+    const cl::Buffer& counts =
+      this->BlockCounts.Ensure(this->Device.Context(), sizeof(cl_uint) * blocks);
+    set.CompactCount.setArg(0, flags);
+    set.CompactCount.setArg(1, counts);
+    set.CompactCount.setArg(2, static_cast<cl_ulong>(n));
+    this->Launch(set.CompactCount, blocks, set.WorkGroupSize);
+    this->EnqueueScan(set, counts, counts, blocks);
+    set.CompactScatter.setArg(0, flags);
+    set.CompactScatter.setArg(1, counts);
+    set.CompactScatter.setArg(2, outIndices);
+    set.CompactScatter.setArg(3, static_cast<cl_ulong>(n));
+    this->Launch(set.CompactScatter, blocks, set.WorkGroupSize);
+    return this->ReadStatus().second;
   }
 
   template <typename Key>
@@ -626,6 +646,12 @@ void mtOpenCLPrimitives::Internals::Sort(
   ProgramSet& set = this->Program(keys64);
   const cl::Context& context = this->Device.Context();
   const std::size_t blocks = DivUp(n, set.Block());
+  if (DeviceRadix * blocks > MaxElements)
+  {
+    throw mtOpenCLError("mtOpenCLPrimitives::SortPairs: " + std::to_string(blocks) +
+        " blocks make a histogram too large to scan; raise the work-group size or items",
+      CL_INVALID_VALUE);
+  }
   const cl::Buffer& histogram =
     this->Histogram.Ensure(context, sizeof(cl_uint) * DeviceRadix * blocks);
   const cl::Buffer* src[2] = { &keys, &values };
@@ -750,8 +776,28 @@ int mtOpenCLPrimitives::GetItemsPerWorkItem() const
 void mtOpenCLPrimitives::Prepare()
 {
   CallTimer timer(this->Impl->LastSeconds);
-  this->Impl->Program(false);
-  this->Impl->Program(true);
+  Internals& impl = *this->Impl;
+  impl.Program(false);
+  impl.Program(true);
+  // PoCL finishes compiling a kernel for its work-group size when it is first enqueued (about
+  // as long as the build): launch every kernel once, on a few elements.
+  try
+  {
+    constexpr std::size_t n = 2;
+    const cl_ulong zeros[n] = { 0, 0 };
+    cl::Buffer keys(impl.Device.Context(), CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR, sizeof(zeros),
+      const_cast<cl_ulong*>(zeros));
+    cl::Buffer values(impl.Device.Context(), CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR,
+      sizeof(zeros), const_cast<cl_ulong*>(zeros));
+    impl.EnqueueScan(impl.Programs[0], values, values, n);
+    impl.DeviceCompact(keys, values, n);
+    impl.Sort<cl_uint>(keys, values, n, 1, Backend::Device);
+    impl.Sort<cl_ulong>(keys, values, n, 1, Backend::Device);
+  }
+  catch (const cl::Error& e)
+  {
+    Fail("Prepare (first launch of the kernels)", e);
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -848,22 +894,7 @@ std::size_t mtOpenCLPrimitives::Compact(
       queue.finish();
       return count;
     }
-    Internals& impl = *this->Impl;
-    ProgramSet& set = impl.Program(false);
-    const std::size_t blocks = DivUp(n, set.Block());
-    const cl::Buffer& counts =
-      impl.BlockCounts.Ensure(impl.Device.Context(), sizeof(cl_uint) * blocks);
-    set.CompactCount.setArg(0, flags);
-    set.CompactCount.setArg(1, counts);
-    set.CompactCount.setArg(2, static_cast<cl_ulong>(n));
-    impl.Launch(set.CompactCount, blocks, set.WorkGroupSize);
-    impl.EnqueueScan(set, counts, counts, blocks);
-    set.CompactScatter.setArg(0, flags);
-    set.CompactScatter.setArg(1, counts);
-    set.CompactScatter.setArg(2, outIndices);
-    set.CompactScatter.setArg(3, static_cast<cl_ulong>(n));
-    impl.Launch(set.CompactScatter, blocks, set.WorkGroupSize);
-    return impl.ReadStatus().second;
+    return this->Impl->DeviceCompact(flags, outIndices, n);
   }
   catch (const cl::Error& e)
   {
@@ -896,7 +927,8 @@ void CheckSortArguments(const cl::Buffer& keys, const cl::Buffer& values, std::s
 } // namespace
 
 //------------------------------------------------------------------------------
-void mtOpenCLPrimitives::SortPairs(cl::Buffer& keys32, cl::Buffer& values, std::size_t n, int keyBits)
+void mtOpenCLPrimitives::SortPairs(
+  cl::Buffer& keys32, cl::Buffer& values, std::size_t n, int keyBits)
 {
   CallTimer timer(this->Impl->LastSeconds);
   const std::string what = "SortPairs of " + std::to_string(n) + " pairs by " +

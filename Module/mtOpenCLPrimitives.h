@@ -31,9 +31,10 @@
  * pay for the bits they have, not for 32 or 64. Each pass: (1) a 16-bucket histogram per block,
  * stored bucket-major (hist[digit * blocks + block]); (2) an exclusive scan of that matrix,
  * whose entries are then the global output position of each (digit, block); (3) a stable
- * scatter: inside a block, each work-item's per-digit counts form a 16 x W matrix that is scanned
- * in local memory, so an element's position is its block's digit offset plus the number of equal
- * digits before it in the block. Passes ping-pong between the caller's buffers and scratch
+ * scatter: each work-item counts its run's digits in a private array, and one group scan of the
+ * 16 counts (packed 16 bits each into a ulong4, so B < 65536) gives, for every digit, the equal
+ * digits in the runs before it; an element's position is its (digit, block) entry plus those
+ * plus the equal digits before it in its own run. Passes ping-pong between the caller's buffers and scratch
  * buffers owned by this object (grown on demand, kept for reuse until Release()); after an odd
  * number of passes the result is copied back, so the sort is in place for the caller. 32- and
  * 64-bit keys share one kernel source compiled twice (-DMT_KEY=uint / ulong). A pass of fewer
@@ -42,16 +43,23 @@
  * debug builds (mtOpenCLError, CL_INVALID_VALUE).
  *
  * **Host backend.** The same algorithms on the host, on the buffers mapped into host memory
- * (zero-copy on a CPU device): chunked two-pass scan and compaction, and a stable LSD radix sort
- * with 8-bit digits, parallel over chunks with vtkSMPTools (TBB). vtkSMPTools::Sort is not
- * stable, hence the radix sort. The host sort also skips a pass whose digits are all equal (its
- * histogram shows it for free).
+ * (zero-copy on a CPU device): chunked two-pass scan and (branch-free) compaction, and a stable
+ * LSD radix sort with 8-bit digits (fewer passes; 4- to 7-bit digits, interleaved pairs and
+ * write-combining buffers measured slower here), parallel over a few chunks per thread with
+ * vtkSMPTools (TBB). vtkSMPTools::Sort is not stable, hence the radix sort. The host sort also
+ * skips a pass whose digits are all equal (its histogram shows it for free).
  *
- * **Auto.** Backend::Auto is Host on a CPU device and Device otherwise. Measured on PoCL here
- * (2 cores, BenchPrimitives, 1M-16M elements, see its output in the project notes): the host
- * was faster than the PoCL kernels for every primitive and size, by about 2-4x for the scans
- * and 2-3x for the sorts, in line with DESIGN.md. On a GPU the kernels avoid the transfers
- * that mapping costs there.
+ * **Auto.** Backend::Auto is Host on a CPU device and Device otherwise. Measured with
+ * BenchPrimitives on PoCL here (2 cores, pthread device; best of 9 samples at 1M, 4M and 16M
+ * elements): the host scan and compaction are 1.5-2.8x faster than the kernels; the host sort is
+ * 1.4-1.7x faster at 1M, level at 4M (the kernels up to 11% ahead with 32-bit keys, behind with
+ * 64-bit keys; within the noise of this shared machine) and 7-18% faster at 16M (32-bit keys by
+ * 24 or 32 bits, 64-bit keys by 40 bits: 40-170M pairs/s either way, 5-14x std::stable_sort).
+ * DESIGN.md's 2-5x thus holds for scan and compaction, not for the sort once its kernels use
+ * small work-groups with long runs (8 x 128, measured best; 256 x 16 was 2-4x slower). The host
+ * also needs no kernel compilation, about 2 s on a cold PoCL cache (0.7 s build, 1.3 s first
+ * launch). On a GPU the kernels avoid the transfers that mapping costs there (not measured
+ * here: no GPU).
  *
  * All calls are synchronous: when one returns, its results are in the buffers (the in-order
  * queue of the device is finished). Failures throw mtOpenCLError naming the primitive, the
@@ -101,8 +109,9 @@ public:
    * rounded down to a power of two and reduced to what the device, the kernels and the local
    * memory allow; items per work-item are clamped to [1, 256] and so that a block holds fewer
    * than 65536 elements (the sort counts a block's digits in 16 bits). Changing them rebuilds the
-   * programs on next use. Defaults (measured with BenchPrimitives on PoCL here): 256 work-items
-   * x 16 items on a CPU device; 256 x 8 on other devices (not measured here).
+   * programs on next use. Defaults: 8 work-items x 128 items on a CPU device (measured best with
+   * `BenchPrimitives --tune` on PoCL here); 256 x 8 on other devices (a usual GPU shape, not
+   * measured here).
    */
   void SetWorkGroupSize(std::size_t size);
   void SetItemsPerWorkItem(int items);
@@ -115,7 +124,10 @@ public:
   int GetItemsPerWorkItem() const;
   ///@}
 
-  /** Builds the device programs now (otherwise on first use), so later timings exclude it. */
+  /**
+   * Builds the device programs and launches each kernel once now (otherwise that happens on
+   * first use), so that later timings exclude compilation.
+   */
   void Prepare();
 
   /**

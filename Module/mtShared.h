@@ -24,6 +24,7 @@ typedef float mt_real;
 #include "Kernels/mtSharedOverlap.h"
 #include "Kernels/mtSharedTree.h"
 #include "Kernels/mtSharedBuild.h"
+#include "Kernels/mtSharedQuery.h"
 } // namespace f32
 
 namespace f64
@@ -33,6 +34,7 @@ typedef double mt_real;
 #include "Kernels/mtSharedOverlap.h"
 #include "Kernels/mtSharedTree.h"
 #include "Kernels/mtSharedBuild.h"
+#include "Kernels/mtSharedQuery.h"
 } // namespace f64
 } // namespace mt
 // clang-format on

@@ -68,6 +68,8 @@ matrixtree_add_gtest(TestSharedHeaders
   SOURCES Cxx/TestSharedHeaders.cxx
   KERNELS Cxx/Kernels/mtSharedHeadersTest.cl)
 matrixtree_add_gtest(TestTetGenMesher SOURCES Cxx/TestTetGenMesher.cxx)
+matrixtree_add_gtest(TestMatrixTreeLocator SOURCES Cxx/TestMatrixTreeLocator.cxx
+  LIBRARIES VTK::FiltersGeneral VTK::FiltersModeling TIMEOUT 1200)
 matrixtree_add_gtest(TestOpenCLPrimitives SOURCES Cxx/TestOpenCLPrimitives.cxx TIMEOUT 1200)
 matrixtree_add_gtest(TestMatrixTree
   SOURCES Cxx/TestMatrixTree.cxx

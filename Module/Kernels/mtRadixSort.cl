@@ -12,9 +12,10 @@
  * [t * MT_ITEMS, (t + 1) * MT_ITEMS) and is placed after the runs of t' < t.
  *
  * A work-item counts its run's digits in a private array; the 16 counts, packed 16 bits each
- * into a ulong4, go through one group scan, which ranks all digits at once with neither local
- * atomics nor a 16 x MT_WG rank matrix (both measured slower on PoCL). A block's count of one
- * digit must then fit in 16 bits: MT_BLOCK < 65536 (the host ensures it).
+ * into a ulong4, go through one group scan, which ranks all digits at once (local atomics, a
+ * 16 x MT_WG rank matrix in local memory and counts packed in registers were tried and measured
+ * slower on PoCL). A block's count of one digit must then fit in 16 bits: MT_BLOCK < 65536 (the
+ * host ensures it).
  */
 
 #define MT_RADIX 16
@@ -65,7 +66,7 @@ static inline void mtUnpack(ulong4 packed, uint counts[MT_RADIX])
 }
 
 /* The 16 digit counts of each block, bucket-major. */
-__kernel void mtRadixHistogram(__global const MT_KEY* keys, __global uint* hist, const ulong n,
+MT_KERNEL void mtRadixHistogram(__global const MT_KEY* keys, __global uint* hist, const ulong n,
   const uint shift, const uint mask, const uint blocks)
 {
   __local ulong4 scratch[MT_WG];
@@ -85,7 +86,7 @@ __kernel void mtRadixHistogram(__global const MT_KEY* keys, __global uint* hist,
  * of (d, block), plus the elements of digit d in the runs of earlier work-items (the group scan
  * of the packed counts), plus those before it in its own run.
  */
-__kernel void mtRadixScatter(__global const MT_KEY* keysIn, __global const uint* valuesIn,
+MT_KERNEL void mtRadixScatter(__global const MT_KEY* keysIn, __global const uint* valuesIn,
   __global MT_KEY* keysOut, __global uint* valuesOut, __global const uint* offsets, const ulong n,
   const uint shift, const uint mask, const uint blocks)
 {

@@ -13,6 +13,9 @@
 
 #define MT_BLOCK ((size_t)MT_WG * (size_t)MT_ITEMS)
 
+/* Every kernel runs with work-groups of exactly MT_WG: the compiler may specialize for it. */
+#define MT_KERNEL __kernel __attribute__((reqd_work_group_size(MT_WG, 1, 1)))
+
 /*
  * Exclusive scan of one value per work-item across the work-group: the work-efficient up-sweep /
  * down-sweep (Blelloch) over MT_WG entries of local memory. Returns the item's prefix and the
@@ -74,7 +77,7 @@ static inline size_t mtItemBegin(void)
  * meaningless, and the host throws). The top level (one block) writes the grand total to
  * status[1]. in == out is allowed: a work-item reads its run into registers before writing it.
  */
-__kernel void mtScanBlocks(__global const uint* in, __global uint* out, __global uint* blockSums,
+MT_KERNEL void mtScanBlocks(__global const uint* in, __global uint* out, __global uint* blockSums,
   __global uint* status, const ulong n, const int isTop)
 {
   __local ulong scratch[MT_WG];
@@ -117,7 +120,7 @@ __kernel void mtScanBlocks(__global const uint* in, __global uint* out, __global
 }
 
 /* Adds each block's scanned offset to its elements (the downward half of a multi-level scan). */
-__kernel void mtScanAddOffsets(__global uint* out, __global const uint* offsets, const ulong n)
+MT_KERNEL void mtScanAddOffsets(__global uint* out, __global const uint* offsets, const ulong n)
 {
   const uint add = offsets[get_group_id(0)];
   const size_t begin = mtItemBegin();
@@ -153,7 +156,7 @@ static inline uint mtCountFlags(__global const uint* flags, size_t begin, ulong 
 }
 
 /* Compaction, pass 1: the number of nonzero flags of each block. */
-__kernel void mtCompactCount(__global const uint* flags, __global uint* blockCounts, const ulong n)
+MT_KERNEL void mtCompactCount(__global const uint* flags, __global uint* blockCounts, const ulong n)
 {
   __local uint scratch[MT_WG];
   uint mask;
@@ -167,7 +170,7 @@ __kernel void mtCompactCount(__global const uint* flags, __global uint* blockCou
 }
 
 /* Compaction, pass 2: each block writes its flagged indices from its scanned offset on, in order. */
-__kernel void mtCompactScatter(__global const uint* flags, __global const uint* blockOffsets,
+MT_KERNEL void mtCompactScatter(__global const uint* flags, __global const uint* blockOffsets,
   __global uint* outIndices, const ulong n)
 {
   __local uint scratch[MT_WG];

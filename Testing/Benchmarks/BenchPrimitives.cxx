@@ -167,12 +167,13 @@ void BenchStdStableSort(benchmark::State& state, std::size_t n, int keyBits)
 template <typename F>
 void Register(const std::string& name, F&& f)
 {
-  // With --benchmark_repetitions, "min" is the figure least disturbed by other load.
+  // With --benchmark_repetitions, "min" is the time least disturbed by other load (its
+  // items_per_second is the lowest rate of the repetitions, not the rate of the fastest one).
   benchmark::RegisterBenchmark(name.c_str(), std::forward<F>(f))
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
-    ->ComputeStatistics("min",
-      [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
+    ->ComputeStatistics(
+      "min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
 }
 
 void RegisterTable()
@@ -182,12 +183,11 @@ void RegisterTable()
   {
     for (Backend b : { Backend::Device, Backend::Host })
     {
-      const std::string suffix = std::string("/") + mtOpenCLPrimitives::GetBackendName(b) + "/" +
-        SizeName(n);
-      Register("Scan" + suffix,
-        [n, b](benchmark::State& s) { BenchScan(s, n, &Primitives(b)); });
-      Register("Compact" + suffix,
-        [n, b](benchmark::State& s) { BenchCompact(s, n, &Primitives(b)); });
+      const std::string suffix =
+        std::string("/") + mtOpenCLPrimitives::GetBackendName(b) + "/" + SizeName(n);
+      Register("Scan" + suffix, [n, b](benchmark::State& s) { BenchScan(s, n, &Primitives(b)); });
+      Register(
+        "Compact" + suffix, [n, b](benchmark::State& s) { BenchCompact(s, n, &Primitives(b)); });
       Register("Sort32/24bit" + suffix,
         [n, b](benchmark::State& s) { BenchSort<cl_uint>(s, n, 24, &Primitives(b)); });
       Register("Sort32/32bit" + suffix,
@@ -196,8 +196,8 @@ void RegisterTable()
         [n, b](benchmark::State& s) { BenchSort<cl_ulong>(s, n, 40, &Primitives(b)); });
     }
     const std::string suffix = "/StdStableSort/" + SizeName(n);
-    Register("Sort32/24bit" + suffix,
-      [n](benchmark::State& s) { BenchStdStableSort<cl_uint>(s, n, 24); });
+    Register(
+      "Sort32/24bit" + suffix, [n](benchmark::State& s) { BenchStdStableSort<cl_uint>(s, n, 24); });
     Register("Sort64/40bit" + suffix,
       [n](benchmark::State& s) { BenchStdStableSort<cl_ulong>(s, n, 40); });
   }
@@ -206,28 +206,43 @@ void RegisterTable()
 void RegisterTuning()
 {
   const std::size_t n = std::size_t(4) << 20;
-  for (std::size_t wg : { 16, 64, 256, 1024 })
+  for (std::size_t wg : { 1, 4, 8, 16, 64, 256 })
   {
-    for (int items : { 8, 16, 32, 64 })
+    for (int items : { 16, 32, 64, 128, 256 })
     {
-      const std::string suffix = "/Device/wg" + std::to_string(wg) + "/items" +
-        std::to_string(items) + "/" + SizeName(n);
+      const std::string suffix =
+        "/Device/wg" + std::to_string(wg) + "/items" + std::to_string(items) + "/" + SizeName(n);
       Register("Tune/Scan" + suffix,
         [=](benchmark::State& s) { BenchScan(s, n, &Primitives(Backend::Device, wg, items)); });
       Register("Tune/Compact" + suffix,
         [=](benchmark::State& s) { BenchCompact(s, n, &Primitives(Backend::Device, wg, items)); });
-      Register("Tune/Sort32/32bit" + suffix, [=](benchmark::State& s)
+      Register("Tune/Sort32/32bit" + suffix,
+        [=](benchmark::State& s)
         { BenchSort<cl_uint>(s, n, 32, &Primitives(Backend::Device, wg, items)); });
     }
   }
 }
 
-// Seconds to build the programs through a new primitives object on `device`.
-double CompileSeconds(mtOpenCLDevice& device)
+// Seconds of Prepare() (build, and first launch of every kernel: PoCL finishes compiling a
+// kernel for its work-group size when it is first enqueued) through a new primitives object on
+// `device`, and seconds of the first calls after that (no compilation left: about 0).
+std::pair<double, double> CompileSeconds(mtOpenCLDevice& device)
 {
   mtOpenCLPrimitives p(device);
+  p.SetBackend(Backend::Device);
   p.Prepare();
-  return p.GetLastSeconds();
+  const double build = p.GetLastSeconds();
+  const std::size_t n = 4096;
+  const auto start = Clock::now();
+  cl::Buffer a(device.Context(), CL_MEM_READ_WRITE, sizeof(cl_ulong) * n);
+  cl::Buffer b(device.Context(), CL_MEM_READ_WRITE, sizeof(cl_uint) * n);
+  device.Queue().enqueueFillBuffer(a, cl_uint(1), 0, sizeof(cl_ulong) * n);
+  device.Queue().enqueueFillBuffer(b, cl_uint(0), 0, sizeof(cl_uint) * n);
+  p.ExclusiveScan(b, b, n);
+  p.Compact(a, b, n);
+  p.SortPairs(a, b, n, 32);
+  p.SortPairs64(a, b, n, 64);
+  return { build, std::chrono::duration<double>(Clock::now() - start).count() };
 }
 } // namespace
 
@@ -269,8 +284,8 @@ int main(int argc, char** argv)
   int status = 0;
   try
   {
-    const double cold = CompileSeconds(*TheDevice);
-    double warm = -1.0;
+    const auto cold = CompileSeconds(*TheDevice);
+    std::pair<double, double> warm(-1.0, -1.0);
     const auto devices = mtOpenCLDevice::Enumerate();
     const int index = TheDevice->Info().Index;
     if (index >= 0 && index < static_cast<int>(devices.size()))
@@ -279,19 +294,22 @@ int main(int argc, char** argv)
       mtOpenCLDevice fresh(devices[index].first, devices[index].second, index);
       warm = CompileSeconds(fresh);
     }
-    const double cached = CompileSeconds(*TheDevice);
+    const auto cached = CompileSeconds(*TheDevice);
     mtOpenCLPrimitives probe(*TheDevice);
     std::printf("device: %s\n", TheDevice->Info().Describe().c_str());
     std::printf("tunables: work-group size %zu, items per work-item %d; Auto = %s\n",
       probe.GetWorkGroupSize(), probe.GetItemsPerWorkItem(),
       mtOpenCLPrimitives::GetBackendName(probe.Resolve()));
-    std::printf("compile of both programs (32- and 64-bit keys): cold %.3f s (POCL_CACHE_DIR %s), "
-                "warm %.3f s (PoCL disk cache, new context), cached %.6f s (in process)\n",
-      cold, ownCache.empty() ? "set by the caller" : "fresh", warm, cached);
+    std::printf("programs for 32- and 64-bit keys, Prepare() + first calls after it:\n"
+                "  cold   %.3f s + %.3f s (POCL_CACHE_DIR %s)\n"
+                "  warm   %.3f s + %.3f s (PoCL disk cache, new context)\n"
+                "  cached %.6f s + %.3f s (in process)\n",
+      cold.first, cold.second, ownCache.empty() ? "set by the caller" : "fresh", warm.first,
+      warm.second, cached.first, cached.second);
     std::fflush(stdout);
-    benchmark::AddCustomContext("compile_cold_s", std::to_string(cold));
-    benchmark::AddCustomContext("compile_warm_s", std::to_string(warm));
-    benchmark::AddCustomContext("compile_cached_s", std::to_string(cached));
+    benchmark::AddCustomContext("compile_cold_s", std::to_string(cold.first + cold.second));
+    benchmark::AddCustomContext("compile_warm_s", std::to_string(warm.first + warm.second));
+    benchmark::AddCustomContext("compile_cached_s", std::to_string(cached.first + cached.second));
 
     RegisterTable();
     if (tune)

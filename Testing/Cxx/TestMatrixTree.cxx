@@ -544,7 +544,7 @@ TEST_P(MatrixTreeScenes, LeafFindingEqualsBruteForceOnHostAndDevice)
   kernel.setArg(arg++, bp);
   kernel.setArg(arg++, out);
   kernel.setArg(arg++, count);
-  mt::test::Launch(device->Queue(), kernel, count);
+  device->Launch(kernel, count);
   std::vector<int> fromDevice(host.size());
   device->Queue().enqueueReadBuffer(out, CL_TRUE, 0, sizeof(int) * host.size(), fromDevice.data());
   EXPECT_TRUE(fromDevice == host);
@@ -787,7 +787,7 @@ TEST_P(MatrixTreeScenes, RayTraversalVisitsExactlyTheLeavesItCrossesInOrder)
   kernel.setArg(arg++, out);
   kernel.setArg(arg++, counts);
   kernel.setArg(arg++, rays);
-  mt::test::Launch(device->Queue(), kernel, rays);
+  device->Launch(kernel, rays);
   std::vector<int> steps(6 * capacity * rays), stepCounts(rays);
   device->Queue().enqueueReadBuffer(out, CL_TRUE, 0, sizeof(int) * steps.size(), steps.data());
   device->Queue().enqueueReadBuffer(counts, CL_TRUE, 0, sizeof(int) * rays, stepCounts.data());

@@ -77,8 +77,7 @@ std::vector<T> Download(const cl::Buffer& buffer, std::size_t n, bool* guardInta
   Device().Queue().enqueueReadBuffer(buffer, CL_TRUE, 0, sizeof(T) * all.size(), all.data());
   if (guardIntact)
   {
-    *guardIntact =
-      std::all_of(all.begin() + n, all.end(), [](T v) { return v == Sentinel<T>(); });
+    *guardIntact = std::all_of(all.begin() + n, all.end(), [](T v) { return v == Sentinel<T>(); });
   }
   all.resize(n);
   return all;
@@ -240,7 +239,8 @@ protected:
     bool guardIntact = false;
     std::vector<cl_uint> out = Download<cl_uint>(output, n, &guardIntact);
     EXPECT_TRUE(guardIntact) << "n = " << n << ": a write past the end";
-    EXPECT_TRUE(std::all_of(out.begin() + count, out.end(), [](cl_uint v) { return v == Sentinel32; }))
+    EXPECT_TRUE(
+      std::all_of(out.begin() + count, out.end(), [](cl_uint v) { return v == Sentinel32; }))
       << "n = " << n << ": a write past the count";
     out.resize(count);
     EXPECT_EQ("", FirstDifference(out, expected)) << "n = " << n;
@@ -413,8 +413,8 @@ TEST_P(OpenCLPrimitives, RadixSortOf16MPairsMatchesStdStableSortWithDuplicateKey
 TEST_P(OpenCLPrimitives, RadixSortOf16MPairsWith24BitKeysMatchesStdStableSort)
 {
   // 16M keys over 2^24 values: a third of them duplicates.
-  const auto c = CachedSortCase<cl_uint>(
-    "16M 24-bit keys", [] { return RandomKeys<cl_uint>(Largest, 24, 33); });
+  const auto c =
+    CachedSortCase<cl_uint>("16M 24-bit keys", [] { return RandomKeys<cl_uint>(Largest, 24, 33); });
   this->CheckSort(*c, 24);
 }
 
@@ -609,7 +609,8 @@ TEST(OpenCLPrimitivesDevice, ResultsDoNotDependOnWorkGroupSizeOrItemsPerWorkItem
     cl::Buffer scanBuffer = Upload(scanIn);
     EXPECT_EQ(scanExpected.back() + scanIn.back(), p.ExclusiveScan(scanBuffer, scanBuffer, n));
     const std::vector<cl_uint> scanOut = Download<cl_uint>(scanBuffer, n);
-    EXPECT_EQ("", FirstDifference(scanOut, std::vector<cl_uint>(scanExpected.begin(), scanExpected.end())))
+    EXPECT_EQ(
+      "", FirstDifference(scanOut, std::vector<cl_uint>(scanExpected.begin(), scanExpected.end())))
       << label;
 
     cl::Buffer flagBuffer = Upload(flags);

@@ -67,7 +67,7 @@ void RunSquareKernel(bool useFloat64)
   kernel.setArg(0, input);
   kernel.setArg(1, output);
   kernel.setArg(2, n);
-  mt::test::Launch(device->Queue(), kernel, n);
+  device->Launch(kernel, n);
   device->Queue().enqueueReadBuffer(output, CL_TRUE, 0, sizeof(Real) * n, out.data());
   int wrong = 0;
   for (int i = 0; i < n; ++i)

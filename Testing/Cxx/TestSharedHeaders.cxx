@@ -263,7 +263,7 @@ void CompareLevelArithmetic()
     kernel.setArg(arg++, *buffer);
   }
   kernel.setArg(arg++, NumberOfCases);
-  mt::test::Launch(Device().Queue(), kernel, NumberOfCases);
+  Device().Launch(kernel, NumberOfCases);
 
   EXPECT_EQ(0u, CountBitDifferences(index, Download<int>(outIndex, index.size())));
   EXPECT_EQ(0u, CountBitDifferences(bounds, Download<Real>(outBounds, bounds.size())));
@@ -493,7 +493,7 @@ void CompareOverlapTests()
   kernel.setArg(3, out);
   kernel.setArg(4, cross);
   kernel.setArg(5, NumberOfCases);
-  mt::test::Launch(Device().Queue(), kernel, NumberOfCases);
+  Device().Launch(kernel, NumberOfCases);
   EXPECT_EQ(0u, CountBitDifferences(host, Download<int>(out, host.size())));
   EXPECT_EQ(0u, CountBitDifferences(hostCross, Download<Real>(cross, hostCross.size())));
 }

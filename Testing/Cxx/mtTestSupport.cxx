@@ -14,13 +14,6 @@ std::string BaselineDirectory()
   return MATRIXTREE_BASELINE_DIR;
 }
 
-void Launch(const cl::CommandQueue& queue, const cl::Kernel& kernel, std::size_t n)
-{
-  const std::size_t group = 64;
-  queue.enqueueNDRangeKernel(
-    kernel, cl::NullRange, cl::NDRange((n + group - 1) / group * group), cl::NDRange(group));
-}
-
 void ErrorRecorder::Execute(vtkObject*, unsigned long event, void* data)
 {
   const char* text = static_cast<const char*>(data);

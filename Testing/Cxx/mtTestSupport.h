@@ -5,8 +5,6 @@
 #ifndef mtTestSupport_h
 #define mtTestSupport_h
 
-#include "mtOpenCL.h"
-
 #include "vtkCommand.h"
 #include "vtkObject.h"
 #include "vtkSmartPointer.h"
@@ -23,12 +21,6 @@ std::string OutputDirectory();
 /** The committed image baselines (source tree: Testing/Baselines). */
 std::string BaselineDirectory();
 
-/**
- * Runs a 1-D kernel over n items in work-groups of 64 (the kernel must skip ids >= n). PoCL runs
- * a work-group's private memory on one thread's stack, and a work-group size it picks itself
- * (4000 was seen) can overflow that stack for kernels with large private records.
- */
-void Launch(const cl::CommandQueue& queue, const cl::Kernel& kernel, std::size_t n);
 
 /**
  * Records the error and warning events of the VTK objects it watches, so tests can assert that

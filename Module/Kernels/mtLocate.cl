@@ -1,0 +1,86 @@
+/*
+ * mtLocate.cl — the locator's batch queries: point location in tetrahedra, first hits of rays
+ * on triangles. Each work-item runs the shared query of mtSharedQuery.h for one point or ray,
+ * exactly as the host does; compiled for float and for double (MT_USE_DOUBLE).
+ */
+
+#define MT_TREE_ARGUMENTS                                                                          \
+  __global const mtTreeLevel *levels, __global const int *directory, __global const int *tables,   \
+    __global const int *nodes, __global const mt_real *splits, __global const int *leafStart,      \
+    __global const int *leafItems, int numberOfLevels, int kind, int blockBits, int superBits
+
+#define MT_TREE_VIEW                                                                               \
+  mtTreeView tree;                                                                                 \
+  tree.Levels = levels;                                                                            \
+  tree.Directory = directory;                                                                      \
+  tree.Tables = tables;                                                                            \
+  tree.Nodes = nodes;                                                                              \
+  tree.Splits = splits;                                                                            \
+  tree.LeafStart = leafStart;                                                                      \
+  tree.LeafItems = leafItems;                                                                      \
+  tree.NumberOfLevels = numberOfLevels;                                                            \
+  tree.Kind = kind;                                                                                \
+  tree.BlockBits = blockBits;                                                                      \
+  tree.SuperBits = superBits;
+
+/* Adds a work-item's counters to the batch totals (lookups, primitive tests). */
+MT_FN void mtAddCounters(__global int* totals, const mtTraversalCounters* c)
+{
+  atomic_add(totals, c->Lookups);
+  atomic_add(totals + 1, c->PrimitiveTests);
+}
+
+/* Point location. Point i of the batch is points[3 * index[i]] when `indexed`, else points[3 i];
+ * its result (a primitive, MT_LOCATE_NONE or MT_LOCATE_UNCERTAIN) goes to result[i]. */
+__kernel void mtLocatePointsKernel(MT_TREE_ARGUMENTS, __global const mt_real* geometry,
+  __global const mt_real* points, __global const int* index, int indexed, mt_real inputError,
+  int certify, __global int* result, __global int* totals, long n)
+{
+  const long i = (long)get_global_id(0);
+  if (i >= n)
+  {
+    return;
+  }
+  MT_TREE_VIEW
+  const long at = indexed ? (long)index[i] : i;
+  const mt_real p[3] = { points[3 * at], points[3 * at + 1], points[3 * at + 2] };
+  mtTraversalCounters c = { 0, 0, 0, 0 };
+  result[i] = mtLocatePoint(&tree, geometry, p, inputError, certify, &c);
+  mtAddCounters(totals, &c);
+}
+
+/* First hits. Ray i: origin rays[9 at..], direction [+3], reciprocal direction [+6] (the host
+ * computes reciprocals). Outputs: primitive (-1: none) and t; with `certify`, a hit closer to an
+ * edge of its triangle than `edgeMargin` (in barycentric terms) is reported as -2: the caller
+ * decides it again in double. */
+__kernel void mtIntersectRaysKernel(MT_TREE_ARGUMENTS, __global const mt_real* geometry,
+  __global const mt_real* rays, __global const int* index, int indexed, mt_real tMax, int certify,
+  mt_real edgeMargin, __global int* result, __global mt_real* t, __global int* totals, long n)
+{
+  const long i = (long)get_global_id(0);
+  if (i >= n)
+  {
+    return;
+  }
+  MT_TREE_VIEW
+  const long at = indexed ? (long)index[i] : i;
+  __global const mt_real* r = rays + 9 * at;
+  const mt_real org[3] = { r[0], r[1], r[2] };
+  const mt_real dir[3] = { r[3], r[4], r[5] };
+  const mt_real inv[3] = { r[6], r[7], r[8] };
+  mtTraversalCounters c = { 0, 0, 0, 0 };
+  mtRayHit hit;
+  mtRayFirstHit(&tree, geometry, org, dir, inv, (mt_real)0, tMax, &hit, &c);
+  int primitive = hit.Primitive;
+  if (certify && primitive >= 0)
+  {
+    const mt_real w = (mt_real)1 - hit.U - hit.V;
+    if (hit.U < edgeMargin || hit.V < edgeMargin || w < edgeMargin)
+    {
+      primitive = -2;
+    }
+  }
+  result[i] = primitive;
+  t[i] = hit.T;
+  mtAddCounters(totals, &c);
+}

@@ -1,0 +1,327 @@
+/*
+ * mtSharedQuery.h — the locator's per-query work: point in tetrahedron, ray against triangle.
+ *
+ * Precision-dependent shared code (see mtSharedLevel.h for how it is included).
+ *
+ * Certified predicates (DESIGN.md section 5). Inputs are local coordinates, themselves rounded
+ * from the global ones by at most `inputError` per coordinate. An orientation determinant is
+ * computed the plain way together with a bound on its error: Shewchuk's first-stage bound for
+ * the rounding of the computation, (7 + 56 u) u * permanent, plus the effect of the input
+ * rounding, 40 M^2 inputError (M the largest coordinate difference: every one of the 6 triple
+ * products moves by at most 3 M^2 times twice the error of a difference). A sign beyond the bound
+ * is certain; otherwise the caller decides again: in double, then with exact predicates on the
+ * global coordinates (mtExactPredicates, host only).
+ *
+ * Tetrahedra are stored positively oriented (VTK's convention: Shewchuk's orient3d(v0, v1, v2, v3)
+ * is negative). The closed tetrahedron holds p iff each of the four determinants with one vertex
+ * replaced by p is negative or zero.
+ *
+ * Ties: a point on a face shared by several cells belongs to the one of smallest id. Leaves list
+ * their primitives in increasing id order, so the first cell that holds the point, with no
+ * undecided cell before it, is the answer.
+ */
+
+#define MT_INSIDE 1
+#define MT_OUTSIDE_CELL 0
+#define MT_UNCERTAIN (-1)
+
+#define MT_LOCATE_NONE (-1)      /* no cell holds the point (certified) */
+#define MT_LOCATE_UNCERTAIN (-2) /* decide again at a higher precision */
+
+/* The unit roundoff of mt_real. */
+MT_FN mt_real mtUnitRoundoff(void)
+{
+  return sizeof(mt_real) == 8 ? (mt_real)1.1102230246251565e-16 : (mt_real)5.9604644775390625e-8;
+}
+
+/* Shewchuk's orient3d(a, b, c, d) with a certificate: +1 or -1 when the sign is certain, 0 when
+ * it is not (including an exact zero). */
+MT_FN int mtOrient3dCertified(const mt_real a[3], const mt_real b[3], const mt_real c[3],
+  const mt_real d[3], mt_real inputError, mt_real* value)
+{
+  const mt_real adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
+  const mt_real ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+  const mt_real adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
+  const mt_real bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  const mt_real cdxady = cdx * ady, adxcdy = adx * cdy;
+  const mt_real adxbdy = adx * bdy, bdxady = bdx * ady;
+  const mt_real det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  const mt_real permanent = (MT_FABS(bdxcdy) + MT_FABS(cdxbdy)) * MT_FABS(adz) +
+    (MT_FABS(cdxady) + MT_FABS(adxcdy)) * MT_FABS(bdz) +
+    (MT_FABS(adxbdy) + MT_FABS(bdxady)) * MT_FABS(cdz);
+  mt_real m = MT_MAX(MT_MAX(MT_FABS(adx), MT_FABS(bdx)), MT_FABS(cdx));
+  m = MT_MAX(m, MT_MAX(MT_MAX(MT_FABS(ady), MT_FABS(bdy)), MT_FABS(cdy)));
+  m = MT_MAX(m, MT_MAX(MT_MAX(MT_FABS(adz), MT_FABS(bdz)), MT_FABS(cdz)));
+  const mt_real u = mtUnitRoundoff();
+  /* The bound is itself computed in floating point: a few ulps of slack. */
+  const mt_real bound =
+    ((mt_real)7 + (mt_real)64 * u) * u * permanent * ((mt_real)1 + (mt_real)8 * u) +
+    (mt_real)40 * m * m * inputError * ((mt_real)1 + (mt_real)8 * u);
+  *value = det;
+  if (det > bound)
+  {
+    return 1;
+  }
+  if (-det > bound)
+  {
+    return -1;
+  }
+  return 0;
+}
+
+/* Whether the closed, positively oriented tetrahedron v holds p: MT_INSIDE, MT_OUTSIDE_CELL or
+ * MT_UNCERTAIN (some determinant too close to zero to tell, none certainly positive). */
+MT_FN int mtTetrahedronContainsCertified(
+  const mt_real v[4][3], const mt_real p[3], mt_real inputError)
+{
+  mt_real value;
+  int strictlyInside = 1;
+  const int s0 = mtOrient3dCertified(p, v[1], v[2], v[3], inputError, &value);
+  if (s0 > 0)
+  {
+    return MT_OUTSIDE_CELL;
+  }
+  strictlyInside &= s0 < 0;
+  const int s1 = mtOrient3dCertified(v[0], p, v[2], v[3], inputError, &value);
+  if (s1 > 0)
+  {
+    return MT_OUTSIDE_CELL;
+  }
+  strictlyInside &= s1 < 0;
+  const int s2 = mtOrient3dCertified(v[0], v[1], p, v[3], inputError, &value);
+  if (s2 > 0)
+  {
+    return MT_OUTSIDE_CELL;
+  }
+  strictlyInside &= s2 < 0;
+  const int s3 = mtOrient3dCertified(v[0], v[1], v[2], p, inputError, &value);
+  if (s3 > 0)
+  {
+    return MT_OUTSIDE_CELL;
+  }
+  strictlyInside &= s3 < 0;
+  return strictlyInside ? MT_INSIDE : MT_UNCERTAIN;
+}
+
+/* The same test without a certificate: the signs as computed (FLOAT32 and FLOAT64 modes). */
+MT_FN int mtTetrahedronContainsPlain(const mt_real v[4][3], const mt_real p[3])
+{
+  mt_real value;
+  mtOrient3dCertified(p, v[1], v[2], v[3], (mt_real)0, &value);
+  if (value > (mt_real)0)
+  {
+    return MT_OUTSIDE_CELL;
+  }
+  mtOrient3dCertified(v[0], p, v[2], v[3], (mt_real)0, &value);
+  if (value > (mt_real)0)
+  {
+    return MT_OUTSIDE_CELL;
+  }
+  mtOrient3dCertified(v[0], v[1], p, v[3], (mt_real)0, &value);
+  if (value > (mt_real)0)
+  {
+    return MT_OUTSIDE_CELL;
+  }
+  mtOrient3dCertified(v[0], v[1], v[2], p, (mt_real)0, &value);
+  return value > (mt_real)0 ? MT_OUTSIDE_CELL : MT_INSIDE;
+}
+
+/* Point location in a tree of tetrahedra: the cell holding local point p (ties: smallest id),
+ * MT_LOCATE_NONE, or MT_LOCATE_UNCERTAIN. `geometry` holds 12 reals per tetrahedron (positively
+ * oriented, local coordinates). With certify 0 the plain signs decide and nothing is uncertain. */
+MT_FN mt_i32 mtLocatePoint(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
+  const mt_real p[3], mt_real inputError, int certify, mtTraversalCounters* c)
+{
+  const mt_real zero[3] = { (mt_real)0, (mt_real)0, (mt_real)0 };
+  mtNodeRef node;
+  mtBounds box;
+  if (mtTreeFindLeaf(tree, p, zero, &node, &box, c) != MT_FOUND_LEAF)
+  {
+    return MT_LOCATE_NONE; /* outside the domain or in empty space: outside every cell */
+  }
+  const mt_i32 begin = tree->LeafStart[node.Entry];
+  const mt_i32 end = tree->LeafStart[node.Entry + 1];
+  for (mt_i32 k = begin; k < end; ++k)
+  {
+    const mt_i32 cell = tree->LeafItems[k];
+    mt_real v[4][3];
+    mtLoadPrimitive(geometry, 4, cell, v);
+    c->PrimitiveTests += 1;
+    const int inside = certify
+      ? mtTetrahedronContainsCertified((const mt_real(*)[3])v, p, inputError)
+      : mtTetrahedronContainsPlain((const mt_real(*)[3])v, p);
+    if (inside == MT_INSIDE)
+    {
+      return cell;
+    }
+    if (inside == MT_UNCERTAIN)
+    {
+      return MT_LOCATE_UNCERTAIN; /* a smaller id may hold the point: decide again */
+    }
+  }
+  return MT_LOCATE_NONE;
+}
+
+/* mtWatertightRay Definition: the per-ray setup of the watertight ray/triangle test (Woop,
+ * Benthin and Wald, JCGT 2013): the axis kz of the largest direction component, kx and ky the
+ * next two (swapped when dir[kz] < 0 to keep the winding), and the shear that maps the ray onto
+ * the z axis. */
+typedef struct mtWatertightRay
+{
+  mt_real Org[3];
+  mt_real Sx, Sy, Sz;
+  int Kx, Ky, Kz;
+  int Pad0;
+} mtWatertightRay;
+
+MT_FN void mtWatertightSetup(const mt_real org[3], const mt_real dir[3], mtWatertightRay* r)
+{
+  const mt_real ax = MT_FABS(dir[0]), ay = MT_FABS(dir[1]), az = MT_FABS(dir[2]);
+  int kz = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2);
+  int kx = (kz + 1) % 3;
+  int ky = (kx + 1) % 3;
+  if (dir[kz] < (mt_real)0)
+  {
+    const int swap = kx;
+    kx = ky;
+    ky = swap;
+  }
+  r->Kx = kx;
+  r->Ky = ky;
+  r->Kz = kz;
+  r->Pad0 = 0;
+  r->Org[0] = org[0];
+  r->Org[1] = org[1];
+  r->Org[2] = org[2];
+  /* Division once per ray; the result need not be the same on host and device bit for bit,
+   * only consistent for all triangles of one ray (watertightness). */
+  r->Sz = (mt_real)1 / dir[kz];
+  r->Sx = dir[kx] * r->Sz;
+  r->Sy = dir[ky] * r->Sz;
+}
+
+/* Whether the ray hits triangle (a, b, c) at t in [tMin, tMax]; t and the barycentric weights
+ * of b and c (u, v) come out. Watertight: an edge shared by two triangles has exactly opposite
+ * edge functions in both, so a ray through it hits at least one; an edge function of zero counts
+ * as a hit (closed triangles). Degenerate triangles (det 0) are never hit. */
+MT_FN int mtIntersectTriangle(const mtWatertightRay* r, const mt_real a[3], const mt_real b[3],
+  const mt_real c[3], mt_real tMin, mt_real tMax, mt_real* t, mt_real* u, mt_real* v)
+{
+  const mt_real Ax = a[r->Kx] - r->Org[r->Kx], Ay = a[r->Ky] - r->Org[r->Ky],
+                Az = a[r->Kz] - r->Org[r->Kz];
+  const mt_real Bx = b[r->Kx] - r->Org[r->Kx], By = b[r->Ky] - r->Org[r->Ky],
+                Bz = b[r->Kz] - r->Org[r->Kz];
+  const mt_real Cx = c[r->Kx] - r->Org[r->Kx], Cy = c[r->Ky] - r->Org[r->Ky],
+                Cz = c[r->Kz] - r->Org[r->Kz];
+  const mt_real ax = Ax - r->Sx * Az, ay = Ay - r->Sy * Az;
+  const mt_real bx = Bx - r->Sx * Bz, by = By - r->Sy * Bz;
+  const mt_real cx = Cx - r->Sx * Cz, cy = Cy - r->Sy * Cz;
+  const mt_real U = cx * by - cy * bx;
+  const mt_real V = ax * cy - ay * cx;
+  const mt_real W = bx * ay - by * ax;
+  if ((U < (mt_real)0 || V < (mt_real)0 || W < (mt_real)0) &&
+    (U > (mt_real)0 || V > (mt_real)0 || W > (mt_real)0))
+  {
+    return 0;
+  }
+  const mt_real det = U + V + W;
+  if (det == (mt_real)0)
+  {
+    return 0;
+  }
+  const mt_real T = (U * Az + V * Bz + W * Cz) * r->Sz;
+  /* t = T / det, compared without dividing first. */
+  const mt_real sign = det < (mt_real)0 ? (mt_real)-1 : (mt_real)1;
+  if (T * sign < tMin * det * sign || T * sign > tMax * det * sign)
+  {
+    return 0;
+  }
+  const mt_real inv = (mt_real)1 / det;
+  *t = T * inv;
+  *u = V * inv;
+  *v = W * inv;
+  return 1;
+}
+
+/* mtRayHit Definition: the first hit of a ray. */
+typedef struct mtRayHit
+{
+  mt_i32 Primitive; /* -1: no hit */
+  mt_i32 Pad0;
+  mt_real T;
+  mt_real U, V; /* barycentric weights of the triangle's second and third points */
+} mtRayHit;
+
+#define MT_MAILBOX 8
+
+/* The first triangle the ray (local coordinates; invDir per axis, any value where dir is 0)
+ * hits in [tMin, tMax]: leaves in order of t, each triangle tested once per ray (a small
+ * mailbox of the last tested ids; a straddling triangle found again later is skipped), the
+ * search ends when the best hit lies before the current leaf's exit. Equal t: smaller id. */
+MT_FN void mtRayFirstHit(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
+  const mt_real org[3], const mt_real dir[3], const mt_real invDir[3], mt_real tMin, mt_real tMax,
+  mtRayHit* hit, mtTraversalCounters* c)
+{
+  hit->Primitive = -1;
+  hit->Pad0 = 0;
+  hit->T = tMax;
+  hit->U = (mt_real)0;
+  hit->V = (mt_real)0;
+  mtRayTraversal ray;
+  if (!mtRayTraversalBegin(tree, org, dir, invDir, tMin, tMax, &ray))
+  {
+    return;
+  }
+  mtWatertightRay w;
+  mtWatertightSetup(org, dir, &w);
+  mt_i32 mailbox[MT_MAILBOX];
+  for (int k = 0; k < MT_MAILBOX; ++k)
+  {
+    mailbox[k] = -1;
+  }
+  int next = 0;
+  mtNodeRef node;
+  mtBounds box;
+  mt_real t0, t1;
+  int found;
+  while ((found = mtRayTraversalNext(tree, &ray, &node, &box, &t0, &t1, c)) != MT_FOUND_NONE)
+  {
+    if (found != MT_FOUND_LEAF)
+    {
+      continue;
+    }
+    const mt_i32 begin = tree->LeafStart[node.Entry];
+    const mt_i32 end = tree->LeafStart[node.Entry + 1];
+    for (mt_i32 k = begin; k < end; ++k)
+    {
+      const mt_i32 primitive = tree->LeafItems[k];
+      int seen = 0;
+      for (int m = 0; m < MT_MAILBOX; ++m)
+      {
+        seen |= mailbox[m] == primitive;
+      }
+      if (seen)
+      {
+        continue;
+      }
+      mailbox[next] = primitive;
+      next = (next + 1) % MT_MAILBOX;
+      mt_real v[4][3];
+      mtLoadPrimitive(geometry, 3, primitive, v);
+      c->PrimitiveTests += 1;
+      mt_real t, u, vv;
+      if (mtIntersectTriangle(&w, v[0], v[1], v[2], tMin, hit->T, &t, &u, &vv) &&
+        (t < hit->T || (t == hit->T && (hit->Primitive < 0 || primitive < hit->Primitive))))
+      {
+        hit->Primitive = primitive;
+        hit->T = t;
+        hit->U = u;
+        hit->V = vv;
+      }
+    }
+    if (hit->Primitive >= 0 && hit->T <= t1)
+    {
+      return; /* no later leaf can hold a closer hit */
+    }
+  }
+}

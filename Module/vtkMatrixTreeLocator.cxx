@@ -1,0 +1,1887 @@
+/*=============================================================================
+  vtkMatrixTreeLocator
+
+  BuildLocator turns the data set into primitives (tetrahedra, or triangles from the polygons
+  and strips of a vtkPolyData), checks them (finite points, supported cells, no degenerate
+  ones), stores their points three ways (global double for exact predicates, local double and
+  local float for the tree and the kernels), and builds the matrix tree over them
+  (mtMatrixTreeBuilder, in OpenCL when a device is usable).
+
+  Queries read the tree through the shared host/device functions of Kernels/mtShared*.h, in
+  double on the host. Point location certifies every decision (mtLocatePoint); a decision that
+  cannot be certified is made with exact predicates on the global coordinates (ExactLocate). The
+  tie rule (smallest cell id) makes every path give the same answer.
+
+  Batches run as kernels (Kernels/mtLocate.cl) over chunks of points or rays: float first, then
+  the uncertain ones again in double, then what is still uncertain on the host, exactly.
+=============================================================================*/
+#include "vtkMatrixTreeLocator.h"
+
+#include "mtExactPredicates.h"
+#include "mtLocateSource.h"
+#include "mtMatrixTree.h"
+#include "mtMatrixTreeBuilder.h"
+#include "mtOpenCL.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellType.h"
+#include "vtkCellTypes.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkGenericCell.h"
+#include "vtkIdList.h"
+#include "vtkIdTypeArray.h"
+#include "vtkMatrixTreeOpenCLContext.h"
+#include "vtkObjectFactory.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSMPThreadLocal.h"
+#include "vtkSMPTools.h"
+#include "vtkUnstructuredGrid.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <sstream>
+#include <vector>
+
+vtkStandardNewMacro(vtkMatrixTreeLocator);
+
+namespace
+{
+using Vec3 = Eigen::Vector3d;
+using Clock = std::chrono::steady_clock;
+
+constexpr double UnitDouble = 1.1102230246251565e-16; // 2^-53
+constexpr double UnitFloat = 5.9604644775390625e-08;  // 2^-24
+
+//------------------------------------------------------------------------------
+// Closest point of a triangle (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec3 ClosestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c)
+{
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0)
+  {
+    return a;
+  }
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3)
+  {
+    return b;
+  }
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0)
+  {
+    return a + (d1 / (d1 - d3)) * ab;
+  }
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6)
+  {
+    return c;
+  }
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0)
+  {
+    return a + (d2 / (d2 - d6)) * ac;
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+  {
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Whether the segment a + t (b - a), t in [0, 1], meets the closed box [lo - tol, hi + tol].
+bool SegmentMeetsBox(
+  const double a[3], const double dir[3], const double lo[3], const double hi[3], double tol)
+{
+  double t0 = 0.0, t1 = 1.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    const double l = lo[k] - tol, h = hi[k] + tol;
+    if (dir[k] == 0.0)
+    {
+      if (a[k] < l || a[k] > h)
+      {
+        return false;
+      }
+      continue;
+    }
+    double u = (l - a[k]) / dir[k], v = (h - a[k]) / dir[k];
+    if (u > v)
+    {
+      std::swap(u, v);
+    }
+    t0 = std::max(t0, u);
+    t1 = std::min(t1, v);
+  }
+  return t0 <= t1;
+}
+
+double BoxDistance2(const mt::f64::mtBounds& box, const double p[3])
+{
+  double d2 = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double d =
+      p[a] < box.Min[a] ? box.Min[a] - p[a] : (p[a] > box.Max[a] ? p[a] - box.Max[a] : 0.0);
+    d2 += d * d;
+  }
+  return d2;
+}
+
+// A node of the tree while searching it from the root.
+struct NodeVisit
+{
+  double Distance2;
+  int Level;
+  mt_i32 Index[3];
+  mt::f64::mtBounds Box;
+  bool operator>(const NodeVisit& other) const { return this->Distance2 > other.Distance2; }
+};
+} // namespace
+
+//==============================================================================
+struct vtkMatrixTreeLocatorInternals
+{
+  int N = 0;                            // points per primitive: 3 triangles, 4 tetrahedra
+  std::vector<vtkIdType> PrimitiveCell; // the data set's cell of each primitive
+  std::vector<double> Global;           // primitive points, global, tetrahedra positive
+  std::vector<double> Local;            // the same, local (x - Origin)
+  std::vector<float> LocalFloat;
+  mtMatrixTree Tree;
+  mtMatrixTreeBuilder Builder;
+  bool Built = false;
+  bool BuiltWithOpenCL = false;
+  double BuildSeconds = 0.0;
+  double InputErrorDouble = 0.0; // bound on the rounding of a local coordinate
+  double InputErrorFloat = 0.0;
+  bool WarnedOpenCL = false;
+
+  // Device copies for batches, made on the first batch after a build.
+  struct Device
+  {
+    mtOpenCLDevice* CL = nullptr;
+    bool HasDouble = false;
+    cl::Buffer Levels[2], Splits[2], Geometry[2];
+    cl::Buffer Directory, Tables, Nodes, LeafStart, LeafItems;
+    cl::Program Programs[2];
+  };
+  std::unique_ptr<Device> OnDevice;
+
+  // The last batch.
+  vtkIdType CertifiedFloat = 0, RedoneInDouble = 0, DecidedExactly = 0;
+  vtkIdType Lookups = 0, PrimitiveTests = 0;
+  std::string BackendUsed = "none";
+
+  const double* GlobalPoint(vtkIdType primitive, int k) const
+  {
+    return this->Global.data() + 3 * (this->N * primitive + k);
+  }
+  Vec3 LocalPoint(vtkIdType primitive, int k) const
+  {
+    const double* p = this->Local.data() + 3 * (this->N * primitive + k);
+    return Vec3(p[0], p[1], p[2]);
+  }
+
+  void ToLocal(const double x[3], double p[3]) const { this->Tree.ToLocal(x, p); }
+
+  // Exact: whether the closed tetrahedron (positive) holds global point x.
+  bool ExactTetContains(vtkIdType t, const double x[3]) const
+  {
+    const double* v[4] = { this->GlobalPoint(t, 0), this->GlobalPoint(t, 1),
+      this->GlobalPoint(t, 2), this->GlobalPoint(t, 3) };
+    return mtOrient3d(x, v[1], v[2], v[3]) <= 0.0 && mtOrient3d(v[0], x, v[2], v[3]) <= 0.0 &&
+      mtOrient3d(v[0], v[1], x, v[3]) <= 0.0 && mtOrient3d(v[0], v[1], v[2], x) <= 0.0;
+  }
+
+  // Exact point location: the leaf of x, its cells in increasing order, exact predicates.
+  vtkIdType ExactLocate(const double x[3]) const
+  {
+    double p[3];
+    this->ToLocal(x, p);
+    const mt::f64::mtTreeView view = this->Tree.View();
+    const double zero[3] = { 0, 0, 0 };
+    mt::f64::mtNodeRef node;
+    mt::f64::mtBounds box;
+    mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+    if (mt::f64::mtTreeFindLeaf(&view, p, zero, &node, &box, &c) != MT_FOUND_LEAF)
+    {
+      return -1;
+    }
+    for (mt_i32 k = this->Tree.LeafStart[node.Entry]; k < this->Tree.LeafStart[node.Entry + 1]; ++k)
+    {
+      const mt_i32 t = this->Tree.LeafItems[k];
+      if (this->ExactTetContains(t, x))
+      {
+        return t;
+      }
+    }
+    return -1;
+  }
+
+  // Certified point location on the host, exact where uncertain; counts the paths.
+  vtkIdType Locate(const double x[3], mt::f64::mtTraversalCounters& c, bool& exact) const
+  {
+    double p[3];
+    this->ToLocal(x, p);
+    const mt::f64::mtTreeView view = this->Tree.View();
+    const mt_i32 found =
+      mt::f64::mtLocatePoint(&view, this->Local.data(), p, this->InputErrorDouble, 1, &c);
+    exact = found == MT_LOCATE_UNCERTAIN;
+    return exact ? this->ExactLocate(x) : (found >= 0 ? found : -1);
+  }
+
+  // Squared distance from local point p to primitive q, and the closest point (local).
+  double PrimitiveDistance2(vtkIdType q, const double p[3], Vec3& closest) const
+  {
+    const Vec3 x(p[0], p[1], p[2]);
+    if (this->N == 3)
+    {
+      closest = ClosestPointOnTriangle(
+        x, this->LocalPoint(q, 0), this->LocalPoint(q, 1), this->LocalPoint(q, 2));
+      return (closest - x).squaredNorm();
+    }
+    // Inside (certified, else exact): distance 0.
+    mt::f64::mt_real v[4][3];
+    mt::f64::mtLoadPrimitive(this->Local.data(), 4, q, v);
+    int inside = mt::f64::mtTetrahedronContainsCertified(v, p, this->InputErrorDouble);
+    if (inside == MT_UNCERTAIN)
+    {
+      double global[3] = { p[0] + this->Tree.Origin[0], p[1] + this->Tree.Origin[1],
+        p[2] + this->Tree.Origin[2] };
+      inside = this->ExactTetContains(q, global) ? MT_INSIDE : MT_OUTSIDE_CELL;
+    }
+    if (inside == MT_INSIDE)
+    {
+      closest = x;
+      return 0.0;
+    }
+    static const int faces[4][3] = { { 0, 1, 2 }, { 0, 1, 3 }, { 0, 2, 3 }, { 1, 2, 3 } };
+    double best = std::numeric_limits<double>::max();
+    for (const auto& f : faces)
+    {
+      const Vec3 y = ClosestPointOnTriangle(
+        x, this->LocalPoint(q, f[0]), this->LocalPoint(q, f[1]), this->LocalPoint(q, f[2]));
+      const double d2 = (y - x).squaredNorm();
+      if (d2 < best)
+      {
+        best = d2;
+        closest = y;
+      }
+    }
+    return best;
+  }
+
+  // Calls visit(primitive) for the primitives of every leaf whose box `accept` takes, visiting
+  // only nodes whose box it takes (a search from the root cells down).
+  template <typename Accept, typename Visit>
+  void VisitLeaves(Accept&& accept, Visit&& visit) const
+  {
+    const mt::f64::mtTreeView view = this->Tree.View();
+    const auto& root = this->Tree.Levels[0].Grid;
+    std::vector<NodeVisit> stack;
+    mt_i32 ijk[3];
+    for (ijk[2] = 0; ijk[2] < root.Dims[2]; ++ijk[2])
+    {
+      for (ijk[1] = 0; ijk[1] < root.Dims[1]; ++ijk[1])
+      {
+        for (ijk[0] = 0; ijk[0] < root.Dims[0]; ++ijk[0])
+        {
+          NodeVisit n;
+          n.Distance2 = 0;
+          n.Level = 0;
+          std::copy(ijk, ijk + 3, n.Index);
+          mt::f64::mtLevelNodeBounds(&root, ijk, &n.Box);
+          stack.push_back(n);
+        }
+      }
+    }
+    while (!stack.empty())
+    {
+      const NodeVisit n = stack.back();
+      stack.pop_back();
+      if (!accept(n.Box))
+      {
+        continue;
+      }
+      mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+      mt_i32 slot;
+      const mt_i32 entry = mt::f64::mtTreeEntry(&view, n.Level, n.Index, &slot, &c);
+      if (entry == MT_NODE_ABSENT)
+      {
+        continue;
+      }
+      if (entry >= 0)
+      {
+        for (mt_i32 k = this->Tree.LeafStart[entry]; k < this->Tree.LeafStart[entry + 1]; ++k)
+        {
+          visit(this->Tree.LeafItems[k]);
+        }
+        continue;
+      }
+      this->PushChildren(view, n, slot, stack);
+    }
+  }
+
+  template <typename Container>
+  void PushChildren(
+    const mt::f64::mtTreeView& view, const NodeVisit& n, mt_i32 slot, Container& out) const
+  {
+    const auto& level = this->Tree.Levels[n.Level];
+    const auto& child = this->Tree.Levels[n.Level + 1];
+    const int children = mt::f64::mtLevelNumberOfChildren(&level.Grid, &child.Grid);
+    const double split = this->Tree.Kind == MT_GENERAL_KD_TREE ? this->Tree.Splits[slot] : 0.0;
+    for (int c = 0; c < children; ++c)
+    {
+      NodeVisit m;
+      m.Level = n.Level + 1;
+      m.Distance2 = 0;
+      mt::f64::mtChildBounds(
+        &level, &child, this->Tree.Kind, n.Index, &n.Box, split, c, 0.0, m.Index, &m.Box);
+      (void)view;
+      out.push_back(m);
+    }
+  }
+
+  // Best-first search for the closest primitive to local point p within sqrt(bound2).
+  vtkIdType Closest(const double p[3], double bound2, Vec3& closest, double& dist2) const
+  {
+    const mt::f64::mtTreeView view = this->Tree.View();
+    const auto& root = this->Tree.Levels[0].Grid;
+    std::priority_queue<NodeVisit, std::vector<NodeVisit>, std::greater<NodeVisit>> queue;
+    mt_i32 ijk[3];
+    for (ijk[2] = 0; ijk[2] < root.Dims[2]; ++ijk[2])
+    {
+      for (ijk[1] = 0; ijk[1] < root.Dims[1]; ++ijk[1])
+      {
+        for (ijk[0] = 0; ijk[0] < root.Dims[0]; ++ijk[0])
+        {
+          NodeVisit n;
+          n.Level = 0;
+          std::copy(ijk, ijk + 3, n.Index);
+          mt::f64::mtLevelNodeBounds(&root, ijk, &n.Box);
+          n.Distance2 = BoxDistance2(n.Box, p);
+          queue.push(n);
+        }
+      }
+    }
+    vtkIdType best = -1;
+    dist2 = bound2;
+    std::vector<NodeVisit> children;
+    while (!queue.empty())
+    {
+      const NodeVisit n = queue.top();
+      queue.pop();
+      if (n.Distance2 > dist2)
+      {
+        break;
+      }
+      mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+      mt_i32 slot;
+      const mt_i32 entry = mt::f64::mtTreeEntry(&view, n.Level, n.Index, &slot, &c);
+      if (entry == MT_NODE_ABSENT)
+      {
+        continue;
+      }
+      if (entry >= 0)
+      {
+        for (mt_i32 k = this->Tree.LeafStart[entry]; k < this->Tree.LeafStart[entry + 1]; ++k)
+        {
+          const mt_i32 q = this->Tree.LeafItems[k];
+          Vec3 y;
+          const double d2 = this->PrimitiveDistance2(q, p, y);
+          // Ties: the smaller cell id, so the answer does not depend on the order of leaves.
+          if (d2 < dist2 ||
+            (d2 == dist2 && (best < 0 || this->PrimitiveCell[q] < this->PrimitiveCell[best])))
+          {
+            best = q;
+            dist2 = d2;
+            closest = y;
+          }
+        }
+        continue;
+      }
+      children.clear();
+      this->PushChildren(view, n, slot, children);
+      for (NodeVisit& m : children)
+      {
+        m.Distance2 = BoxDistance2(m.Box, p);
+        if (m.Distance2 <= dist2)
+        {
+          queue.push(m);
+        }
+      }
+    }
+    return best;
+  }
+};
+
+//==============================================================================
+vtkMatrixTreeLocator::vtkMatrixTreeLocator()
+  : Internals(new vtkMatrixTreeLocatorInternals)
+{
+}
+
+vtkMatrixTreeLocator::~vtkMatrixTreeLocator() = default;
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeLocator::FreeSearchStructure()
+{
+  auto& in = *this->Internals;
+  in.Tree.Clear();
+  in.PrimitiveCell.clear();
+  in.Global.clear();
+  in.Local.clear();
+  in.LocalFloat.clear();
+  in.OnDevice.reset();
+  in.Built = false;
+  this->FreeCellBounds();
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeLocator::BuildLocator()
+{
+  if (this->Internals->Built && this->UseExistingSearchStructure)
+  {
+    return;
+  }
+  if (this->Internals->Built && this->BuildTime > this->MTime && this->DataSet &&
+    this->BuildTime > this->DataSet->GetMTime())
+  {
+    return;
+  }
+  this->Build();
+}
+
+void vtkMatrixTreeLocator::ForceBuildLocator()
+{
+  this->Build();
+}
+
+bool vtkMatrixTreeLocator::EnsureBuilt()
+{
+  this->BuildLocator();
+  return this->Internals->Built;
+}
+
+//------------------------------------------------------------------------------
+bool vtkMatrixTreeLocator::Build()
+{
+  auto& in = *this->Internals;
+  this->FreeSearchStructure();
+  const auto start = Clock::now();
+  vtkDataSet* data = this->DataSet;
+  if (!data)
+  {
+    vtkErrorMacro("No data set to build a matrix tree over (SetDataSet).");
+    return false;
+  }
+  vtkPolyData* surface = vtkPolyData::SafeDownCast(data);
+  vtkUnstructuredGrid* volume = vtkUnstructuredGrid::SafeDownCast(data);
+  if (!surface && !volume)
+  {
+    vtkErrorMacro("vtkMatrixTreeLocator needs a vtkPolyData of triangles or a vtkUnstructuredGrid "
+                  "of tetrahedra, not a "
+      << data->GetClassName() << ".");
+    return false;
+  }
+  const vtkIdType numCells = data->GetNumberOfCells();
+  const vtkIdType numPoints = data->GetNumberOfPoints();
+  if (numCells == 0 || numPoints == 0)
+  {
+    vtkErrorMacro("The data set is empty (" << numCells << " cells, " << numPoints
+                                            << " points): nothing to locate.");
+    return false;
+  }
+  for (vtkIdType i = 0; i < numPoints; ++i)
+  {
+    double x[3];
+    data->GetPoint(i, x);
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+    {
+      vtkErrorMacro("Point " << i << " has a non-finite coordinate (" << x[0] << ", " << x[1]
+                             << ", " << x[2] << "); no search structure was built.");
+      return false;
+    }
+  }
+
+  // Primitives.
+  in.N = surface ? 3 : 4;
+  in.Global.reserve(static_cast<std::size_t>(numCells) * 3 * in.N);
+  vtkNew<vtkGenericCell> cell;
+  vtkNew<vtkIdList> ids;
+  vtkNew<vtkPoints> triangles;
+  for (vtkIdType c = 0; c < numCells; ++c)
+  {
+    const int type = data->GetCellType(c);
+    if (volume)
+    {
+      if (type != VTK_TETRA)
+      {
+        vtkErrorMacro("Cell " << c << " is a " << vtkCellTypes::GetClassNameFromTypeId(type)
+                              << " (type " << type
+                              << "); a vtkUnstructuredGrid must hold tetrahedra only.");
+        return false;
+      }
+      data->GetCellPoints(c, ids);
+      double p[4][3];
+      for (int k = 0; k < 4; ++k)
+      {
+        data->GetPoint(ids->GetId(k), p[k]);
+      }
+      const int orientation = mtTetrahedronOrientation(p[0], p[1], p[2], p[3]);
+      if (orientation == 0)
+      {
+        vtkErrorMacro("Cell " << c
+                              << " is a degenerate tetrahedron (zero volume, exactly); no search "
+                                 "structure was built.");
+        return false;
+      }
+      if (orientation < 0)
+      {
+        std::swap(p[0], p[1]); // store every tetrahedron positively oriented
+      }
+      for (int k = 0; k < 4; ++k)
+      {
+        in.Global.insert(in.Global.end(), p[k], p[k] + 3);
+      }
+      in.PrimitiveCell.push_back(c);
+      continue;
+    }
+    if (type != VTK_TRIANGLE && type != VTK_POLYGON && type != VTK_QUAD &&
+      type != VTK_TRIANGLE_STRIP)
+    {
+      vtkErrorMacro("Cell " << c << " is a " << vtkCellTypes::GetClassNameFromTypeId(type)
+                            << " (type " << type
+                            << "); a vtkPolyData must hold triangles, polygons or strips.");
+      return false;
+    }
+    data->GetCell(c, cell);
+    ids->Reset();
+    triangles->Reset();
+    if (type == VTK_TRIANGLE)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        ids->InsertNextId(cell->GetPointId(k));
+      }
+    }
+    else
+    {
+      cell->Triangulate(0, ids, triangles);
+    }
+    if (ids->GetNumberOfIds() == 0 || ids->GetNumberOfIds() % 3 != 0)
+    {
+      vtkErrorMacro("Cell " << c << " (a " << vtkCellTypes::GetClassNameFromTypeId(type)
+                            << ") could not be triangulated; it is degenerate.");
+      return false;
+    }
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); k += 3)
+    {
+      double p[3][3];
+      for (int j = 0; j < 3; ++j)
+      {
+        data->GetPoint(ids->GetId(k + j), p[j]);
+      }
+      // Degenerate: the three points collinear, exactly (every projection has zero area).
+      bool collinear = true;
+      for (int axis = 0; axis < 3 && collinear; ++axis)
+      {
+        const double a[2] = { p[0][(axis + 1) % 3], p[0][(axis + 2) % 3] };
+        const double b[2] = { p[1][(axis + 1) % 3], p[1][(axis + 2) % 3] };
+        const double d[2] = { p[2][(axis + 1) % 3], p[2][(axis + 2) % 3] };
+        collinear = mtOrient2d(a, b, d) == 0.0;
+      }
+      if (collinear)
+      {
+        vtkErrorMacro("Cell " << c
+                              << " is degenerate (zero area, exactly); no search structure was "
+                                 "built.");
+        return false;
+      }
+      for (int j = 0; j < 3; ++j)
+      {
+        in.Global.insert(in.Global.end(), p[j], p[j] + 3);
+      }
+      in.PrimitiveCell.push_back(c);
+    }
+  }
+
+  // The tree.
+  mtMatrixTreeSettings settings;
+  settings.Kind = this->TreeType;
+  settings.LeafBudget = this->LeafBudget;
+  settings.MaxHeight =
+    this->MaxHeight > 0 ? this->MaxHeight : (this->Automatic ? 0 : this->MaxLevel);
+  settings.BlockBits = this->BlockBits;
+  settings.FloatQueries = this->Precision != FLOAT64;
+  vtkMatrixTreeOpenCLContext* context = vtkMatrixTreeOpenCLContext::GetDefault();
+  bool useOpenCL = this->Backend != HOST && context->IsUsable();
+  if (this->Backend == OPENCL && !context->IsUsable())
+  {
+    vtkErrorMacro(
+      "Backend is OPENCL but no OpenCL device is usable: " << context->GetErrorMessage());
+    return false;
+  }
+  const std::size_t primitives = in.PrimitiveCell.size();
+  try
+  {
+    if (useOpenCL)
+    {
+      in.Builder.SetDevice(context->GetDevice());
+      try
+      {
+        in.Builder.Build(in.Global.data(), primitives, in.N, settings,
+          mtMatrixTreeBuilder::Backend::OpenCL, in.Tree);
+      }
+      catch (const mtOpenCLError& e)
+      {
+        if (this->Backend == OPENCL)
+        {
+          throw;
+        }
+        if (!in.WarnedOpenCL)
+        {
+          vtkWarningMacro("The OpenCL build failed; building on the host instead: " << e.what());
+          in.WarnedOpenCL = true;
+        }
+        useOpenCL = false;
+      }
+    }
+    if (!useOpenCL)
+    {
+      in.Builder.Build(
+        in.Global.data(), primitives, in.N, settings, mtMatrixTreeBuilder::Backend::Host, in.Tree);
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Building the matrix tree failed: " << e.what());
+    in.Tree.Clear();
+    return false;
+  }
+  in.BuiltWithOpenCL = useOpenCL;
+
+  // Local coordinates, and the bounds on their rounding.
+  in.Local.resize(in.Global.size());
+  in.LocalFloat.resize(in.Global.size());
+  const double* origin = in.Tree.Origin;
+  vtkSMPTools::For(0, static_cast<vtkIdType>(in.Global.size()),
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        in.Local[i] = in.Global[i] - origin[i % 3];
+        in.LocalFloat[i] = static_cast<float>(in.Local[i]);
+      }
+    });
+  const double extent = std::max({ in.Tree.Extent[0], in.Tree.Extent[1], in.Tree.Extent[2] });
+  in.InputErrorDouble = 2.0 * UnitDouble * extent;
+  in.InputErrorFloat = 2.0 * (UnitFloat + UnitDouble) * extent;
+
+  if (this->CacheCellBounds)
+  {
+    this->StoreCellBounds();
+  }
+  this->Level = in.Tree.GetHeight();
+  in.Built = true;
+  in.BuildSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+  this->BuildTime.Modified();
+
+  return true;
+}
+
+//------------------------------------------------------------------------------
+vtkIdType vtkMatrixTreeLocator::FindCell(
+  double x[3], double tol2, vtkGenericCell* cell, double pcoords[3], double* weights)
+{
+  if (!this->EnsureBuilt())
+  {
+    return -1;
+  }
+  auto& in = *this->Internals;
+  vtkIdType found = -1;
+  if (in.N == 4)
+  {
+    mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+    bool exact = false;
+    const vtkIdType t = in.Locate(x, c, exact);
+    found = t >= 0 ? in.PrimitiveCell[t] : -1;
+  }
+  if (found < 0 && (in.N == 3 || tol2 > 0.0))
+  {
+    // Surfaces hold a point on a cell; volumes with tol2 take the closest cell within sqrt(tol2).
+    double p[3];
+    in.ToLocal(x, p);
+    Vec3 closest;
+    double dist2;
+    const vtkIdType q = in.Closest(p, std::max(tol2, 0.0), closest, dist2);
+    found = q >= 0 ? in.PrimitiveCell[q] : -1;
+  }
+  if (found >= 0)
+  {
+    this->DataSet->GetCell(found, cell);
+    double closest[3], dist2;
+    int subId;
+    cell->EvaluatePosition(x, closest, subId, pcoords, dist2, weights);
+  }
+  return found;
+}
+
+vtkIdType vtkMatrixTreeLocator::FindCell(double x[3])
+{
+  double pcoords[3], weights[VTK_CELL_SIZE];
+  return this->FindCell(x, 0.0, this->GenericCell, pcoords, weights);
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeLocator::FindClosestPoint(const double x[3], double closestPoint[3],
+  vtkGenericCell* cell, vtkIdType& cellId, int& subId, double& dist2)
+{
+  int inside;
+  if (!this->FindClosestPointWithinRadius(
+        const_cast<double*>(x), VTK_DOUBLE_MAX, closestPoint, cell, cellId, subId, dist2, inside))
+  {
+    cellId = -1;
+    dist2 = -1.0;
+  }
+}
+
+vtkIdType vtkMatrixTreeLocator::FindClosestPointWithinRadius(double x[3], double radius,
+  double closestPoint[3], vtkGenericCell* cell, vtkIdType& cellId, int& subId, double& dist2,
+  int& inside)
+{
+  cellId = -1;
+  inside = 0;
+  subId = 0;
+  if (!this->EnsureBuilt())
+  {
+    return 0;
+  }
+  auto& in = *this->Internals;
+  double p[3];
+  in.ToLocal(x, p);
+  Vec3 closest;
+  const double bound2 = radius >= std::sqrt(VTK_DOUBLE_MAX) ? VTK_DOUBLE_MAX : radius * radius;
+  const vtkIdType q = in.Closest(p, bound2, closest, dist2);
+  if (q < 0)
+  {
+    return 0;
+  }
+  cellId = in.PrimitiveCell[q];
+  // The answer in VTK's terms: the data set's own cell evaluates the position (the closest
+  // point, its squared distance, inside or not).
+  this->DataSet->GetCell(cellId, cell);
+  double pcoords[3], weights[VTK_CELL_SIZE];
+  inside = cell->EvaluatePosition(x, closestPoint, subId, pcoords, dist2, weights) == 1;
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkMatrixTreeLocator::IntersectWithLine(const double p1[3], const double p2[3], double tol,
+  double& t, double x[3], double pcoords[3], int& subId, vtkIdType& cellId, vtkGenericCell* cell)
+{
+  cellId = -1;
+  subId = 0;
+  if (!this->EnsureBuilt())
+  {
+    return 0;
+  }
+  auto& in = *this->Internals;
+  double org[3], dir[3], inv[3];
+  in.ToLocal(p1, org);
+  for (int a = 0; a < 3; ++a)
+  {
+    dir[a] = p2[a] - p1[a];
+    inv[a] = dir[a] != 0.0 ? 1.0 / dir[a] : 0.0;
+  }
+  const mt::f64::mtTreeView view = in.Tree.View();
+  if (in.N == 3)
+  {
+    mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+    mt::f64::mtRayHit hit;
+    mt::f64::mtRayFirstHit(&view, in.Local.data(), org, dir, inv, 0.0, 1.0, &hit, &c);
+    if (hit.Primitive >= 0)
+    {
+      cellId = in.PrimitiveCell[hit.Primitive];
+      t = hit.T;
+      for (int a = 0; a < 3; ++a)
+      {
+        x[a] = p1[a] + t * dir[a];
+      }
+      this->DataSet->GetCell(cellId, cell);
+      double closest[3], dist2, weights[VTK_CELL_SIZE];
+      cell->EvaluatePosition(x, closest, subId, pcoords, dist2, weights);
+      return 1;
+    }
+    if (tol <= 0.0)
+    {
+      return 0;
+    }
+  }
+  // Tetrahedra (and triangles missed by less than tol): the cells' own test, over the leaves
+  // along the segment.
+  vtkNew<vtkIdList> candidates;
+  this->FindCellsAlongLine(p1, p2, tol, candidates);
+  double best = VTK_DOUBLE_MAX;
+  vtkNew<vtkGenericCell> work;
+  for (vtkIdType k = 0; k < candidates->GetNumberOfIds(); ++k)
+  {
+    const vtkIdType id = candidates->GetId(k);
+    this->DataSet->GetCell(id, work);
+    double tk, xk[3], pk[3];
+    int sk;
+    if (work->IntersectWithLine(p1, p2, tol, tk, xk, pk, sk) && tk < best)
+    {
+      best = tk;
+      cellId = id;
+      t = tk;
+      std::copy(xk, xk + 3, x);
+      std::copy(pk, pk + 3, pcoords);
+      subId = sk;
+    }
+  }
+  if (cellId >= 0)
+  {
+    this->DataSet->GetCell(cellId, cell);
+    return 1;
+  }
+  return 0;
+}
+
+//------------------------------------------------------------------------------
+int vtkMatrixTreeLocator::IntersectWithLine(
+  const double p1[3], const double p2[3], vtkPoints* points, vtkIdList* cellIds)
+{
+  if (points)
+  {
+    points->Reset();
+  }
+  if (cellIds)
+  {
+    cellIds->Reset();
+  }
+  if (!this->EnsureBuilt())
+  {
+    return 0;
+  }
+  auto& in = *this->Internals;
+  double org[3], dir[3];
+  in.ToLocal(p1, org);
+  for (int a = 0; a < 3; ++a)
+  {
+    dir[a] = p2[a] - p1[a];
+  }
+  std::vector<std::pair<double, vtkIdType>> hits; // (t, cell)
+  std::vector<char> tested(in.PrimitiveCell.size(), 0);
+  if (in.N == 3)
+  {
+    mt::f64::mtWatertightRay ray;
+    mt::f64::mtWatertightSetup(org, dir, &ray);
+    in.VisitLeaves([&](const mt::f64::mtBounds& box)
+      { return SegmentMeetsBox(org, dir, box.Min, box.Max, 0.0); },
+      [&](mt_i32 q)
+      {
+        if (tested[q])
+        {
+          return;
+        }
+        tested[q] = 1;
+        double v[4][3];
+        mt::f64::mtLoadPrimitive(in.Local.data(), 3, q, v);
+        double t, u, w;
+        if (mt::f64::mtIntersectTriangle(&ray, v[0], v[1], v[2], 0.0, 1.0, &t, &u, &w))
+        {
+          hits.emplace_back(t, in.PrimitiveCell[q]);
+        }
+      });
+  }
+  else
+  {
+    vtkNew<vtkIdList> candidates;
+    this->FindCellsAlongLine(p1, p2, 0.0, candidates);
+    vtkNew<vtkGenericCell> work;
+    for (vtkIdType k = 0; k < candidates->GetNumberOfIds(); ++k)
+    {
+      this->DataSet->GetCell(candidates->GetId(k), work);
+      double t, x[3], pc[3];
+      int sub;
+      if (work->IntersectWithLine(p1, p2, 0.0, t, x, pc, sub))
+      {
+        hits.emplace_back(t, candidates->GetId(k));
+      }
+    }
+  }
+  std::sort(hits.begin(), hits.end());
+  for (const auto& hit : hits)
+  {
+    if (points)
+    {
+      points->InsertNextPoint(
+        p1[0] + hit.first * dir[0], p1[1] + hit.first * dir[1], p1[2] + hit.first * dir[2]);
+    }
+    if (cellIds)
+    {
+      cellIds->InsertNextId(hit.second);
+    }
+  }
+  return static_cast<int>(hits.size());
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeLocator::FindCellsWithinBounds(double* bbox, vtkIdList* cells)
+{
+  cells->Reset();
+  if (!this->EnsureBuilt())
+  {
+    return;
+  }
+  auto& in = *this->Internals;
+  double lo[3], hi[3];
+  const double glo[3] = { bbox[0], bbox[2], bbox[4] }, ghi[3] = { bbox[1], bbox[3], bbox[5] };
+  in.ToLocal(glo, lo);
+  in.ToLocal(ghi, hi);
+  std::vector<char> taken(this->DataSet->GetNumberOfCells(), 0);
+  in.VisitLeaves(
+    [&](const mt::f64::mtBounds& box)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        if (box.Max[a] < lo[a] || box.Min[a] > hi[a])
+        {
+          return false;
+        }
+      }
+      return true;
+    },
+    [&](mt_i32 q)
+    {
+      const vtkIdType id = in.PrimitiveCell[q];
+      if (taken[id])
+      {
+        return;
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        double mn = VTK_DOUBLE_MAX, mx = -VTK_DOUBLE_MAX;
+        for (int k = 0; k < in.N; ++k)
+        {
+          mn = std::min(mn, in.GlobalPoint(q, k)[a]);
+          mx = std::max(mx, in.GlobalPoint(q, k)[a]);
+        }
+        if (mx < glo[a] || mn > ghi[a])
+        {
+          return;
+        }
+      }
+      taken[id] = 1;
+    });
+  for (vtkIdType id = 0; id < static_cast<vtkIdType>(taken.size()); ++id)
+  {
+    if (taken[id])
+    {
+      cells->InsertNextId(id);
+    }
+  }
+}
+
+void vtkMatrixTreeLocator::FindCellsAlongLine(
+  const double p1[3], const double p2[3], double tolerance, vtkIdList* cells)
+{
+  // VTK's meaning (vtkCellLocator): the cells whose bounds the segment meets, here grown by the
+  // tolerance. Candidates come from the leaves along the segment.
+  cells->Reset();
+  if (!this->EnsureBuilt())
+  {
+    return;
+  }
+  auto& in = *this->Internals;
+  double a[3], b[3];
+  in.ToLocal(p1, a);
+  in.ToLocal(p2, b);
+  const double dir[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  const double tol = std::max(0.0, tolerance);
+  std::vector<char> taken(this->DataSet->GetNumberOfCells(), 0);
+  in.VisitLeaves([&](const mt::f64::mtBounds& box)
+    { return SegmentMeetsBox(a, dir, box.Min, box.Max, tol); },
+    [&](mt_i32 q)
+    {
+      const vtkIdType id = in.PrimitiveCell[q];
+      if (taken[id])
+      {
+        return;
+      }
+      double bounds[6];
+      this->DataSet->GetCellBounds(id, bounds);
+      const double lo[3] = { bounds[0], bounds[2], bounds[4] };
+      const double hi[3] = { bounds[1], bounds[3], bounds[5] };
+      const double dg[3] = { p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2] };
+      taken[id] = SegmentMeetsBox(p1, dg, lo, hi, tol);
+    });
+  for (vtkIdType id = 0; id < static_cast<vtkIdType>(taken.size()); ++id)
+  {
+    if (taken[id])
+    {
+      cells->InsertNextId(id);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeLocator::FindCellsAlongPlane(
+  const double o[3], const double n[3], double tolerance, vtkIdList* cells)
+{
+  cells->Reset();
+  if (!this->EnsureBuilt())
+  {
+    return;
+  }
+  auto& in = *this->Internals;
+  double origin[3];
+  in.ToLocal(o, origin);
+  const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (!(length > 0.0))
+  {
+    vtkErrorMacro("FindCellsAlongPlane needs a nonzero normal.");
+    return;
+  }
+  const double normal[3] = { n[0] / length, n[1] / length, n[2] / length };
+  const double tol = std::max(0.0, tolerance);
+  std::vector<char> taken(this->DataSet->GetNumberOfCells(), 0);
+  in.VisitLeaves(
+    [&](const mt::f64::mtBounds& box)
+    {
+      double center = 0.0, radius = 0.0;
+      for (int a = 0; a < 3; ++a)
+      {
+        center += normal[a] * (0.5 * (box.Min[a] + box.Max[a]) - origin[a]);
+        radius += 0.5 * (box.Max[a] - box.Min[a]) * std::abs(normal[a]);
+      }
+      return std::abs(center) <= radius + tol;
+    },
+    [&](mt_i32 q)
+    {
+      double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
+      for (int k = 0; k < in.N; ++k)
+      {
+        const Vec3 p = in.LocalPoint(q, k);
+        const double d = normal[0] * (p[0] - origin[0]) + normal[1] * (p[1] - origin[1]) +
+          normal[2] * (p[2] - origin[2]);
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+      }
+      if (lo <= tol && hi >= -tol)
+      {
+        taken[in.PrimitiveCell[q]] = 1;
+      }
+    });
+  for (vtkIdType id = 0; id < static_cast<vtkIdType>(taken.size()); ++id)
+  {
+    if (taken[id])
+    {
+      cells->InsertNextId(id);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkMatrixTreeLocator::InsideCellBounds(double x[3], vtkIdType cellId)
+{
+  if (this->CellBounds)
+  {
+    const double* b = this->CellBounds[cellId];
+    return x[0] >= b[0] && x[0] <= b[1] && x[1] >= b[2] && x[1] <= b[3] && x[2] >= b[4] &&
+      x[2] <= b[5];
+  }
+  return this->Superclass::InsideCellBounds(x, cellId);
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeLocator::GenerateRepresentation(int level, vtkPolyData* pd)
+{
+  if (!pd)
+  {
+    return;
+  }
+  pd->Initialize();
+  if (!this->EnsureBuilt())
+  {
+    return;
+  }
+  auto& in = *this->Internals;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> quads;
+  auto addBox = [&](const mt::f64::mtBounds& box)
+  {
+    const vtkIdType base = points->GetNumberOfPoints();
+    for (int c = 0; c < 8; ++c)
+    {
+      points->InsertNextPoint((c & 1 ? box.Max[0] : box.Min[0]) + in.Tree.Origin[0],
+        (c & 2 ? box.Max[1] : box.Min[1]) + in.Tree.Origin[1],
+        (c & 4 ? box.Max[2] : box.Min[2]) + in.Tree.Origin[2]);
+    }
+    static const vtkIdType faces[6][4] = { { 0, 2, 3, 1 }, { 4, 5, 7, 6 }, { 0, 1, 5, 4 },
+      { 2, 6, 7, 3 }, { 0, 4, 6, 2 }, { 1, 3, 7, 5 } };
+    for (const auto& f : faces)
+    {
+      const vtkIdType ids[4] = { base + f[0], base + f[1], base + f[2], base + f[3] };
+      quads->InsertNextCell(4, ids);
+    }
+  };
+  for (int l = 0; l < in.Tree.GetNumberOfLevels(); ++l)
+  {
+    if (level >= 0 && l != level)
+    {
+      continue;
+    }
+    in.Tree.VisitNodes(l,
+      [&](int lv, const mt_i32 ijk[3], mt_i32 entry, mt_i32)
+      {
+        if (level >= 0 || entry >= 0)
+        {
+          addBox(in.Tree.NodeBounds(lv, ijk));
+        }
+      });
+  }
+  pd->SetPoints(points);
+  pd->SetPolys(quads);
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
+// Reads N x 3 tuples of any real array into global coordinates.
+bool ReadTuples(vtkDataArray* array, const char* what, vtkObject* self, std::vector<double>& out)
+{
+  if (!array || array->GetNumberOfComponents() != 3)
+  {
+    vtkErrorWithObjectMacro(
+      self, << what << " must be an array of 3 components" << (array ? "" : " (got none)") << ".");
+    return false;
+  }
+  const vtkIdType n = array->GetNumberOfTuples();
+  out.resize(3 * static_cast<std::size_t>(n));
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        array->GetTuple(i, &out[3 * i]);
+      }
+    });
+  return true;
+}
+
+template <typename T>
+cl::Buffer UploadOrDummy(mtOpenCLDevice& device, const std::vector<T>& data)
+{
+  if (data.empty())
+  {
+    const T zero{};
+    return cl::Buffer(
+      device.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(T), const_cast<T*>(&zero));
+  }
+  return cl::Buffer(device.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+    sizeof(T) * data.size(), const_cast<T*>(data.data()));
+}
+} // namespace
+
+// The device copies of the tree and geometry (float and, when available, double).
+static vtkMatrixTreeLocatorInternals::Device* PrepareDevice(vtkMatrixTreeLocatorInternals& in)
+{
+  if (in.OnDevice)
+  {
+    return in.OnDevice.get();
+  }
+  vtkMatrixTreeOpenCLContext* context = vtkMatrixTreeOpenCLContext::GetDefault();
+  if (!context->IsUsable())
+  {
+    return nullptr;
+  }
+  auto device = std::make_unique<vtkMatrixTreeLocatorInternals::Device>();
+  device->CL = context->GetDevice();
+  mtOpenCLDevice& cl = *device->CL;
+  device->HasDouble = cl.Info().SupportsFloat64;
+  const mt::f32::mtTreeView floatView = in.Tree.ViewFloat();
+  std::vector<mt::f32::mtTreeLevel> floatLevels(
+    floatView.Levels, floatView.Levels + in.Tree.GetNumberOfLevels());
+  std::vector<float> floatSplits(in.Tree.Splits.begin(), in.Tree.Splits.end());
+  device->Levels[0] = UploadOrDummy(cl, floatLevels);
+  device->Splits[0] = UploadOrDummy(cl, floatSplits);
+  device->Geometry[0] = UploadOrDummy(cl, in.LocalFloat);
+  device->Programs[0] = cl.GetSharedProgram("mtLocate", mtLocateSource, false);
+  if (device->HasDouble)
+  {
+    device->Levels[1] = UploadOrDummy(cl, in.Tree.Levels);
+    device->Splits[1] = UploadOrDummy(cl, in.Tree.Splits);
+    device->Geometry[1] = UploadOrDummy(cl, in.Local);
+    device->Programs[1] = cl.GetSharedProgram("mtLocate", mtLocateSource, true);
+  }
+  device->Directory = UploadOrDummy(cl, in.Tree.Directory);
+  device->Tables = UploadOrDummy(cl, in.Tree.Tables);
+  device->Nodes = UploadOrDummy(cl, in.Tree.Nodes);
+  device->LeafStart = UploadOrDummy(cl, in.Tree.LeafStart);
+  device->LeafItems = UploadOrDummy(cl, in.Tree.LeafItems);
+  in.OnDevice = std::move(device);
+  return in.OnDevice.get();
+}
+
+// Sets the tree arguments of a locate kernel (MT_TREE_ARGUMENTS) for precision p (0 float).
+static cl_uint SetTreeArguments(cl::Kernel& kernel, const vtkMatrixTreeLocatorInternals& in, int p)
+{
+  const auto& d = *in.OnDevice;
+  cl_uint arg = 0;
+  kernel.setArg(arg++, d.Levels[p]);
+  kernel.setArg(arg++, d.Directory);
+  kernel.setArg(arg++, d.Tables);
+  kernel.setArg(arg++, d.Nodes);
+  kernel.setArg(arg++, d.Splits[p]);
+  kernel.setArg(arg++, d.LeafStart);
+  kernel.setArg(arg++, d.LeafItems);
+  kernel.setArg(arg++, in.Tree.GetNumberOfLevels());
+  kernel.setArg(arg++, in.Tree.Kind);
+  kernel.setArg(arg++, in.Tree.BlockBits);
+  kernel.setArg(arg++, in.Tree.SuperBits);
+  kernel.setArg(arg++, d.Geometry[p]);
+  return arg;
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeLocator::FindCellsForPoints(
+  vtkDataArray* points, vtkIdTypeArray* cellIds, vtkDoubleArray* pcoords)
+{
+  auto& in = *this->Internals;
+  in.CertifiedFloat = in.RedoneInDouble = in.DecidedExactly = in.Lookups = in.PrimitiveTests = 0;
+  if (!cellIds)
+  {
+    vtkErrorMacro("FindCellsForPoints needs an output vtkIdTypeArray for the cell ids.");
+    return;
+  }
+  std::vector<double> x;
+  if (!ReadTuples(points, "FindCellsForPoints: the points", this, x))
+  {
+    cellIds->SetNumberOfTuples(0);
+    return;
+  }
+  const vtkIdType n = points->GetNumberOfTuples();
+  cellIds->SetNumberOfComponents(1);
+  cellIds->SetNumberOfTuples(n);
+  if (pcoords)
+  {
+    pcoords->SetNumberOfComponents(3);
+    pcoords->SetNumberOfTuples(n);
+    pcoords->Fill(0.0);
+  }
+  if (!this->EnsureBuilt())
+  {
+    cellIds->Fill(-1);
+    return;
+  }
+  if (in.N != 4)
+  {
+    vtkErrorMacro("FindCellsForPoints locates points in tetrahedra; this data set is a surface "
+                  "(use FindClosestPoint or IntersectRays).");
+    cellIds->Fill(-1);
+    return;
+  }
+  vtkIdType nonFinite = 0, firstNonFinite = -1;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    if (!std::isfinite(x[3 * i]) || !std::isfinite(x[3 * i + 1]) || !std::isfinite(x[3 * i + 2]))
+    {
+      firstNonFinite = nonFinite++ == 0 ? i : firstNonFinite;
+    }
+  }
+  if (nonFinite > 0)
+  {
+    vtkWarningMacro(<< nonFinite << " query point(s) have non-finite coordinates (the first is "
+                    << firstNonFinite << "); their cell id is -1.");
+  }
+
+  std::vector<mt_i32> result(n, MT_LOCATE_NONE); // primitives, or MT_LOCATE_UNCERTAIN
+  const bool certify = this->Precision == ADAPTIVE;
+  const bool onDevice = this->Backend != HOST && in.BuiltWithOpenCL && PrepareDevice(in);
+  if (onDevice)
+  {
+    in.BackendUsed = "OpenCL";
+    auto& d = *in.OnDevice;
+    mtOpenCLDevice& cl = *d.CL;
+    // Pass 0 runs in float unless FLOAT64 (or no float program...); pass 1 redoes uncertain
+    // points in double.
+    const int first = this->Precision == FLOAT64 && d.HasDouble ? 1 : 0;
+    std::vector<float> xf;
+    std::vector<double> xd;
+    std::vector<cl_int> totals(2);
+    cl::Buffer totalsBuffer(cl.Context(), CL_MEM_READ_WRITE, 2 * sizeof(cl_int));
+    const cl_int zeros[2] = { 0, 0 };
+    vtkIdType certifiedFloat = 0;
+    for (vtkIdType begin = 0; begin < n; begin += this->ChunkSize)
+    {
+      const vtkIdType count = std::min(this->ChunkSize, n - begin);
+      cl.Queue().enqueueWriteBuffer(totalsBuffer, CL_TRUE, 0, sizeof(zeros), zeros);
+      // Local coordinates of the chunk.
+      xd.resize(3 * count);
+      for (vtkIdType i = 0; i < count; ++i)
+      {
+        in.ToLocal(&x[3 * (begin + i)], &xd[3 * i]);
+      }
+      cl::Buffer pointsBuffer;
+      if (first == 0)
+      {
+        xf.assign(xd.begin(), xd.end());
+        pointsBuffer = cl::Buffer(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+          sizeof(float) * xf.size(), xf.data());
+      }
+      else
+      {
+        pointsBuffer = cl::Buffer(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+          sizeof(double) * xd.size(), xd.data());
+      }
+      cl::Buffer resultBuffer(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * count);
+      cl::Buffer dummyIndex(cl.Context(), CL_MEM_READ_ONLY, sizeof(cl_int));
+      cl::Kernel kernel(d.Programs[first], "mtLocatePointsKernel");
+      cl_uint arg = SetTreeArguments(kernel, in, first);
+      kernel.setArg(arg++, pointsBuffer);
+      kernel.setArg(arg++, dummyIndex);
+      kernel.setArg(arg++, 0);
+      if (first == 0)
+      {
+        kernel.setArg(arg++, static_cast<float>(in.InputErrorFloat));
+      }
+      else
+      {
+        kernel.setArg(arg++, in.InputErrorDouble);
+      }
+      kernel.setArg(arg++, certify ? 1 : 0);
+      kernel.setArg(arg++, resultBuffer);
+      kernel.setArg(arg++, totalsBuffer);
+      kernel.setArg(arg++, static_cast<cl_long>(count));
+      cl.Launch(kernel, static_cast<std::size_t>(count));
+      cl.Queue().enqueueReadBuffer(
+        resultBuffer, CL_TRUE, 0, sizeof(cl_int) * count, result.data() + begin);
+      cl.Queue().enqueueReadBuffer(totalsBuffer, CL_TRUE, 0, 2 * sizeof(cl_int), totals.data());
+      in.Lookups += totals[0];
+      in.PrimitiveTests += totals[1];
+
+      // Uncertain points again, in double.
+      std::vector<cl_int> again;
+      for (vtkIdType i = 0; i < count; ++i)
+      {
+        if (result[begin + i] == MT_LOCATE_UNCERTAIN)
+        {
+          again.push_back(static_cast<cl_int>(i));
+        }
+      }
+      if (first == 0)
+      {
+        certifiedFloat += count - static_cast<vtkIdType>(again.size());
+      }
+      if (!again.empty() && first == 0 && d.HasDouble)
+      {
+        cl.Queue().enqueueWriteBuffer(totalsBuffer, CL_TRUE, 0, sizeof(zeros), zeros);
+        cl::Buffer doublePoints(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+          sizeof(double) * xd.size(), xd.data());
+        cl::Buffer index(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+          sizeof(cl_int) * again.size(), again.data());
+        cl::Buffer againResult(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * again.size());
+        cl::Kernel redo(d.Programs[1], "mtLocatePointsKernel");
+        cl_uint a = SetTreeArguments(redo, in, 1);
+        redo.setArg(a++, doublePoints);
+        redo.setArg(a++, index);
+        redo.setArg(a++, 1);
+        redo.setArg(a++, in.InputErrorDouble);
+        redo.setArg(a++, 1);
+        redo.setArg(a++, againResult);
+        redo.setArg(a++, totalsBuffer);
+        redo.setArg(a++, static_cast<cl_long>(again.size()));
+        cl.Launch(redo, again.size());
+        std::vector<cl_int> redone(again.size());
+        cl.Queue().enqueueReadBuffer(
+          againResult, CL_TRUE, 0, sizeof(cl_int) * again.size(), redone.data());
+        cl.Queue().enqueueReadBuffer(totalsBuffer, CL_TRUE, 0, 2 * sizeof(cl_int), totals.data());
+        in.Lookups += totals[0];
+        in.PrimitiveTests += totals[1];
+        for (std::size_t k = 0; k < again.size(); ++k)
+        {
+          result[begin + again[k]] = redone[k];
+          in.RedoneInDouble += redone[k] != MT_LOCATE_UNCERTAIN;
+        }
+      }
+    }
+    in.CertifiedFloat = certify || first == 0 ? certifiedFloat : 0;
+  }
+  else
+  {
+    in.BackendUsed = "host";
+    const mt::f64::mtTreeView view = in.Tree.View();
+    const mt::f32::mtTreeView floatView = in.Tree.ViewFloat();
+    vtkSMPThreadLocal<std::array<vtkIdType, 2>> counters;
+    const bool useFloat = this->Precision == FLOAT32;
+    vtkSMPTools::For(0, n,
+      [&](vtkIdType b, vtkIdType e)
+      {
+        auto& local = counters.Local();
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          double p[3];
+          in.ToLocal(&x[3 * i], p);
+          if (useFloat)
+          {
+            const float pf[3] = { static_cast<float>(p[0]), static_cast<float>(p[1]),
+              static_cast<float>(p[2]) };
+            mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
+            result[i] = mt::f32::mtLocatePoint(&floatView, in.LocalFloat.data(), pf, 0.0f, 0, &c);
+            local[0] += c.Lookups;
+            local[1] += c.PrimitiveTests;
+          }
+          else
+          {
+            mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+            result[i] = mt::f64::mtLocatePoint(
+              &view, in.Local.data(), p, in.InputErrorDouble, certify ? 1 : 0, &c);
+            local[0] += c.Lookups;
+            local[1] += c.PrimitiveTests;
+          }
+        }
+      });
+    for (const auto& c : counters)
+    {
+      in.Lookups += c[0];
+      in.PrimitiveTests += c[1];
+    }
+  }
+
+  // What is still uncertain: exact predicates on the host.
+  std::vector<vtkIdType> uncertain;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    if (result[i] == MT_LOCATE_UNCERTAIN)
+    {
+      uncertain.push_back(i);
+    }
+  }
+  if (!onDevice && certify)
+  {
+    in.RedoneInDouble = n - static_cast<vtkIdType>(uncertain.size()); // the host's certified path
+  }
+  vtkSMPTools::For(0, static_cast<vtkIdType>(uncertain.size()),
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType k = b; k < e; ++k)
+      {
+        const vtkIdType i = uncertain[k];
+        result[i] = static_cast<mt_i32>(in.ExactLocate(&x[3 * i]));
+      }
+    });
+  in.DecidedExactly = static_cast<vtkIdType>(uncertain.size());
+
+  // Cell ids, and parametric coordinates (Eigen, in double, in the cell's own point order).
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      vtkNew<vtkIdList> ids;
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        const mt_i32 q = result[i];
+        const vtkIdType cell = q >= 0 ? in.PrimitiveCell[q] : -1;
+        cellIds->SetValue(i, cell);
+        if (pcoords && cell >= 0)
+        {
+          this->DataSet->GetCellPoints(cell, ids);
+          double p[4][3];
+          for (int k = 0; k < 4; ++k)
+          {
+            this->DataSet->GetPoint(ids->GetId(k), p[k]);
+          }
+          Eigen::Matrix3d m;
+          Eigen::Vector3d r;
+          for (int a = 0; a < 3; ++a)
+          {
+            m(a, 0) = p[1][a] - p[0][a];
+            m(a, 1) = p[2][a] - p[0][a];
+            m(a, 2) = p[3][a] - p[0][a];
+            r(a) = x[3 * i + a] - p[0][a];
+          }
+          const Eigen::Vector3d s = m.partialPivLu().solve(r);
+          pcoords->SetTypedTuple(i, s.data());
+        }
+      }
+    });
+  cellIds->Modified();
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* directions,
+  double tMax, vtkIdTypeArray* cellIds, vtkDoubleArray* t)
+{
+  auto& in = *this->Internals;
+  in.CertifiedFloat = in.RedoneInDouble = in.DecidedExactly = in.Lookups = in.PrimitiveTests = 0;
+  if (!cellIds || !t)
+  {
+    vtkErrorMacro("IntersectRays needs output arrays for the cell ids and the hit distances.");
+    return;
+  }
+  std::vector<double> o, d;
+  if (!ReadTuples(origins, "IntersectRays: the origins", this, o) ||
+    !ReadTuples(directions, "IntersectRays: the directions", this, d))
+  {
+    cellIds->SetNumberOfTuples(0);
+    t->SetNumberOfTuples(0);
+    return;
+  }
+  const vtkIdType n = origins->GetNumberOfTuples();
+  if (directions->GetNumberOfTuples() != n)
+  {
+    vtkErrorMacro("IntersectRays: " << n << " origins but " << directions->GetNumberOfTuples()
+                                    << " directions.");
+    cellIds->SetNumberOfTuples(0);
+    t->SetNumberOfTuples(0);
+    return;
+  }
+  cellIds->SetNumberOfComponents(1);
+  cellIds->SetNumberOfTuples(n);
+  t->SetNumberOfComponents(1);
+  t->SetNumberOfTuples(n);
+  cellIds->Fill(-1);
+  t->Fill(tMax);
+  if (!this->EnsureBuilt())
+  {
+    return;
+  }
+  if (in.N != 3)
+  {
+    vtkErrorMacro("IntersectRays casts rays against triangles; this data set is a tetrahedral "
+                  "mesh (use IntersectWithLine).");
+    return;
+  }
+  // Rays in local coordinates with their reciprocal directions.
+  std::vector<double> rays(9 * static_cast<std::size_t>(n));
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        in.ToLocal(&o[3 * i], &rays[9 * i]);
+        for (int a = 0; a < 3; ++a)
+        {
+          rays[9 * i + 3 + a] = d[3 * i + a];
+          rays[9 * i + 6 + a] = d[3 * i + a] != 0.0 ? 1.0 / d[3 * i + a] : 0.0;
+        }
+      }
+    });
+  std::vector<mt_i32> result(n, -1);
+  std::vector<double> hitT(n, tMax);
+  const bool certify = this->Precision == ADAPTIVE;
+  // A hit closer than this to an edge of its triangle (barycentric) is redone in double: which
+  // of the triangles sharing the edge is hit first can depend on float rounding.
+  const double edgeMargin = 1e-4;
+  const bool onDevice = this->Backend != HOST && in.BuiltWithOpenCL && PrepareDevice(in);
+  std::vector<vtkIdType> redo;
+  if (onDevice)
+  {
+    in.BackendUsed = "OpenCL";
+    auto& dev = *in.OnDevice;
+    mtOpenCLDevice& cl = *dev.CL;
+    const int first = this->Precision == FLOAT64 && dev.HasDouble ? 1 : 0;
+    cl::Buffer totalsBuffer(cl.Context(), CL_MEM_READ_WRITE, 2 * sizeof(cl_int));
+    const cl_int zeros[2] = { 0, 0 };
+    cl_int totals[2];
+    auto run = [&](int p, const std::vector<cl_int>* index, vtkIdType begin, vtkIdType count,
+                 int certifyThis, std::vector<cl_int>& outResult, std::vector<double>& outT)
+    {
+      cl.Queue().enqueueWriteBuffer(totalsBuffer, CL_TRUE, 0, sizeof(zeros), zeros);
+      cl::Buffer rayBuffer, tBuffer;
+      if (p == 0)
+      {
+        std::vector<float> rf(rays.begin() + 9 * begin, rays.begin() + 9 * (begin + count));
+        rayBuffer = cl::Buffer(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+          sizeof(float) * rf.size(), rf.data());
+        tBuffer = cl::Buffer(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(float) * outResult.size());
+      }
+      else
+      {
+        rayBuffer = cl::Buffer(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+          sizeof(double) * 9 * count, rays.data() + 9 * begin);
+        tBuffer = cl::Buffer(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(double) * outResult.size());
+      }
+      cl::Buffer indexBuffer = index && !index->empty()
+        ? cl::Buffer(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+            sizeof(cl_int) * index->size(), const_cast<cl_int*>(index->data()))
+        : cl::Buffer(cl.Context(), CL_MEM_READ_ONLY, sizeof(cl_int));
+      cl::Buffer resultBuffer(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * outResult.size());
+      cl::Kernel kernel(dev.Programs[p], "mtIntersectRaysKernel");
+      cl_uint a = SetTreeArguments(kernel, in, p);
+      kernel.setArg(a++, rayBuffer);
+      kernel.setArg(a++, indexBuffer);
+      kernel.setArg(a++, index ? 1 : 0);
+      if (p == 0)
+      {
+        kernel.setArg(a++, static_cast<float>(tMax));
+      }
+      else
+      {
+        kernel.setArg(a++, tMax);
+      }
+      kernel.setArg(a++, certifyThis);
+      if (p == 0)
+      {
+        kernel.setArg(a++, static_cast<float>(edgeMargin));
+      }
+      else
+      {
+        kernel.setArg(a++, edgeMargin);
+      }
+      kernel.setArg(a++, resultBuffer);
+      kernel.setArg(a++, tBuffer);
+      kernel.setArg(a++, totalsBuffer);
+      kernel.setArg(a++, static_cast<cl_long>(outResult.size()));
+      cl.Launch(kernel, outResult.size());
+      cl.Queue().enqueueReadBuffer(
+        resultBuffer, CL_TRUE, 0, sizeof(cl_int) * outResult.size(), outResult.data());
+      if (p == 0)
+      {
+        std::vector<float> tf(outResult.size());
+        cl.Queue().enqueueReadBuffer(tBuffer, CL_TRUE, 0, sizeof(float) * tf.size(), tf.data());
+        outT.assign(tf.begin(), tf.end());
+      }
+      else
+      {
+        outT.resize(outResult.size());
+        cl.Queue().enqueueReadBuffer(
+          tBuffer, CL_TRUE, 0, sizeof(double) * outT.size(), outT.data());
+      }
+      cl.Queue().enqueueReadBuffer(totalsBuffer, CL_TRUE, 0, sizeof(totals), totals);
+      in.Lookups += totals[0];
+      in.PrimitiveTests += totals[1];
+    };
+    for (vtkIdType begin = 0; begin < n; begin += this->ChunkSize)
+    {
+      const vtkIdType count = std::min(this->ChunkSize, n - begin);
+      std::vector<cl_int> chunkResult(count);
+      std::vector<double> chunkT;
+      run(first, nullptr, begin, count, certify ? 1 : 0, chunkResult, chunkT);
+      std::vector<cl_int> again;
+      for (vtkIdType i = 0; i < count; ++i)
+      {
+        result[begin + i] = chunkResult[i];
+        hitT[begin + i] = chunkT[i];
+        if (chunkResult[i] == -2)
+        {
+          again.push_back(static_cast<cl_int>(i));
+        }
+      }
+      in.CertifiedFloat += first == 0 ? count - static_cast<vtkIdType>(again.size()) : 0;
+      if (!again.empty() && dev.HasDouble)
+      {
+        std::vector<cl_int> againResult(again.size());
+        std::vector<double> againT;
+        run(1, &again, begin, count, 0, againResult, againT);
+        for (std::size_t k = 0; k < again.size(); ++k)
+        {
+          result[begin + again[k]] = againResult[k];
+          hitT[begin + again[k]] = againT[k];
+        }
+        in.RedoneInDouble += static_cast<vtkIdType>(again.size());
+      }
+      else
+      {
+        for (cl_int i : again)
+        {
+          redo.push_back(begin + i);
+        }
+      }
+    }
+  }
+  else
+  {
+    in.BackendUsed = "host";
+    const mt::f64::mtTreeView view = in.Tree.View();
+    const mt::f32::mtTreeView floatView = in.Tree.ViewFloat();
+    const bool useFloat = this->Precision != FLOAT64;
+    vtkSMPThreadLocal<std::array<vtkIdType, 2>> counters;
+    vtkSMPTools::For(0, n,
+      [&](vtkIdType b, vtkIdType e)
+      {
+        auto& local = counters.Local();
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          const double* r = &rays[9 * i];
+          if (useFloat)
+          {
+            float rf[9];
+            std::copy(r, r + 9, rf);
+            mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
+            mt::f32::mtRayHit hit;
+            mt::f32::mtRayFirstHit(&floatView, in.LocalFloat.data(), rf, rf + 3, rf + 6, 0.0f,
+              static_cast<float>(tMax), &hit, &c);
+            result[i] = hit.Primitive;
+            hitT[i] = hit.T;
+            if (certify && hit.Primitive >= 0 &&
+              (hit.U < edgeMargin || hit.V < edgeMargin || 1.0 - hit.U - hit.V < edgeMargin))
+            {
+              result[i] = -2;
+            }
+            local[0] += c.Lookups;
+            local[1] += c.PrimitiveTests;
+          }
+          else
+          {
+            mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+            mt::f64::mtRayHit hit;
+            mt::f64::mtRayFirstHit(&view, in.Local.data(), r, r + 3, r + 6, 0.0, tMax, &hit, &c);
+            result[i] = hit.Primitive;
+            hitT[i] = hit.T;
+            local[0] += c.Lookups;
+            local[1] += c.PrimitiveTests;
+          }
+        }
+      });
+    for (const auto& c : counters)
+    {
+      in.Lookups += c[0];
+      in.PrimitiveTests += c[1];
+    }
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      if (result[i] == -2)
+      {
+        redo.push_back(i);
+      }
+    }
+    in.CertifiedFloat = useFloat ? n - static_cast<vtkIdType>(redo.size()) : 0;
+  }
+  // Near-edge hits that no device redid: in double on the host.
+  const mt::f64::mtTreeView view = in.Tree.View();
+  vtkSMPTools::For(0, static_cast<vtkIdType>(redo.size()),
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType k = b; k < e; ++k)
+      {
+        const vtkIdType i = redo[k];
+        const double* r = &rays[9 * i];
+        mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+        mt::f64::mtRayHit hit;
+        mt::f64::mtRayFirstHit(&view, in.Local.data(), r, r + 3, r + 6, 0.0, tMax, &hit, &c);
+        result[i] = hit.Primitive;
+        hitT[i] = hit.T;
+      }
+    });
+  in.RedoneInDouble += static_cast<vtkIdType>(redo.size());
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    cellIds->SetValue(i, result[i] >= 0 ? in.PrimitiveCell[result[i]] : -1);
+    t->SetValue(i, result[i] >= 0 ? hitT[i] : tMax);
+  }
+}
+
+//------------------------------------------------------------------------------
+vtkIdType vtkMatrixTreeLocator::GetMemorySize()
+{
+  return static_cast<vtkIdType>(this->Internals->Tree.GetMemorySize());
+}
+
+vtkIdType vtkMatrixTreeLocator::GetNumberOfNodes()
+{
+  return static_cast<vtkIdType>(this->Internals->Tree.GetNumberOfNodes());
+}
+
+vtkIdType vtkMatrixTreeLocator::GetNumberOfLeaves()
+{
+  return static_cast<vtkIdType>(this->Internals->Tree.GetNumberOfLeaves());
+}
+
+int vtkMatrixTreeLocator::GetTreeHeight()
+{
+  return this->Internals->Built ? this->Internals->Tree.GetHeight() : -1;
+}
+
+double vtkMatrixTreeLocator::GetLastBuildTime()
+{
+  return this->Internals->BuildSeconds;
+}
+
+vtkIdType vtkMatrixTreeLocator::GetGeometryMemorySize()
+{
+  const auto& in = *this->Internals;
+  return static_cast<vtkIdType>(sizeof(double) * (in.Global.size() + in.Local.size()) +
+    sizeof(float) * in.LocalFloat.size() + sizeof(vtkIdType) * in.PrimitiveCell.size());
+}
+
+vtkIdType vtkMatrixTreeLocator::GetLastCertifiedFloat() const
+{
+  return this->Internals->CertifiedFloat;
+}
+
+vtkIdType vtkMatrixTreeLocator::GetLastRedoneInDouble() const
+{
+  return this->Internals->RedoneInDouble;
+}
+
+vtkIdType vtkMatrixTreeLocator::GetLastDecidedExactly() const
+{
+  return this->Internals->DecidedExactly;
+}
+
+vtkIdType vtkMatrixTreeLocator::GetLastNodeLookups() const
+{
+  return this->Internals->Lookups;
+}
+
+vtkIdType vtkMatrixTreeLocator::GetLastPrimitiveTests() const
+{
+  return this->Internals->PrimitiveTests;
+}
+
+const char* vtkMatrixTreeLocator::GetLastBackendUsed() const
+{
+  return this->Internals->BackendUsed.c_str();
+}
+
+bool vtkMatrixTreeLocator::GetBuiltWithOpenCL() const
+{
+  return this->Internals->BuiltWithOpenCL;
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeLocator::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  static const char* types[] = { "OCTREE", "KD_TREE", "GENERAL_KD_TREE" };
+  static const char* precisions[] = { "FLOAT32", "FLOAT64", "ADAPTIVE" };
+  static const char* backends[] = { "AUTO", "OPENCL", "HOST" };
+  os << indent << "Tree Type: " << types[this->TreeType] << "\n";
+  os << indent << "Precision: " << precisions[this->Precision] << "\n";
+  os << indent << "Backend: " << backends[this->Backend] << "\n";
+  os << indent << "Leaf Budget: " << this->LeafBudget << (this->LeafBudget ? "" : " (automatic)")
+     << "\n";
+  os << indent << "Max Height: " << this->MaxHeight << (this->MaxHeight ? "" : " (automatic)")
+     << "\n";
+  os << indent << "Block Bits: " << this->BlockBits << "\n";
+  os << indent << "Chunk Size: " << this->ChunkSize << "\n";
+  const auto& in = *this->Internals;
+  if (in.Built)
+  {
+    os << indent << "Tree: " << in.Tree.Describe() << "\n";
+    os << indent << "Built With OpenCL: " << (in.BuiltWithOpenCL ? "On" : "Off") << "\n";
+    os << indent << "Build Time: " << in.BuildSeconds << " s\n";
+  }
+  else
+  {
+    os << indent << "Tree: (none)\n";
+  }
+  os << indent << "Last Batch: " << in.BackendUsed << ", certified in float " << in.CertifiedFloat
+     << ", redone in double " << in.RedoneInDouble << ", decided exactly " << in.DecidedExactly
+     << "\n";
+}

@@ -1,0 +1,252 @@
+/**
+ * @class   vtkMatrixTreeLocator
+ * @brief   A cell locator over a matrix tree, with batch queries in OpenCL and exact answers.
+ *
+ * vtkMatrixTreeLocator is a vtkAbstractCellLocator for triangle meshes (vtkPolyData) and
+ * tetrahedral meshes (vtkUnstructuredGrid). Its search structure is a matrix tree (Andrysco and
+ * Tricoche, EuroVis 2010): a pointerless octree or kd-tree stored as one block-sparse matrix per
+ * level, built in OpenCL (or on the host). Single queries run on the host through the usual
+ * locator interface; batches of points (FindCellsForPoints) or rays (IntersectRays) run as
+ * OpenCL kernels, in chunks of ChunkSize so that device memory stays bounded.
+ *
+ * Exactness (DESIGN.md section 5). In ADAPTIVE precision (the default) a point in the closure of
+ * the mesh is never reported outside, and every returned cell contains its point: the fast path
+ * (float in OpenCL, double on the host) only accepts answers it can certify; the others are
+ * decided again in double, and exact ties with exact predicates (Shewchuk's orient3d, from
+ * libtet) on the input's own coordinates. A point on a face, edge or vertex shared by several
+ * cells gets the cell of smallest id, on every run, thread count and backend. Rays against
+ * triangles are watertight. How often each path was taken is reported after every batch.
+ *
+ * Input: vtkPolyData of triangles, polygons and triangle strips (polygons and strips are
+ * triangulated internally; answers name the original cell), or vtkUnstructuredGrid of
+ * tetrahedra. Any other cell type, non-finite coordinates, degenerate cells or an empty data
+ * set give an error naming the first offending cell or point, and no structure is built.
+ *
+ * @warning Of vtkLocator's and vtkAbstractCellLocator's parameters, Tolerance (the tol2 of the
+ * FindCell(x) form), Automatic and MaxLevel (MaxLevel bounds the height when Automatic is off),
+ * UseExistingSearchStructure and CacheCellBounds are honoured; NumberOfCellsPerNode,
+ * RetainCellLists and LazyEvaluation are not used (see LeafBudget). FindCell honours tol2: with
+ * no cell containing the point, the closest cell within sqrt(tol2) is returned (VTK's own
+ * locators ignore tol2 in 9.1).
+ *
+ * @warning Queries that take a vtkGenericCell* are thread safe on a built locator. The others
+ * use an internal cell, as in VTK.
+ *
+ * @sa vtkStaticCellLocator vtkCellTreeLocator vtkMatrixTreeOpenCLContext
+ */
+#ifndef vtkMatrixTreeLocator_h
+#define vtkMatrixTreeLocator_h
+
+#include "vtkAbstractCellLocator.h"
+#include "vtkMatrixTreeCoreModule.h" // for export macro
+#include "vtkVersion.h"              // for VTK_VERSION_NUMBER
+
+#include <memory> // for std::unique_ptr
+#include <string> // for std::string
+
+class vtkDataArray;
+class vtkDoubleArray;
+class vtkIdTypeArray;
+struct vtkMatrixTreeLocatorInternals;
+
+class VTKMATRIXTREECORE_EXPORT vtkMatrixTreeLocator : public vtkAbstractCellLocator
+{
+public:
+  static vtkMatrixTreeLocator* New();
+  vtkTypeMacro(vtkMatrixTreeLocator, vtkAbstractCellLocator);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum TreeTypes
+  {
+    OCTREE = 0,
+    KD_TREE = 1,
+    GENERAL_KD_TREE = 2
+  };
+  enum Precisions
+  {
+    FLOAT32 = 0,
+    FLOAT64 = 1,
+    ADAPTIVE = 2
+  };
+  enum Backends
+  {
+    AUTO = 0,
+    OPENCL = 1,
+    HOST = 2
+  };
+
+  ///@{
+  /** The kind of tree: OCTREE (default), KD_TREE (midpoint splits of the widest axis), or
+   * GENERAL_KD_TREE (split positions stored per node: SAH for triangles, median for tets). */
+  vtkSetClampMacro(TreeType, int, OCTREE, GENERAL_KD_TREE);
+  vtkGetMacro(TreeType, int);
+  void SetTreeTypeToOctree() { this->SetTreeType(OCTREE); }
+  void SetTreeTypeToKdTree() { this->SetTreeType(KD_TREE); }
+  void SetTreeTypeToGeneralKdTree() { this->SetTreeType(GENERAL_KD_TREE); }
+  ///@}
+
+  ///@{
+  /** Arithmetic of batch queries: FLOAT32, FLOAT64 (plain, uncertified), or ADAPTIVE (default:
+   * float with certified fallback to double and exact predicates). Single queries are always
+   * certified (double, then exact). */
+  vtkSetClampMacro(Precision, int, FLOAT32, ADAPTIVE);
+  vtkGetMacro(Precision, int);
+  void SetPrecisionToFloat32() { this->SetPrecision(FLOAT32); }
+  void SetPrecisionToFloat64() { this->SetPrecision(FLOAT64); }
+  void SetPrecisionToAdaptive() { this->SetPrecision(ADAPTIVE); }
+  ///@}
+
+  ///@{
+  /** Where the tree is built and batches run: AUTO (default: OpenCL when a device is usable,
+   * else the host), OPENCL (an error when no device is usable), HOST. */
+  vtkSetClampMacro(Backend, int, AUTO, HOST);
+  vtkGetMacro(Backend, int);
+  void SetBackendToAuto() { this->SetBackend(AUTO); }
+  void SetBackendToOpenCL() { this->SetBackend(OPENCL); }
+  void SetBackendToHost() { this->SetBackend(HOST); }
+  ///@}
+
+  ///@{
+  /** A node is split while it holds more cells than this (0, the default: chosen from the
+   * input, 32 for tetrahedra, 8 for triangles). */
+  vtkSetClampMacro(LeafBudget, int, 0, VTK_INT_MAX);
+  vtkGetMacro(LeafBudget, int);
+  ///@}
+
+  ///@{
+  /** The largest height of the tree (0, the default: chosen from the input). */
+  vtkSetClampMacro(MaxHeight, int, 0, 48);
+  vtkGetMacro(MaxHeight, int);
+  ///@}
+
+  ///@{
+  /** Edge of the matrix blocks as a power of two: 1 << BlockBits (default 3: 8^3 blocks). */
+  vtkSetClampMacro(BlockBits, int, 1, 4);
+  vtkGetMacro(BlockBits, int);
+  ///@}
+
+  ///@{
+  /** Points or rays per OpenCL chunk of a batch (default 1M): device memory stays bounded;
+   * results do not depend on it. */
+  vtkSetClampMacro(ChunkSize, vtkIdType, 256, VTK_ID_MAX);
+  vtkGetMacro(ChunkSize, vtkIdType);
+  ///@}
+
+  using vtkAbstractCellLocator::FindCell;
+  using vtkAbstractCellLocator::FindClosestPoint;
+  using vtkAbstractCellLocator::FindClosestPointWithinRadius;
+  using vtkAbstractCellLocator::IntersectWithLine;
+
+  ///@{
+  /** Satisfy vtkLocator's interface. BuildLocator rebuilds only when the locator or the data set
+   * changed since the last build (or UseExistingSearchStructure is on and a structure exists);
+   * ForceBuildLocator always does. */
+  void BuildLocator() override;
+  void ForceBuildLocator();
+  void FreeSearchStructure() override;
+  /** The boxes of the nodes of `level` (leaves and inner nodes), or of all leaves when level is
+   * negative, as quads. */
+  void GenerateRepresentation(int level, vtkPolyData* pd) override;
+  ///@}
+
+  /** The cell holding x (see the class comment for ties and tol2), or -1. */
+  vtkIdType FindCell(
+    double x[3], double tol2, vtkGenericCell* cell, double pcoords[3], double* weights) override;
+  vtkIdType FindCell(double x[3]) override;
+
+  /** The first cell hit by the segment p1-p2 (t in [0, 1]); triangles are hit watertight, and
+   * within tol of an edge when tol > 0. Returns 1 on a hit. */
+  int IntersectWithLine(const double p1[3], const double p2[3], double tol, double& t, double x[3],
+    double pcoords[3], int& subId, vtkIdType& cellId, vtkGenericCell* cell) override;
+
+  /** Every intersection of the segment p1-p2 with the cells, in order of t (points and cell ids
+   * may be null). Returns the number of intersections. */
+  int IntersectWithLine(
+    const double p1[3], const double p2[3], vtkPoints* points, vtkIdList* cellIds) override;
+
+  void FindClosestPoint(const double x[3], double closestPoint[3], vtkGenericCell* cell,
+    vtkIdType& cellId, int& subId, double& dist2) override;
+  vtkIdType FindClosestPointWithinRadius(double x[3], double radius, double closestPoint[3],
+    vtkGenericCell* cell, vtkIdType& cellId, int& subId, double& dist2, int& inside) override;
+
+  /** The cells whose bounds meet the box, in increasing id order. */
+  void FindCellsWithinBounds(double* bbox, vtkIdList* cells) override;
+
+  /** The cells the segment p1-p2 meets (within `tolerance`), in increasing id order. */
+  void FindCellsAlongLine(
+    const double p1[3], const double p2[3], double tolerance, vtkIdList* cells) override;
+
+  /** The cells the plane (origin o, normal n) meets (within `tolerance`), in increasing id
+   * order. */
+  void FindCellsAlongPlane(
+    const double o[3], const double n[3], double tolerance, vtkIdList* cells);
+
+  bool InsideCellBounds(double x[3], vtkIdType cellId) override;
+
+  ///@{
+  /**
+   * Batch point location: N x 3 points (any real type) in, N cell ids out (-1 outside);
+   * optionally N x 3 parametric coordinates (of the cell found; zeros where none).
+   */
+  void FindCellsForPoints(
+    vtkDataArray* points, vtkIdTypeArray* cellIds, vtkDoubleArray* pcoords = nullptr);
+  ///@}
+
+  /**
+   * Batch first hits: per ray (origin, direction: N x 3 each) the first cell hit at t in
+   * [0, tMax] (t in units of the direction's length), -1 and tMax when none.
+   */
+  void IntersectRays(vtkDataArray* origins, vtkDataArray* directions, double tMax,
+    vtkIdTypeArray* cellIds, vtkDoubleArray* t);
+
+  ///@{
+  /** The structure: bytes of the tree's buffers (exact), nodes, leaves, height, seconds of the
+   * last build, and the bytes of the geometry kept for queries (not part of the tree).
+   * (vtkLocator::GetBuildTime() is the build's time stamp, hence GetLastBuildTime for seconds.) */
+  vtkIdType GetMemorySize();
+  vtkIdType GetNumberOfNodes();
+  vtkIdType GetNumberOfLeaves();
+  int GetTreeHeight();
+  double GetLastBuildTime();
+  vtkIdType GetGeometryMemorySize();
+  ///@}
+
+  ///@{
+  /** Figures of the last batch: queries certified by the float path, decided again in double,
+   * decided with exact predicates; node lookups and primitive tests; the backend that ran it
+   * ("OpenCL" or "host"). */
+  vtkIdType GetLastCertifiedFloat() const;
+  vtkIdType GetLastRedoneInDouble() const;
+  vtkIdType GetLastDecidedExactly() const;
+  vtkIdType GetLastNodeLookups() const;
+  vtkIdType GetLastPrimitiveTests() const;
+  const char* GetLastBackendUsed() const;
+  ///@}
+
+  /** Whether the last build ran in OpenCL. */
+  bool GetBuiltWithOpenCL() const;
+
+protected:
+  vtkMatrixTreeLocator();
+  ~vtkMatrixTreeLocator() override;
+
+  int TreeType = OCTREE;
+  int Precision = ADAPTIVE;
+  int Backend = AUTO;
+  int LeafBudget = 0;
+  int MaxHeight = 0;
+  int BlockBits = 3;
+  vtkIdType ChunkSize = 1 << 20;
+
+private:
+  vtkMatrixTreeLocator(const vtkMatrixTreeLocator&) = delete;
+  void operator=(const vtkMatrixTreeLocator&) = delete;
+
+  // Whether a structure exists that answers queries (building it if needed).
+  bool EnsureBuilt();
+  bool Build();
+
+  std::unique_ptr<vtkMatrixTreeLocatorInternals> Internals;
+};
+
+#endif

@@ -1,0 +1,934 @@
+// vtkMatrixTreeLocator (issue 4): VTK's locator interface, batch queries in OpenCL, exact
+// answers.
+//
+//  - against brute force with exact predicates on every generated scene, the hard ones included
+//    (points on shared vertices, edges and faces, one ulp off faces, in slivers, 1e6 from the
+//    origin with cells of 1e-3, cells of aspect ratio 1e4): zero misses and zero wrong cells in
+//    ADAPTIVE, both backends, all three tree kinds; host and OpenCL identical;
+//  - VTK's own locator tests, re-written with the same cases;
+//  - containment agreement with vtkStaticCellLocator and vtkCellTreeLocator;
+//  - watertight rays; thread safety; bad input; MTime rules.
+#include "mtExactPredicates.h"
+#include "mtTestSupport.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellLocator.h"
+#include "vtkCellTreeLocator.h"
+#include "vtkCleanPolyData.h"
+#include "vtkCubeSource.h"
+#include "vtkCylinderSource.h"
+#include "vtkDoubleArray.h"
+#include "vtkGenericCell.h"
+#include "vtkIdList.h"
+#include "vtkIdTypeArray.h"
+#include "vtkImageData.h"
+#include "vtkLinearSubdivisionFilter.h"
+#include "vtkMaskFields.h"
+#include "vtkMatrixTreeLocator.h"
+#include "vtkMatrixTreeSurfaceSceneSource.h"
+#include "vtkMatrixTreeTetSceneSource.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSphereSource.h"
+#include "vtkStaticCellLocator.h"
+#include "vtkTransform.h"
+#include "vtkTransformPolyDataFilter.h"
+#include "vtkTriangleFilter.h"
+#include "vtkUnstructuredGrid.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <thread>
+#include <tuple>
+
+namespace
+{
+//------------------------------------------------------------------------------
+// Exact reference: the smallest id of the cells whose closed tetrahedron holds the point.
+struct ExactReference
+{
+  vtkUnstructuredGrid* Mesh;
+  std::vector<std::array<std::array<double, 3>, 4>> Tets;
+  std::vector<int> Sign;
+  int Grid = 1;
+  double Lo[3], Size[3];
+  std::vector<std::vector<vtkIdType>> Bins;
+
+  explicit ExactReference(vtkUnstructuredGrid* mesh)
+    : Mesh(mesh)
+  {
+    const vtkIdType n = mesh->GetNumberOfCells();
+    double bounds[6];
+    mesh->GetBounds(bounds);
+    this->Grid = std::max(1, static_cast<int>(std::cbrt(n / 4.0)));
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Lo[a] = bounds[2 * a];
+      this->Size[a] = std::max(1e-300, (bounds[2 * a + 1] - bounds[2 * a]) / this->Grid);
+    }
+    this->Bins.resize(this->Grid * this->Grid * this->Grid);
+    vtkNew<vtkIdList> ids;
+    for (vtkIdType c = 0; c < n; ++c)
+    {
+      mesh->GetCellPoints(c, ids);
+      std::array<std::array<double, 3>, 4> t;
+      double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+      for (int k = 0; k < 4; ++k)
+      {
+        mesh->GetPoint(ids->GetId(k), t[k].data());
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] = std::min(lo[a], t[k][a]);
+          hi[a] = std::max(hi[a], t[k][a]);
+        }
+      }
+      this->Tets.push_back(t);
+      this->Sign.push_back(
+        mtTetrahedronOrientation(t[0].data(), t[1].data(), t[2].data(), t[3].data()));
+      int b0[3], b1[3];
+      this->Range(lo, b0);
+      this->Range(hi, b1);
+      for (int z = b0[2]; z <= b1[2]; ++z)
+        for (int y = b0[1]; y <= b1[1]; ++y)
+          for (int x = b0[0]; x <= b1[0]; ++x)
+            this->Bins[(z * this->Grid + y) * this->Grid + x].push_back(c);
+    }
+  }
+
+  void Range(const double p[3], int b[3]) const
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      b[a] = std::max(0,
+        std::min(
+          this->Grid - 1, static_cast<int>(std::floor((p[a] - this->Lo[a]) / this->Size[a]))));
+    }
+  }
+
+  bool Contains(vtkIdType c, const double p[3]) const
+  {
+    const auto& t = this->Tets[c];
+    const int s = this->Sign[c];
+    const double* v[4] = { t[0].data(), t[1].data(), t[2].data(), t[3].data() };
+    for (int k = 0; k < 4; ++k)
+    {
+      const double* w[4] = { v[0], v[1], v[2], v[3] };
+      w[k] = p;
+      const int o = mtTetrahedronOrientation(w[0], w[1], w[2], w[3]);
+      if (o != 0 && o != s)
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  vtkIdType Locate(const double p[3]) const
+  {
+    int b[3];
+    this->Range(p, b);
+    // Bins overlap by cell bounds; a point on a bin boundary may also sit in the neighbors'.
+    vtkIdType best = -1;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+        {
+          const int x = b[0] + dx, y = b[1] + dy, z = b[2] + dz;
+          if (x < 0 || y < 0 || z < 0 || x >= this->Grid || y >= this->Grid || z >= this->Grid)
+          {
+            continue;
+          }
+          for (vtkIdType c : this->Bins[(z * this->Grid + y) * this->Grid + x])
+          {
+            if ((best < 0 || c < best) && this->Contains(c, p))
+            {
+              best = c;
+            }
+          }
+        }
+    return best;
+  }
+};
+
+vtkSmartPointer<vtkUnstructuredGrid> TetScene(int which, vtkIdType cells, bool far = false)
+{
+  vtkNew<vtkMatrixTreeTetSceneSource> source;
+  source->SetScene(which);
+  source->SetTargetNumberOfCells(cells);
+  source->SetFarFromOrigin(far);
+  source->Update();
+  return source->GetOutput();
+}
+
+// Query points: random in the bounds, and the hard ones: vertices, edge midpoints, face
+// centroids (on shared faces), face centroids one ulp off the face on either side, centroids of
+// the flattest cells.
+std::vector<double> HardPoints(vtkUnstructuredGrid* mesh, int randomCount, unsigned seed)
+{
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double bounds[6];
+  mesh->GetBounds(bounds);
+  std::vector<double> points;
+  auto add = [&](const double p[3]) { points.insert(points.end(), p, p + 3); };
+  for (int i = 0; i < randomCount; ++i)
+  {
+    // A little beyond the bounds too: points outside the mesh.
+    const double p[3] = { bounds[0] + (1.1 * unit(rng) - 0.05) * (bounds[1] - bounds[0]),
+      bounds[2] + (1.1 * unit(rng) - 0.05) * (bounds[3] - bounds[2]),
+      bounds[4] + (1.1 * unit(rng) - 0.05) * (bounds[5] - bounds[4]) };
+    add(p);
+  }
+  const vtkIdType cells = mesh->GetNumberOfCells();
+  vtkNew<vtkIdList> ids;
+  for (int i = 0; i < randomCount / 4; ++i)
+  {
+    const vtkIdType c = static_cast<vtkIdType>(unit(rng) * cells) % cells;
+    mesh->GetCellPoints(c, ids);
+    double v[4][3];
+    for (int k = 0; k < 4; ++k)
+    {
+      mesh->GetPoint(ids->GetId(k), v[k]);
+    }
+    add(v[i % 4]); // a vertex
+    double mid[3], face[3], center[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      mid[a] = 0.5 * (v[0][a] + v[1 + i % 3][a]);
+      face[a] = (v[0][a] + v[1][a] + v[2][a]) / 3.0;
+      center[a] = 0.25 * (v[0][a] + v[1][a] + v[2][a] + v[3][a]);
+    }
+    add(mid);
+    add(face);
+    add(center);
+    // One ulp off the face, either way.
+    double up[3], down[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      up[a] = std::nextafter(face[a], std::numeric_limits<double>::max());
+      down[a] = std::nextafter(face[a], -std::numeric_limits<double>::max());
+    }
+    add(up);
+    add(down);
+  }
+  return points;
+}
+
+vtkSmartPointer<vtkDoubleArray> AsArray(const std::vector<double>& points)
+{
+  vtkNew<vtkDoubleArray> array;
+  array->SetNumberOfComponents(3);
+  array->SetNumberOfTuples(static_cast<vtkIdType>(points.size() / 3));
+  std::copy(points.begin(), points.end(), array->GetPointer(0));
+  return array;
+}
+
+struct SceneCase
+{
+  const char* Name;
+  int Scene;
+  vtkIdType Cells;
+  bool Far;
+};
+
+const SceneCase Cases[] = {
+  { "UnitCube", vtkMatrixTreeTetSceneSource::UNIT_CUBE, 4000, false },
+  { "Channel", vtkMatrixTreeTetSceneSource::CHANNEL, 6000, false },
+  { "Slivers", vtkMatrixTreeTetSceneSource::SLIVERS, 4000, false },
+  { "UnitCubeFar", vtkMatrixTreeTetSceneSource::UNIT_CUBE, 4000, true },
+  { "ChannelFar", vtkMatrixTreeTetSceneSource::CHANNEL, 6000, true },
+  { "SliversFar", vtkMatrixTreeTetSceneSource::SLIVERS, 4000, true },
+};
+
+class LocatorScenes : public ::testing::TestWithParam<std::tuple<int, int>>
+{
+};
+
+std::string CaseName(const ::testing::TestParamInfo<std::tuple<int, int>>& info)
+{
+  static const char* kinds[] = { "Octree", "KdTree", "GeneralKdTree" };
+  return std::string(Cases[std::get<0>(info.param)].Name) + kinds[std::get<1>(info.param)];
+}
+
+TEST_P(LocatorScenes, AdaptiveAnswersEqualExactBruteForceOnBothBackends)
+{
+  const SceneCase& scene = Cases[std::get<0>(this->GetParam())];
+  const int kind = std::get<1>(this->GetParam());
+  auto mesh = TetScene(scene.Scene, scene.Cells, scene.Far);
+  const ExactReference reference(mesh);
+  const std::vector<double> points = HardPoints(mesh, 4000, 17);
+  const vtkIdType n = static_cast<vtkIdType>(points.size() / 3);
+  std::vector<vtkIdType> expected(n);
+  vtkIdType inside = 0;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    expected[i] = reference.Locate(&points[3 * i]);
+    inside += expected[i] >= 0;
+  }
+  ASSERT_GT(inside, n / 2);
+  ASSERT_LT(inside, n);
+
+  auto array = AsArray(points);
+  std::vector<std::vector<vtkIdType>> answers;
+  for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
+  {
+    vtkNew<mt::test::ErrorRecorder> errors;
+    vtkNew<vtkMatrixTreeLocator> locator;
+    errors->Watch(locator);
+    locator->SetDataSet(mesh);
+    locator->SetTreeType(kind);
+    locator->SetBackend(backend);
+    locator->BuildLocator();
+    ASSERT_EQ(0, errors->GetNumberOfErrors()) << errors->GetLastError();
+    vtkNew<vtkIdTypeArray> ids;
+    vtkNew<vtkDoubleArray> pcoords;
+    locator->FindCellsForPoints(array, ids, pcoords);
+    std::vector<vtkIdType> got(ids->GetPointer(0), ids->GetPointer(0) + n);
+    vtkIdType misses = 0, wrong = 0;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      misses += expected[i] >= 0 && got[i] < 0;
+      wrong += got[i] != expected[i];
+    }
+    std::printf("%s %s: %lld points (%lld inside), certified in float %lld, in double %lld, "
+                "exactly %lld; misses %lld, wrong %lld\n",
+      scene.Name, locator->GetLastBackendUsed(), static_cast<long long>(n),
+      static_cast<long long>(inside), static_cast<long long>(locator->GetLastCertifiedFloat()),
+      static_cast<long long>(locator->GetLastRedoneInDouble()),
+      static_cast<long long>(locator->GetLastDecidedExactly()), static_cast<long long>(misses),
+      static_cast<long long>(wrong));
+    EXPECT_EQ(0, misses) << locator->GetLastBackendUsed();
+    EXPECT_EQ(0, wrong) << locator->GetLastBackendUsed();
+    EXPECT_EQ(n,
+      locator->GetLastCertifiedFloat() + locator->GetLastRedoneInDouble() +
+        locator->GetLastDecidedExactly() - (backend == vtkMatrixTreeLocator::OPENCL ? 0 : 0))
+      << "every query is counted once on its path";
+    EXPECT_GT(locator->GetLastDecidedExactly(), 0) << "points on faces need exact predicates";
+    // The parametric coordinates reproduce the point.
+    double worst = 0.0;
+    for (vtkIdType i = 0; i < n; i += 7)
+    {
+      if (got[i] < 0)
+      {
+        continue;
+      }
+      vtkNew<vtkIdList> cellPoints;
+      mesh->GetCellPoints(got[i], cellPoints);
+      double v[4][3], r[3];
+      for (int k = 0; k < 4; ++k)
+      {
+        mesh->GetPoint(cellPoints->GetId(k), v[k]);
+      }
+      pcoords->GetTuple(i, r);
+      for (int a = 0; a < 3; ++a)
+      {
+        const double x = v[0][a] + r[0] * (v[1][a] - v[0][a]) + r[1] * (v[2][a] - v[0][a]) +
+          r[2] * (v[3][a] - v[0][a]);
+        worst = std::max(worst, std::abs(x - points[3 * i + a]));
+      }
+    }
+    double bounds[6];
+    mesh->GetBounds(bounds);
+    EXPECT_LT(worst,
+      1e-9 * std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] }) +
+        1e-6 * (scene.Far ? 1.0 : 0.0));
+    // The single-query interface agrees.
+    vtkNew<vtkGenericCell> cell;
+    vtkIdType singleWrong = 0;
+    for (vtkIdType i = 0; i < n; i += 5)
+    {
+      double x[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] }, pc[3], w[4];
+      singleWrong += locator->FindCell(x, 0.0, cell, pc, w) != expected[i];
+    }
+    EXPECT_EQ(0, singleWrong);
+    answers.push_back(got);
+  }
+  EXPECT_TRUE(answers[0] == answers[1]) << "host and OpenCL answers differ";
+}
+
+std::vector<std::tuple<int, int>> LocatorCases()
+{
+  std::vector<std::tuple<int, int>> cases;
+  for (int s = 0; s < static_cast<int>(sizeof(Cases) / sizeof(Cases[0])); ++s)
+  {
+    for (int kind = 0; kind < 3; ++kind)
+    {
+      cases.emplace_back(s, kind);
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(HardScenes, LocatorScenes, ::testing::ValuesIn(LocatorCases()), CaseName);
+} // namespace
+
+//------------------------------------------------------------------------------
+TEST(MatrixTreeLocator, PrecisionModesAreFastPathsOfTheSameAnswers)
+{
+  auto mesh = TetScene(vtkMatrixTreeTetSceneSource::CHANNEL, 8000);
+  const ExactReference reference(mesh);
+  std::vector<double> points = HardPoints(mesh, 3000, 5);
+  auto array = AsArray(points);
+  const vtkIdType n = array->GetNumberOfTuples();
+  for (int precision : { vtkMatrixTreeLocator::FLOAT32, vtkMatrixTreeLocator::FLOAT64 })
+  {
+    vtkNew<vtkMatrixTreeLocator> locator;
+    locator->SetDataSet(mesh);
+    locator->SetPrecision(precision);
+    locator->BuildLocator();
+    vtkNew<vtkIdTypeArray> ids;
+    locator->FindCellsForPoints(array, ids);
+    vtkIdType wrong = 0, randomWrong = 0;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      const bool bad = ids->GetValue(i) != reference.Locate(&points[3 * i]);
+      wrong += bad;
+      randomWrong += bad && i < 3000;
+    }
+    // Plain arithmetic may err on the hard points (faces, vertices), rarely on random ones.
+    std::printf("precision %d: %lld of %lld answers differ from the exact ones (%lld random)\n",
+      precision, static_cast<long long>(wrong), static_cast<long long>(n),
+      static_cast<long long>(randomWrong));
+    EXPECT_LT(randomWrong, 3000 / 100);
+    EXPECT_EQ(0, locator->GetLastDecidedExactly());
+  }
+}
+
+//------------------------------------------------------------------------------
+// VTK's TestCellLocator: rays from every point of a sphere of radius 1 inward, 0.200001 long,
+// all hit a sphere of radius 0.8.
+TEST(MatrixTreeLocator, RaysFromTheOuterSphereAllHitTheInnerOne)
+{
+  vtkNew<vtkSphereSource> outer;
+  outer->SetThetaResolution(100);
+  outer->SetPhiResolution(100);
+  outer->SetRadius(1.0);
+  outer->Update();
+  vtkNew<vtkSphereSource> inner;
+  inner->SetThetaResolution(100);
+  inner->SetPhiResolution(100);
+  inner->SetRadius(0.8);
+  inner->Update();
+  vtkDataArray* normals = outer->GetOutput()->GetPointData()->GetNormals();
+  for (int kind = 0; kind < 3; ++kind)
+  {
+    vtkNew<vtkMatrixTreeLocator> locator;
+    locator->SetDataSet(inner->GetOutput());
+    locator->SetTreeType(kind);
+    locator->CacheCellBoundsOn();
+    locator->BuildLocator();
+    vtkNew<vtkGenericCell> cell;
+    int hits = 0;
+    const vtkIdType n = outer->GetOutput()->GetNumberOfPoints();
+    vtkNew<vtkDoubleArray> origins, directions;
+    origins->SetNumberOfComponents(3);
+    directions->SetNumberOfComponents(3);
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      double source[3], normal[3], target[3];
+      outer->GetOutput()->GetPoint(i, source);
+      normals->GetTuple(i, normal);
+      for (int a = 0; a < 3; ++a)
+      {
+        target[a] = source[a] - 0.200001 * normal[a];
+      }
+      double t, x[3], pcoords[3];
+      int subId;
+      vtkIdType cellId;
+      hits += locator->IntersectWithLine(source, target, 0.001, t, x, pcoords, subId, cellId, cell);
+      origins->InsertNextTuple(source);
+      const double d[3] = { target[0] - source[0], target[1] - source[1], target[2] - source[2] };
+      directions->InsertNextTuple(d);
+    }
+    EXPECT_EQ(n, hits);
+    vtkNew<vtkIdTypeArray> ids;
+    vtkNew<vtkDoubleArray> t;
+    locator->IntersectRays(origins, directions, 1.0, ids, t);
+    vtkIdType batchHits = 0;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      batchHits += ids->GetValue(i) >= 0;
+    }
+    EXPECT_EQ(n, batchHits);
+  }
+}
+
+// VTK's TestStaticCellLocator: closest points on a capped cylinder, against vtkCellLocator.
+TEST(MatrixTreeLocator, ClosestPointsOnACappedCylinderMatchVtkCellLocator)
+{
+  vtkNew<vtkCylinderSource> source;
+  source->SetCapping(1);
+  source->SetResolution(27);
+  source->SetCenter(0.0, -1.0, 5.0);
+  source->SetHeight(10.0);
+  source->SetRadius(1.0);
+  source->Update();
+  vtkNew<vtkCellLocator> reference;
+  reference->SetDataSet(source->GetOutput());
+  reference->AutomaticOn();
+  reference->BuildLocator();
+  const double points[10][3] = { { 0, -1, 0 }, { 0, -2, 1 }, { -1.7, -1, 0 }, { 7.0, -2, 1 },
+    { 0, -1, 10 }, { 0, 1, 13 }, { -4, -1, 10 }, { 3, 1, 13 }, { 0.9, -1, 5 }, { 0.2, -0.9, 6 } };
+  for (int kind = 0; kind < 3; ++kind)
+  {
+    vtkNew<vtkMatrixTreeLocator> locator;
+    locator->SetDataSet(source->GetOutput());
+    locator->SetTreeType(kind);
+    locator->BuildLocator();
+    vtkNew<vtkGenericCell> cell;
+    for (const auto& point : points)
+    {
+      double p[3] = { point[0], point[1], point[2] };
+      double ours[3], theirs[3], dist2, refDist2;
+      vtkIdType id, refId;
+      int subId;
+      locator->FindClosestPoint(p, ours, cell, id, subId, dist2);
+      reference->FindClosestPoint(p, theirs, cell, refId, subId, refDist2);
+      EXPECT_NEAR(refDist2, dist2, 1e-12) << "point " << p[0] << " " << p[1] << " " << p[2];
+      int inside, refInside;
+      const vtkIdType found =
+        locator->FindClosestPointWithinRadius(p, 5.0, ours, cell, id, subId, dist2, inside);
+      const vtkIdType refFound = reference->FindClosestPointWithinRadius(
+        p, 5.0, theirs, cell, refId, subId, refDist2, refInside);
+      EXPECT_EQ(refFound, found);
+      if (found && refFound)
+      {
+        EXPECT_NEAR(refDist2, dist2, 1e-12);
+      }
+    }
+  }
+}
+
+// VTK's TestFindCellsAlongLine: a tilted, subdivided cube; the line crosses 4 cells.
+TEST(MatrixTreeLocator, FindCellsAlongLineThroughATiltedCubeReturnsTheFourCellsItCrosses)
+{
+  vtkNew<vtkCubeSource> cube;
+  vtkNew<vtkMaskFields> bare;
+  bare->SetInputConnection(cube->GetOutputPort());
+  bare->CopyAllOff();
+  vtkNew<vtkCleanPolyData> clean;
+  clean->SetInputConnection(bare->GetOutputPort());
+  vtkNew<vtkTransform> tilt;
+  tilt->RotateX(6);
+  tilt->RotateY(9);
+  tilt->RotateZ(3);
+  vtkNew<vtkTransformPolyDataFilter> transform;
+  transform->SetInputConnection(clean->GetOutputPort());
+  transform->SetTransform(tilt);
+  vtkNew<vtkTriangleFilter> triangles;
+  triangles->SetInputConnection(transform->GetOutputPort());
+  vtkNew<vtkLinearSubdivisionFilter> subdivide;
+  subdivide->SetInputConnection(triangles->GetOutputPort());
+  subdivide->SetNumberOfSubdivisions(4);
+  subdivide->Update();
+  const double p1[3] = { 0.897227, 0.0973691, 0.0389687 };
+  const double p2[3] = { 0.342117, 0.492077, 0.423446 };
+  vtkNew<vtkCellLocator> reference;
+  reference->SetDataSet(subdivide->GetOutput());
+  reference->BuildLocator();
+  vtkNew<vtkIdList> theirs;
+  reference->FindCellsAlongLine(p1, p2, 0.0, theirs);
+  for (int kind = 0; kind < 3; ++kind)
+  {
+    vtkNew<vtkMatrixTreeLocator> locator;
+    locator->SetDataSet(subdivide->GetOutput());
+    locator->SetTreeType(kind);
+    locator->BuildLocator();
+    vtkNew<vtkIdList> cells;
+    locator->FindCellsAlongLine(p1, p2, 0.0, cells);
+    ASSERT_EQ(4, cells->GetNumberOfIds());
+    for (vtkIdType id : { 657, 856, 1885, 1887 })
+    {
+      EXPECT_NE(-1, cells->IsId(id)) << id;
+    }
+    EXPECT_EQ(theirs->GetNumberOfIds(), cells->GetNumberOfIds());
+  }
+}
+
+// A short line with tolerance 1e-15 against a fine surface finds its cell.
+TEST(MatrixTreeLocator, AShortLineWithATinyToleranceFindsItsCell)
+{
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetThetaResolution(400);
+  sphere->SetPhiResolution(400);
+  sphere->SetRadius(1.0);
+  sphere->Update();
+  vtkNew<vtkMatrixTreeLocator> locator;
+  locator->SetDataSet(sphere->GetOutput());
+  locator->BuildLocator();
+  vtkNew<vtkGenericCell> cell;
+  vtkPolyData* surface = sphere->GetOutput();
+  vtkNew<vtkIdList> ids;
+  int found = 0, right = 0;
+  for (vtkIdType c = 0; c < surface->GetNumberOfCells() && c < 200 * 397; c += 397)
+  {
+    // A segment of length 2e-6 through the centroid of cell c, along its radius.
+    surface->GetCellPoints(c, ids);
+    double centroid[3] = { 0, 0, 0 };
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    {
+      double p[3];
+      surface->GetPoint(ids->GetId(k), p);
+      for (int a = 0; a < 3; ++a)
+      {
+        centroid[a] += p[a] / ids->GetNumberOfIds();
+      }
+    }
+    double p1[3], p2[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      p1[a] = centroid[a] * (1.0 - 1e-6);
+      p2[a] = centroid[a] * (1.0 + 1e-6);
+    }
+    double t, x[3], pcoords[3];
+    int subId;
+    vtkIdType cellId;
+    found += locator->IntersectWithLine(p1, p2, 1e-15, t, x, pcoords, subId, cellId, cell);
+    right += cellId == c;
+  }
+  EXPECT_EQ(200, found);
+  EXPECT_EQ(200, right);
+}
+
+//------------------------------------------------------------------------------
+TEST(MatrixTreeLocator, ContainmentAgreesWithVtkStaticAndCellTreeLocators)
+{
+  auto mesh = TetScene(vtkMatrixTreeTetSceneSource::CHANNEL, 20000);
+  const ExactReference reference(mesh);
+  vtkNew<vtkMatrixTreeLocator> ours;
+  ours->SetDataSet(mesh);
+  ours->BuildLocator();
+  vtkNew<vtkStaticCellLocator> staticLocator;
+  staticLocator->SetDataSet(mesh);
+  staticLocator->BuildLocator();
+  vtkNew<vtkCellTreeLocator> cellTree;
+  cellTree->SetDataSet(mesh);
+  cellTree->BuildLocator();
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double bounds[6];
+  mesh->GetBounds(bounds);
+  vtkNew<vtkGenericCell> cell;
+  int ourErrors = 0, disagreeStatic = 0, disagreeCellTree = 0, staticWrong = 0, cellTreeWrong = 0;
+  for (int i = 0; i < 20000; ++i)
+  {
+    double x[3] = { bounds[0] + unit(rng) * (bounds[1] - bounds[0]),
+      bounds[2] + unit(rng) * (bounds[3] - bounds[2]),
+      bounds[4] + unit(rng) * (bounds[5] - bounds[4]) };
+    double pcoords[3], weights[8];
+    const vtkIdType exact = reference.Locate(x);
+    const vtkIdType a = ours->FindCell(x, 0.0, cell, pcoords, weights);
+    const vtkIdType b = staticLocator->FindCell(x, 0.0, cell, pcoords, weights);
+    const vtkIdType c = cellTree->FindCell(x, 0.0, cell, pcoords, weights);
+    // Containment, not ids: VTK breaks ties its own way. A VTK answer is right when its cell
+    // holds the point exactly, or when it says -1 and no cell does.
+    auto right = [&](vtkIdType id) { return id >= 0 ? reference.Contains(id, x) : exact < 0; };
+    ourErrors += a != exact;
+    staticWrong += !right(b);
+    cellTreeWrong += !right(c);
+    disagreeStatic += right(b) && (a >= 0) != (b >= 0);
+    disagreeCellTree += right(c) && (a >= 0) != (c >= 0);
+  }
+  std::printf("vtkStaticCellLocator wrong on %d, vtkCellTreeLocator on %d of 20000 random points "
+              "(exact reference; ours wrong on %d)\n",
+    staticWrong, cellTreeWrong, ourErrors);
+  EXPECT_EQ(0, ourErrors);
+  // Wherever VTK's locators are right, they agree with ours.
+  EXPECT_EQ(0, disagreeStatic);
+  EXPECT_EQ(0, disagreeCellTree);
+}
+
+//------------------------------------------------------------------------------
+TEST(MatrixTreeLocator, RaysThroughSharedVerticesAndEdgesOfAClosedMeshNeverMiss)
+{
+  vtkNew<vtkMatrixTreeSurfaceSceneSource> source;
+  source->SetSceneToSphere();
+  source->SetTargetNumberOfCells(5000);
+  source->Update();
+  vtkPolyData* sphere = source->GetOutput();
+  // Rays from outside aimed exactly at each vertex and at the midpoint of each edge, crossing
+  // the surface there (within 45 degrees of the inward radius: a ray that only grazes a
+  // silhouette vertex may rightly miss). A gap in the surface lets the ray through to the far
+  // side, so a hit must come at the aimed point (t = 1), not later.
+  vtkNew<vtkDoubleArray> origins, directions;
+  origins->SetNumberOfComponents(3);
+  directions->SetNumberOfComponents(3);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto aim = [&](const double target[3])
+  {
+    double o[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      o[a] = 2.5 * target[a] + 0.5 * unit(rng);
+    }
+    origins->InsertNextTuple(o);
+    const double d[3] = { target[0] - o[0], target[1] - o[1], target[2] - o[2] };
+    directions->InsertNextTuple(d);
+  };
+  for (vtkIdType i = 0; i < sphere->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    sphere->GetPoint(i, p);
+    aim(p);
+  }
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < sphere->GetNumberOfCells(); c += 3)
+  {
+    sphere->GetCellPoints(c, ids);
+    double a[3], b[3], m[3];
+    sphere->GetPoint(ids->GetId(0), a);
+    sphere->GetPoint(ids->GetId(1), b);
+    for (int k = 0; k < 3; ++k)
+    {
+      m[k] = 0.5 * (a[k] + b[k]);
+    }
+    aim(m);
+  }
+  // Axis-parallel rays through vertices (zero direction components are ordinary), where they
+  // cross the surface.
+  for (vtkIdType i = 0; i < sphere->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    sphere->GetPoint(i, p);
+    if (std::abs(p[2]) < 0.7)
+    {
+      continue;
+    }
+    const double o[3] = { p[0], p[1], p[2] > 0 ? 5.0 : -5.0 };
+    origins->InsertNextTuple(o);
+    const double d[3] = { 0.0, 0.0, p[2] - o[2] };
+    directions->InsertNextTuple(d);
+  }
+  const vtkIdType n = origins->GetNumberOfTuples();
+  for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
+  {
+    for (int precision : { vtkMatrixTreeLocator::FLOAT32, vtkMatrixTreeLocator::ADAPTIVE })
+    {
+      vtkNew<vtkMatrixTreeLocator> locator;
+      locator->SetDataSet(sphere);
+      locator->SetBackend(backend);
+      locator->SetPrecision(precision);
+      locator->BuildLocator();
+      vtkNew<vtkIdTypeArray> cells;
+      vtkNew<vtkDoubleArray> t;
+      locator->IntersectRays(origins, directions, 2.0, cells, t);
+      vtkIdType misses = 0;
+      for (vtkIdType i = 0; i < n; ++i)
+      {
+        misses += cells->GetValue(i) < 0 || t->GetValue(i) > 1.0 + 1e-6;
+      }
+      EXPECT_EQ(0, misses) << "backend " << backend << " precision " << precision;
+      EXPECT_GT(n, sphere->GetNumberOfPoints());
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+TEST(MatrixTreeLocator, EightThreadsGetTheSerialAnswers)
+{
+  auto mesh = TetScene(vtkMatrixTreeTetSceneSource::CHANNEL, 10000);
+  vtkNew<vtkMatrixTreeLocator> locator;
+  locator->SetDataSet(mesh);
+  locator->BuildLocator();
+  const std::vector<double> points = HardPoints(mesh, 4000, 77);
+  const vtkIdType n = static_cast<vtkIdType>(points.size() / 3);
+  std::vector<vtkIdType> serial(n);
+  vtkNew<vtkGenericCell> cell;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    double x[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] }, pc[3], w[4];
+    serial[i] = locator->FindCell(x, 0.0, cell, pc, w);
+  }
+  std::vector<vtkIdType> parallel(n, -7);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 8; ++t)
+  {
+    threads.emplace_back(
+      [&, t]
+      {
+        vtkNew<vtkGenericCell> own;
+        for (vtkIdType i = t; i < n; i += 8)
+        {
+          double x[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] }, pc[3], w[4];
+          parallel[i] = locator->FindCell(x, 0.0, own, pc, w);
+          double closest[3], dist2;
+          vtkIdType id;
+          int subId;
+          locator->FindClosestPoint(x, closest, own, id, subId, dist2);
+        }
+      });
+  }
+  for (auto& thread : threads)
+  {
+    thread.join();
+  }
+  EXPECT_TRUE(serial == parallel);
+}
+
+//------------------------------------------------------------------------------
+TEST(MatrixTreeLocator, BadInputGetsAClearErrorAndNoCrash)
+{
+  vtkNew<mt::test::ErrorRecorder> errors;
+  vtkNew<vtkMatrixTreeLocator> locator;
+  errors->Watch(locator);
+  double x[3] = { 0.5, 0.5, 0.5 };
+
+  // No data set.
+  locator->BuildLocator();
+  EXPECT_EQ(1, errors->GetNumberOfErrors());
+  EXPECT_EQ(-1, locator->FindCell(x));
+
+  // Empty data set.
+  errors->Clear();
+  vtkNew<vtkUnstructuredGrid> empty;
+  locator->SetDataSet(empty);
+  EXPECT_EQ(-1, locator->FindCell(x));
+  EXPECT_NE(std::string::npos, errors->GetLastError().find("empty")) << errors->GetLastError();
+
+  // NaN and Inf coordinates.
+  for (double bad :
+    { std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity() })
+  {
+    errors->Clear();
+    auto mesh = TetScene(vtkMatrixTreeTetSceneSource::UNIT_CUBE, 200);
+    mesh->GetPoints()->SetPoint(7, 0.1, bad, 0.3);
+    locator->SetDataSet(mesh);
+    EXPECT_EQ(-1, locator->FindCell(x));
+    EXPECT_NE(std::string::npos, errors->GetLastError().find("Point 7")) << errors->GetLastError();
+  }
+
+  // Unsupported cells: a vtkImageData, and a hexahedron in an unstructured grid.
+  errors->Clear();
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(3, 3, 3);
+  locator->SetDataSet(image);
+  EXPECT_EQ(-1, locator->FindCell(x));
+  EXPECT_NE(std::string::npos, errors->GetLastError().find("vtkImageData"))
+    << errors->GetLastError();
+
+  errors->Clear();
+  auto mixed = TetScene(vtkMatrixTreeTetSceneSource::UNIT_CUBE, 200);
+  const vtkIdType hex[8] = { 0, 1, 2, 3, 4, 5, 6, 7 };
+  mixed->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
+  locator->SetDataSet(mixed);
+  EXPECT_EQ(-1, locator->FindCell(x));
+  EXPECT_NE(std::string::npos, errors->GetLastError().find("vtkHexahedron"))
+    << errors->GetLastError();
+  EXPECT_NE(std::string::npos,
+    errors->GetLastError().find("Cell " + std::to_string(mixed->GetNumberOfCells() - 1)))
+    << errors->GetLastError();
+
+  // A degenerate (zero-volume) tetrahedron.
+  errors->Clear();
+  auto flat = TetScene(vtkMatrixTreeTetSceneSource::UNIT_CUBE, 200);
+  vtkNew<vtkIdList> ids;
+  flat->GetCellPoints(3, ids);
+  double a[3], b[3];
+  flat->GetPoint(ids->GetId(0), a);
+  flat->GetPoint(ids->GetId(1), b);
+  const vtkIdType mid = flat->GetPoints()->InsertNextPoint(
+    0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]));
+  const vtkIdType degenerate[4] = { ids->GetId(0), ids->GetId(1), mid, ids->GetId(2) };
+  flat->InsertNextCell(VTK_TETRA, 4, degenerate);
+  locator->SetDataSet(flat);
+  EXPECT_EQ(-1, locator->FindCell(x));
+  EXPECT_NE(std::string::npos, errors->GetLastError().find("degenerate")) << errors->GetLastError();
+
+  // Bad batch arrays.
+  errors->Clear();
+  auto good = TetScene(vtkMatrixTreeTetSceneSource::UNIT_CUBE, 200);
+  locator->SetDataSet(good);
+  vtkNew<vtkDoubleArray> twoComponents;
+  twoComponents->SetNumberOfComponents(2);
+  twoComponents->SetNumberOfTuples(4);
+  vtkNew<vtkIdTypeArray> out;
+  locator->FindCellsForPoints(twoComponents, out);
+  EXPECT_EQ(1, errors->GetNumberOfErrors());
+  EXPECT_EQ(0, out->GetNumberOfTuples());
+
+  // Non-finite query points: -1 and a warning.
+  errors->Clear();
+  vtkNew<vtkDoubleArray> query;
+  query->SetNumberOfComponents(3);
+  query->InsertNextTuple3(0.5, 0.5, 0.5);
+  query->InsertNextTuple3(std::numeric_limits<double>::quiet_NaN(), 0.5, 0.5);
+  locator->FindCellsForPoints(query, out);
+  EXPECT_GE(out->GetValue(0), 0);
+  EXPECT_EQ(-1, out->GetValue(1));
+  EXPECT_EQ(1, errors->GetNumberOfWarnings());
+}
+
+//------------------------------------------------------------------------------
+TEST(MatrixTreeLocator, RebuildsOnlyWhenTheLocatorOrTheDataChanged)
+{
+  auto mesh = TetScene(vtkMatrixTreeTetSceneSource::UNIT_CUBE, 500);
+  vtkNew<vtkMatrixTreeLocator> locator;
+  locator->SetDataSet(mesh);
+  locator->BuildLocator();
+  const vtkMTimeType first = locator->GetBuildTime();
+  double x[3] = { 0.3, 0.4, 0.5 };
+  locator->FindCell(x);
+  locator->BuildLocator();
+  EXPECT_EQ(first, locator->GetBuildTime());
+  mesh->Modified();
+  locator->FindCell(x);
+  EXPECT_GT(locator->GetBuildTime(), first);
+  const vtkMTimeType second = locator->GetBuildTime();
+  locator->SetTreeTypeToKdTree();
+  locator->FindCell(x);
+  EXPECT_GT(locator->GetBuildTime(), second);
+  const vtkMTimeType third = locator->GetBuildTime();
+  locator->UseExistingSearchStructureOn();
+  mesh->Modified();
+  locator->FindCell(x);
+  EXPECT_EQ(third, locator->GetBuildTime());
+}
+
+TEST(MatrixTreeLocator, StatisticsDescribeTheStructure)
+{
+  auto mesh = TetScene(vtkMatrixTreeTetSceneSource::CHANNEL, 5000);
+  vtkNew<vtkMatrixTreeLocator> locator;
+  locator->SetDataSet(mesh);
+  locator->BuildLocator();
+  EXPECT_GT(locator->GetMemorySize(), 0);
+  EXPECT_GT(locator->GetNumberOfNodes(), locator->GetNumberOfLeaves());
+  EXPECT_GT(locator->GetTreeHeight(), 1);
+  EXPECT_GT(locator->GetLastBuildTime(), 0.0);
+  EXPECT_GT(locator->GetGeometryMemorySize(), 0);
+  vtkNew<vtkPolyData> representation;
+  locator->GenerateRepresentation(-1, representation);
+  EXPECT_EQ(6 * locator->GetNumberOfLeaves(), representation->GetNumberOfCells());
+  locator->GenerateRepresentation(0, representation);
+  EXPECT_GT(representation->GetNumberOfCells(), 0);
+  // Cells within bounds and along a plane: supersets checked against the cells' bounds.
+  double box[6] = { 4.0, 6.0, 3.0, 5.0, 1.0, 3.0 };
+  vtkNew<vtkIdList> cells;
+  locator->FindCellsWithinBounds(box, cells);
+  ASSERT_GT(cells->GetNumberOfIds(), 0);
+  vtkIdType expected = 0;
+  for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+  {
+    double b[6];
+    mesh->GetCellBounds(c, b);
+    expected += b[1] >= box[0] && b[0] <= box[1] && b[3] >= box[2] && b[2] <= box[3] &&
+      b[5] >= box[4] && b[4] <= box[5];
+  }
+  EXPECT_EQ(expected, cells->GetNumberOfIds());
+  const double origin[3] = { 5.0, 4.0, 2.0 }, normal[3] = { 0.0, 0.0, 1.0 };
+  locator->FindCellsAlongPlane(origin, normal, 0.0, cells);
+  vtkIdType crossing = 0;
+  for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+  {
+    double b[6];
+    mesh->GetCellBounds(c, b);
+    crossing += b[4] <= 2.0 && b[5] >= 2.0;
+  }
+  EXPECT_EQ(crossing, cells->GetNumberOfIds());
+}
