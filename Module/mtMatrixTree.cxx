@@ -158,7 +158,7 @@ mt::f64::mtTreeView mtMatrixTree::View() const
 }
 
 //------------------------------------------------------------------------------
-mt::f32::mtTreeView mtMatrixTree::ViewFloat() const
+void mtMatrixTree::UpdateFloatCopies()
 {
   // Cell sizes are powers of two and convert exactly; splits round to the nearest float (the
   // margin covers that, see mtMatrixTreeBuilder).
@@ -182,6 +182,11 @@ mt::f32::mtTreeView mtMatrixTree::ViewFloat() const
     out.Pad0 = 0;
   }
   this->FloatSplits.assign(this->Splits.begin(), this->Splits.end());
+}
+
+//------------------------------------------------------------------------------
+mt::f32::mtTreeView mtMatrixTree::ViewFloat() const
+{
   mt::f32::mtTreeView view;
   view.Levels = this->FloatLevels.data();
   view.Directory = this->Directory.data();

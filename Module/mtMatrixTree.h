@@ -81,9 +81,12 @@ public:
 
   mtBuildTimes Times;
 
-  /** The host view of the buffers, in double or in float (levels and splits converted). */
+  /** The host view of the buffers, in double or in float (levels and splits converted by
+   * UpdateFloatCopies, which the builder calls; views are read-only and thread safe). */
   mt::f64::mtTreeView View() const;
   mt::f32::mtTreeView ViewFloat() const;
+  void UpdateFloatCopies();
+  const std::vector<mt::f32::mtTreeLevel>& GetFloatLevels() const { return this->FloatLevels; }
 
   int GetNumberOfLevels() const { return static_cast<int>(this->Levels.size()); }
   int GetHeight() const { return this->GetNumberOfLevels() - 1; }
@@ -129,8 +132,8 @@ public:
   std::string Describe() const;
 
 private:
-  mutable std::vector<mt::f32::mtTreeLevel> FloatLevels; // for ViewFloat()
-  mutable std::vector<float> FloatSplits;
+  std::vector<mt::f32::mtTreeLevel> FloatLevels; // for ViewFloat()
+  std::vector<float> FloatSplits;
 };
 
 //------------------------------------------------------------------------------

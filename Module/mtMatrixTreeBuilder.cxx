@@ -37,6 +37,7 @@
 #include "mtMatrixTreeBuilder.h"
 
 #include "mtBuildSource.h"
+#include "mtHostSort.h"
 #include "mtOpenCL.h"
 #include "mtOpenCLPrimitives.h"
 
@@ -215,41 +216,9 @@ public:
     return count;
   }
 
-  // Stable LSD radix sort by the low `bits` bits of the keys, 8 bits per pass.
   void Sort(Array<mt_u64>& keys, Array<mt_u32>& values, std::size_t n, int bits)
   {
-    auto& k2 = this->Get<mt_u64>("sort.keys", n);
-    auto& v2 = this->Get<mt_u32>("sort.values", n);
-    mt_u64* srcK = keys.data();
-    mt_u32* srcV = values.data();
-    mt_u64* dstK = k2.data();
-    mt_u32* dstV = v2.data();
-    int passes = 0;
-    for (int shift = 0; shift < bits; shift += 8, ++passes)
-    {
-      std::size_t histogram[257] = {};
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        ++histogram[((srcK[i] >> shift) & 0xff) + 1];
-      }
-      for (int d = 0; d < 256; ++d)
-      {
-        histogram[d + 1] += histogram[d];
-      }
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        const std::size_t at = histogram[(srcK[i] >> shift) & 0xff]++;
-        dstK[at] = srcK[i];
-        dstV[at] = srcV[i];
-      }
-      std::swap(srcK, dstK);
-      std::swap(srcV, dstV);
-    }
-    if (passes % 2 == 1)
-    {
-      std::copy(k2.begin(), k2.begin() + n, keys.begin());
-      std::copy(v2.begin(), v2.begin() + n, values.begin());
-    }
+    mtHostRadixSort(keys.data(), values.data(), n, bits, this->ScratchKeys, this->ScratchValues);
   }
 
   void Finish() {}
@@ -257,6 +226,9 @@ public:
   int Allocations = 0;
 
 private:
+  std::vector<mt_u64> ScratchKeys;
+  std::vector<mt_u32> ScratchValues;
+
   template <typename T>
   static T* HostArgument(Array<T>& a)
   {
@@ -848,6 +820,7 @@ private:
       this->Tree.LeafItems.insert(this->Tree.LeafItems.end(), buffer.begin(), buffer.end());
     }
     this->Tree.LeafStart.push_back(static_cast<mt_i32>(this->Tree.LeafItems.size()));
+    this->Tree.UpdateFloatCopies();
     this->Tree.Times.Download = std::chrono::duration<double>(Clock::now() - t0).count();
   }
 

@@ -18,6 +18,7 @@
 #include "vtkMatrixTreeLocator.h"
 
 #include "mtExactPredicates.h"
+#include "mtHostSort.h"
 #include "mtLocateSource.h"
 #include "mtMatrixTree.h"
 #include "mtMatrixTreeBuilder.h"
@@ -45,6 +46,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <queue>
 #include <sstream>
@@ -159,6 +161,8 @@ struct vtkMatrixTreeLocatorInternals
   std::vector<double> Global;           // primitive points, global, tetrahedra positive
   std::vector<double> Local;            // the same, local (x - Origin)
   std::vector<float> LocalFloat;
+  std::vector<float> Planes; // tetrahedra: 4 face planes (unit outward normal, offset) each
+  double PlaneBound = 0.0;   // bound on the error of a float plane test anywhere in the domain
   mtMatrixTree Tree;
   mtMatrixTreeBuilder Builder;
   bool Built = false;
@@ -174,6 +178,7 @@ struct vtkMatrixTreeLocatorInternals
     mtOpenCLDevice* CL = nullptr;
     bool HasDouble = false;
     cl::Buffer Levels[2], Splits[2], Geometry[2];
+    cl::Buffer Planes; // float face planes of tetrahedra
     cl::Buffer Directory, Tables, Nodes, LeafStart, LeafItems;
     cl::Program Programs[2];
   };
@@ -230,16 +235,71 @@ struct vtkMatrixTreeLocatorInternals
     return -1;
   }
 
-  // Certified point location on the host, exact where uncertain; counts the paths.
-  vtkIdType Locate(const double x[3], mt::f64::mtTraversalCounters& c, bool& exact) const
+  // Certified point location on the host: the float plane test, then double, then exact
+  // predicates; `path` says which decided (0 float, 1 double, 2 exact).
+  vtkIdType Locate(const double x[3], const mt::f32::mtTreeView& floatView,
+    const mt::f64::mtTreeView& view, mt::f64::mtTraversalCounters& c, int& path) const
   {
     double p[3];
     this->ToLocal(x, p);
-    const mt::f64::mtTreeView view = this->Tree.View();
-    const mt_i32 found =
-      mt::f64::mtLocatePoint(&view, this->Local.data(), p, this->InputErrorDouble, 1, &c);
-    exact = found == MT_LOCATE_UNCERTAIN;
-    return exact ? this->ExactLocate(x) : (found >= 0 ? found : -1);
+    const float pf[3] = { static_cast<float>(p[0]), static_cast<float>(p[1]),
+      static_cast<float>(p[2]) };
+    mt::f32::mtTraversalCounters cf = { 0, 0, 0, 0 };
+    mt_i32 found = mt::f32::mtLocatePointPlanes(
+      &floatView, this->Planes.data(), pf, static_cast<float>(this->PlaneBound), &cf);
+    c.Lookups += cf.Lookups;
+    c.PrimitiveTests += cf.PrimitiveTests;
+    path = 0;
+    if (found == MT_LOCATE_UNCERTAIN)
+    {
+      path = 1;
+      found = mt::f64::mtLocatePoint(&view, this->Local.data(), p, this->InputErrorDouble, 1, &c);
+    }
+    if (found == MT_LOCATE_UNCERTAIN)
+    {
+      path = 2;
+      return this->ExactLocate(x);
+    }
+    return found >= 0 ? found : -1;
+  }
+
+  // The face planes of the tetrahedra (local coordinates, double, rounded to float).
+  void ComputePlanes()
+  {
+    const std::size_t n = this->PrimitiveCell.size();
+    this->Planes.resize(16 * n);
+    static const int faces[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+    vtkSMPTools::For(0, static_cast<vtkIdType>(n),
+      [&](vtkIdType b, vtkIdType e)
+      {
+        for (vtkIdType t = b; t < e; ++t)
+        {
+          for (int f = 0; f < 4; ++f)
+          {
+            const Vec3 a = this->LocalPoint(t, faces[f][0]), u = this->LocalPoint(t, faces[f][1]),
+                       w = this->LocalPoint(t, faces[f][2]), opposite = this->LocalPoint(t, f);
+            Vec3 normal = (u - a).cross(w - a).normalized();
+            double d = -normal.dot(a);
+            if (normal.dot(opposite) + d > 0.0)
+            {
+              normal = -normal;
+              d = -d;
+            }
+            float* q = this->Planes.data() + 16 * t + 4 * f;
+            q[0] = static_cast<float>(normal[0]);
+            q[1] = static_cast<float>(normal[1]);
+            q[2] = static_cast<float>(normal[2]);
+            q[3] = static_cast<float>(d);
+          }
+        }
+      });
+    // |n| = 1 and |p|, |d| <= sqrt(3) E in the domain [0, E]^3: the stored coefficients, the
+    // query's float coordinates and the four float operations each err by a few ulps of
+    // sqrt(3) E (10 sqrt(3) in all, see mtTetrahedronContainsPlanes); twice that for safety,
+    // and the double plane's own error.
+    const double extent =
+      std::max({ this->Tree.Extent[0], this->Tree.Extent[1], this->Tree.Extent[2] });
+    this->PlaneBound = 20.0 * std::sqrt(3.0) * UnitFloat * extent + 1e-12 * extent;
   }
 
   // Squared distance from local point p to primitive q, and the closest point (local).
@@ -444,6 +504,7 @@ void vtkMatrixTreeLocator::FreeSearchStructure()
   in.Global.clear();
   in.Local.clear();
   in.LocalFloat.clear();
+  in.Planes.clear();
   in.OnDevice.reset();
   in.Built = false;
   this->FreeCellBounds();
@@ -627,7 +688,12 @@ bool vtkMatrixTreeLocator::Build()
   settings.BlockBits = this->BlockBits;
   settings.FloatQueries = this->Precision != FLOAT64;
   vtkMatrixTreeOpenCLContext* context = vtkMatrixTreeOpenCLContext::GetDefault();
-  bool useOpenCL = this->Backend != HOST && context->IsUsable();
+  // AUTO picks by measurement (docs/benchmarks.md): on a CPU device (PoCL) the host build and
+  // host queries run the same shared code about twice as fast (1M tetrahedra: build 3.5 s host
+  // against 7.6 s PoCL, 1M points 0.23 s against 0.27 s), so OpenCL is used for GPUs and other
+  // accelerators; OPENCL forces it.
+  bool useOpenCL = context->IsUsable() &&
+    (this->Backend == OPENCL || (this->Backend == AUTO && context->GetDeviceType() != "CPU"));
   if (this->Backend == OPENCL && !context->IsUsable())
   {
     vtkErrorMacro(
@@ -689,6 +755,10 @@ bool vtkMatrixTreeLocator::Build()
   const double extent = std::max({ in.Tree.Extent[0], in.Tree.Extent[1], in.Tree.Extent[2] });
   in.InputErrorDouble = 2.0 * UnitDouble * extent;
   in.InputErrorFloat = 2.0 * (UnitFloat + UnitDouble) * extent;
+  if (in.N == 4)
+  {
+    in.ComputePlanes();
+  }
 
   if (this->CacheCellBounds)
   {
@@ -715,8 +785,8 @@ vtkIdType vtkMatrixTreeLocator::FindCell(
   if (in.N == 4)
   {
     mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
-    bool exact = false;
-    const vtkIdType t = in.Locate(x, c, exact);
+    int path;
+    const vtkIdType t = in.Locate(x, in.Tree.ViewFloat(), in.Tree.View(), c, path);
     found = t >= 0 ? in.PrimitiveCell[t] : -1;
   }
   if (found < 0 && (in.N == 3 || tol2 > 0.0))
@@ -1221,6 +1291,7 @@ static vtkMatrixTreeLocatorInternals::Device* PrepareDevice(vtkMatrixTreeLocator
   device->Levels[0] = UploadOrDummy(cl, floatLevels);
   device->Splits[0] = UploadOrDummy(cl, floatSplits);
   device->Geometry[0] = UploadOrDummy(cl, in.LocalFloat);
+  device->Planes = UploadOrDummy(cl, in.Planes);
   device->Programs[0] = cl.GetSharedProgram("mtLocate", mtLocateSource, false);
   if (device->HasDouble)
   {
@@ -1310,157 +1381,243 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
                     << firstNonFinite << "); their cell id is -1.");
   }
 
-  std::vector<mt_i32> result(n, MT_LOCATE_NONE); // primitives, or MT_LOCATE_UNCERTAIN
+  // Queries in Morton order of their position (10 bits per axis): neighbouring queries then
+  // read the same leaves and cells, which stay in cache; random points otherwise pay a cache
+  // miss for every lookup. The answers do not depend on the order; they are put back below.
+  std::vector<vtkIdType> order(n);
+  {
+    std::vector<std::uint64_t> codes(n);
+    std::vector<std::uint32_t> index(n);
+    const double* extent = in.Tree.Extent;
+    vtkSMPTools::For(0, n,
+      [&](vtkIdType b, vtkIdType e)
+      {
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          double p[3];
+          in.ToLocal(&x[3 * i], p);
+          std::uint64_t code = 0;
+          for (int a = 0; a < 3; ++a)
+          {
+            const double f = p[a] / extent[a];
+            const std::uint64_t q =
+              f >= 0.0 && f < 1.0 ? static_cast<std::uint64_t>(f * 1024.0) : (f >= 1.0 ? 1023 : 0);
+            for (int bit = 0; bit < 10; ++bit)
+            {
+              code |= ((q >> bit) & 1u) << (3 * bit + a);
+            }
+          }
+          codes[i] = code;
+          index[i] = static_cast<std::uint32_t>(i);
+        }
+      });
+    std::vector<std::uint64_t> scratchKeys;
+    std::vector<std::uint32_t> scratchValues;
+    mtHostRadixSort(
+      codes.data(), index.data(), static_cast<std::size_t>(n), 30, scratchKeys, scratchValues);
+    std::copy(index.begin(), index.end(), order.begin());
+  }
+  // The points in that order, global and local (in double; the float ones are rounded from
+  // them).
+  {
+    std::vector<double> sorted(x.size());
+    for (vtkIdType s = 0; s < n; ++s)
+    {
+      std::copy(&x[3 * order[s]], &x[3 * order[s]] + 3, &sorted[3 * s]);
+    }
+    x.swap(sorted);
+  }
+  std::vector<double> local(x.size());
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        in.ToLocal(&x[3 * i], &local[3 * i]);
+      }
+    });
+  std::vector<mt_i32> result(n, MT_LOCATE_NONE); // primitives, MT_LOCATE_NONE or _UNCERTAIN
+  // The path each query took: the fast one (float planes; FLOAT64: double), double, exact.
   const bool certify = this->Precision == ADAPTIVE;
+  const bool fastInDouble = this->Precision == FLOAT64;
   const bool onDevice = this->Backend != HOST && in.BuiltWithOpenCL && PrepareDevice(in);
+  std::vector<cl_int> again; // uncertain after the fast path (indices into the batch)
+
   if (onDevice)
   {
     in.BackendUsed = "OpenCL";
     auto& d = *in.OnDevice;
     mtOpenCLDevice& cl = *d.CL;
-    // Pass 0 runs in float unless FLOAT64 (or no float program...); pass 1 redoes uncertain
-    // points in double.
-    const int first = this->Precision == FLOAT64 && d.HasDouble ? 1 : 0;
-    std::vector<float> xf;
-    std::vector<double> xd;
-    std::vector<cl_int> totals(2);
-    cl::Buffer totalsBuffer(cl.Context(), CL_MEM_READ_WRITE, 2 * sizeof(cl_int));
+    cl::Buffer totals(cl.Context(), CL_MEM_READ_WRITE, 2 * sizeof(cl_int));
     const cl_int zeros[2] = { 0, 0 };
-    vtkIdType certifiedFloat = 0;
+    cl_int sums[2];
+    auto addTotals = [&]
+    {
+      cl.Queue().enqueueReadBuffer(totals, CL_TRUE, 0, sizeof(sums), sums);
+      in.Lookups += sums[0];
+      in.PrimitiveTests += sums[1];
+    };
+    // The double kernel over points[index] (all points of the chunk when index is null).
+    auto runDouble = [&](const double* chunk, vtkIdType count, const std::vector<cl_int>* index,
+                       int certifyThis, cl_int* out)
+    {
+      const std::size_t items = index ? index->size() : static_cast<std::size_t>(count);
+      cl.Queue().enqueueWriteBuffer(totals, CL_TRUE, 0, sizeof(zeros), zeros);
+      cl::Buffer pointsBuffer(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+        sizeof(double) * 3 * count, const_cast<double*>(chunk));
+      cl::Buffer indexBuffer = index
+        ? cl::Buffer(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+            sizeof(cl_int) * index->size(), const_cast<cl_int*>(index->data()))
+        : cl::Buffer(cl.Context(), CL_MEM_READ_ONLY, sizeof(cl_int));
+      cl::Buffer resultBuffer(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * items);
+      cl::Kernel kernel(d.Programs[1], "mtLocatePointsKernel");
+      cl_uint arg = SetTreeArguments(kernel, in, 1);
+      kernel.setArg(arg++, pointsBuffer);
+      kernel.setArg(arg++, indexBuffer);
+      kernel.setArg(arg++, index ? 1 : 0);
+      kernel.setArg(arg++, in.InputErrorDouble);
+      kernel.setArg(arg++, certifyThis);
+      kernel.setArg(arg++, resultBuffer);
+      kernel.setArg(arg++, totals);
+      kernel.setArg(arg++, static_cast<cl_long>(items));
+      cl.Launch(kernel, items);
+      cl.Queue().enqueueReadBuffer(resultBuffer, CL_TRUE, 0, sizeof(cl_int) * items, out);
+      addTotals();
+    };
+    std::vector<float> chunkFloat;
+    std::vector<cl_int> chunkAgain, redone;
     for (vtkIdType begin = 0; begin < n; begin += this->ChunkSize)
     {
       const vtkIdType count = std::min(this->ChunkSize, n - begin);
-      cl.Queue().enqueueWriteBuffer(totalsBuffer, CL_TRUE, 0, sizeof(zeros), zeros);
-      // Local coordinates of the chunk.
-      xd.resize(3 * count);
-      for (vtkIdType i = 0; i < count; ++i)
+      const double* chunk = local.data() + 3 * begin;
+      if (fastInDouble && d.HasDouble)
       {
-        in.ToLocal(&x[3 * (begin + i)], &xd[3 * i]);
+        runDouble(chunk, count, nullptr, 0, result.data() + begin);
+        continue;
       }
-      cl::Buffer pointsBuffer;
-      if (first == 0)
-      {
-        xf.assign(xd.begin(), xd.end());
-        pointsBuffer = cl::Buffer(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
-          sizeof(float) * xf.size(), xf.data());
-      }
-      else
-      {
-        pointsBuffer = cl::Buffer(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
-          sizeof(double) * xd.size(), xd.data());
-      }
+      // The fast path: float planes.
+      cl.Queue().enqueueWriteBuffer(totals, CL_TRUE, 0, sizeof(zeros), zeros);
+      chunkFloat.assign(chunk, chunk + 3 * count);
+      cl::Buffer pointsBuffer(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+        sizeof(float) * chunkFloat.size(), chunkFloat.data());
       cl::Buffer resultBuffer(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * count);
-      cl::Buffer dummyIndex(cl.Context(), CL_MEM_READ_ONLY, sizeof(cl_int));
-      cl::Kernel kernel(d.Programs[first], "mtLocatePointsKernel");
-      cl_uint arg = SetTreeArguments(kernel, in, first);
+      cl::Kernel kernel(d.Programs[0], "mtLocatePointsPlanesKernel");
+      cl_uint arg = 0;
+      kernel.setArg(arg++, d.Levels[0]);
+      kernel.setArg(arg++, d.Directory);
+      kernel.setArg(arg++, d.Tables);
+      kernel.setArg(arg++, d.Nodes);
+      kernel.setArg(arg++, d.Splits[0]);
+      kernel.setArg(arg++, d.LeafStart);
+      kernel.setArg(arg++, d.LeafItems);
+      kernel.setArg(arg++, in.Tree.GetNumberOfLevels());
+      kernel.setArg(arg++, in.Tree.Kind);
+      kernel.setArg(arg++, in.Tree.BlockBits);
+      kernel.setArg(arg++, in.Tree.SuperBits);
+      kernel.setArg(arg++, d.Planes);
       kernel.setArg(arg++, pointsBuffer);
-      kernel.setArg(arg++, dummyIndex);
-      kernel.setArg(arg++, 0);
-      if (first == 0)
-      {
-        kernel.setArg(arg++, static_cast<float>(in.InputErrorFloat));
-      }
-      else
-      {
-        kernel.setArg(arg++, in.InputErrorDouble);
-      }
-      kernel.setArg(arg++, certify ? 1 : 0);
+      kernel.setArg(arg++, certify ? static_cast<float>(in.PlaneBound) : 0.0f);
       kernel.setArg(arg++, resultBuffer);
-      kernel.setArg(arg++, totalsBuffer);
+      kernel.setArg(arg++, totals);
       kernel.setArg(arg++, static_cast<cl_long>(count));
       cl.Launch(kernel, static_cast<std::size_t>(count));
       cl.Queue().enqueueReadBuffer(
         resultBuffer, CL_TRUE, 0, sizeof(cl_int) * count, result.data() + begin);
-      cl.Queue().enqueueReadBuffer(totalsBuffer, CL_TRUE, 0, 2 * sizeof(cl_int), totals.data());
-      in.Lookups += totals[0];
-      in.PrimitiveTests += totals[1];
-
-      // Uncertain points again, in double.
-      std::vector<cl_int> again;
+      addTotals();
+      chunkAgain.clear();
       for (vtkIdType i = 0; i < count; ++i)
       {
         if (result[begin + i] == MT_LOCATE_UNCERTAIN)
         {
-          again.push_back(static_cast<cl_int>(i));
+          chunkAgain.push_back(static_cast<cl_int>(i));
         }
       }
-      if (first == 0)
+      in.CertifiedFloat += count - static_cast<vtkIdType>(chunkAgain.size());
+      if (chunkAgain.empty())
       {
-        certifiedFloat += count - static_cast<vtkIdType>(again.size());
+        continue;
       }
-      if (!again.empty() && first == 0 && d.HasDouble)
+      if (!d.HasDouble)
       {
-        cl.Queue().enqueueWriteBuffer(totalsBuffer, CL_TRUE, 0, sizeof(zeros), zeros);
-        cl::Buffer doublePoints(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
-          sizeof(double) * xd.size(), xd.data());
-        cl::Buffer index(cl.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
-          sizeof(cl_int) * again.size(), again.data());
-        cl::Buffer againResult(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * again.size());
-        cl::Kernel redo(d.Programs[1], "mtLocatePointsKernel");
-        cl_uint a = SetTreeArguments(redo, in, 1);
-        redo.setArg(a++, doublePoints);
-        redo.setArg(a++, index);
-        redo.setArg(a++, 1);
-        redo.setArg(a++, in.InputErrorDouble);
-        redo.setArg(a++, 1);
-        redo.setArg(a++, againResult);
-        redo.setArg(a++, totalsBuffer);
-        redo.setArg(a++, static_cast<cl_long>(again.size()));
-        cl.Launch(redo, again.size());
-        std::vector<cl_int> redone(again.size());
-        cl.Queue().enqueueReadBuffer(
-          againResult, CL_TRUE, 0, sizeof(cl_int) * again.size(), redone.data());
-        cl.Queue().enqueueReadBuffer(totalsBuffer, CL_TRUE, 0, 2 * sizeof(cl_int), totals.data());
-        in.Lookups += totals[0];
-        in.PrimitiveTests += totals[1];
-        for (std::size_t k = 0; k < again.size(); ++k)
+        for (cl_int i : chunkAgain)
         {
-          result[begin + again[k]] = redone[k];
-          in.RedoneInDouble += redone[k] != MT_LOCATE_UNCERTAIN;
+          again.push_back(static_cast<cl_int>(begin + i)); // the host takes them in double
         }
+        continue;
+      }
+      redone.resize(chunkAgain.size());
+      runDouble(chunk, count, &chunkAgain, 1, redone.data());
+      for (std::size_t k = 0; k < chunkAgain.size(); ++k)
+      {
+        result[begin + chunkAgain[k]] = redone[k];
+        in.RedoneInDouble += redone[k] != MT_LOCATE_UNCERTAIN;
       }
     }
-    in.CertifiedFloat = certify || first == 0 ? certifiedFloat : 0;
   }
   else
   {
     in.BackendUsed = "host";
     const mt::f64::mtTreeView view = in.Tree.View();
     const mt::f32::mtTreeView floatView = in.Tree.ViewFloat();
-    vtkSMPThreadLocal<std::array<vtkIdType, 2>> counters;
-    const bool useFloat = this->Precision == FLOAT32;
+    const float bound = certify ? static_cast<float>(in.PlaneBound) : 0.0f;
+    vtkSMPThreadLocal<std::array<vtkIdType, 3>> counters; // lookups, tests, certified in float
     vtkSMPTools::For(0, n,
       [&](vtkIdType b, vtkIdType e)
       {
-        auto& local = counters.Local();
+        auto& local3 = counters.Local();
         for (vtkIdType i = b; i < e; ++i)
         {
-          double p[3];
-          in.ToLocal(&x[3 * i], p);
-          if (useFloat)
-          {
-            const float pf[3] = { static_cast<float>(p[0]), static_cast<float>(p[1]),
-              static_cast<float>(p[2]) };
-            mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
-            result[i] = mt::f32::mtLocatePoint(&floatView, in.LocalFloat.data(), pf, 0.0f, 0, &c);
-            local[0] += c.Lookups;
-            local[1] += c.PrimitiveTests;
-          }
-          else
+          const double* p = &local[3 * i];
+          if (fastInDouble)
           {
             mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
-            result[i] = mt::f64::mtLocatePoint(
-              &view, in.Local.data(), p, in.InputErrorDouble, certify ? 1 : 0, &c);
-            local[0] += c.Lookups;
-            local[1] += c.PrimitiveTests;
+            result[i] = mt::f64::mtLocatePoint(&view, in.Local.data(), p, 0.0, 0, &c);
+            local3[0] += c.Lookups;
+            local3[1] += c.PrimitiveTests;
+            continue;
           }
+          const float pf[3] = { static_cast<float>(p[0]), static_cast<float>(p[1]),
+            static_cast<float>(p[2]) };
+          mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
+          result[i] = mt::f32::mtLocatePointPlanes(&floatView, in.Planes.data(), pf, bound, &c);
+          local3[0] += c.Lookups;
+          local3[1] += c.PrimitiveTests;
+          local3[2] += result[i] != MT_LOCATE_UNCERTAIN;
         }
       });
     for (const auto& c : counters)
     {
       in.Lookups += c[0];
       in.PrimitiveTests += c[1];
+      in.CertifiedFloat += c[2];
     }
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      if (result[i] == MT_LOCATE_UNCERTAIN)
+      {
+        again.push_back(static_cast<cl_int>(i));
+      }
+    }
+  }
+
+  // Uncertain after the fast path without a device double: certified double on the host.
+  if (!again.empty())
+  {
+    const mt::f64::mtTreeView view = in.Tree.View();
+    std::vector<char> decided(again.size(), 0);
+    vtkSMPTools::For(0, static_cast<vtkIdType>(again.size()),
+      [&](vtkIdType b, vtkIdType e)
+      {
+        for (vtkIdType k = b; k < e; ++k)
+        {
+          mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+          const vtkIdType i = again[k];
+          result[i] = mt::f64::mtLocatePoint(
+            &view, in.Local.data(), &local[3 * i], in.InputErrorDouble, 1, &c);
+          decided[k] = result[i] != MT_LOCATE_UNCERTAIN;
+        }
+      });
+    in.RedoneInDouble += std::count(decided.begin(), decided.end(), 1);
   }
 
   // What is still uncertain: exact predicates on the host.
@@ -1472,10 +1629,6 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
       uncertain.push_back(i);
     }
   }
-  if (!onDevice && certify)
-  {
-    in.RedoneInDouble = n - static_cast<vtkIdType>(uncertain.size()); // the host's certified path
-  }
   vtkSMPTools::For(0, static_cast<vtkIdType>(uncertain.size()),
     [&](vtkIdType b, vtkIdType e)
     {
@@ -1486,6 +1639,10 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
       }
     });
   in.DecidedExactly = static_cast<vtkIdType>(uncertain.size());
+  if (fastInDouble)
+  {
+    in.RedoneInDouble = n; // FLOAT64: the double path decided everything
+  }
 
   // Cell ids, and parametric coordinates (Eigen, in double, in the cell's own point order).
   vtkSMPTools::For(0, n,
@@ -1496,7 +1653,7 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
       {
         const mt_i32 q = result[i];
         const vtkIdType cell = q >= 0 ? in.PrimitiveCell[q] : -1;
-        cellIds->SetValue(i, cell);
+        cellIds->SetValue(order[i], cell);
         if (pcoords && cell >= 0)
         {
           this->DataSet->GetCellPoints(cell, ids);
@@ -1515,7 +1672,7 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
             r(a) = x[3 * i + a] - p[0][a];
           }
           const Eigen::Vector3d s = m.partialPivLu().solve(r);
-          pcoords->SetTypedTuple(i, s.data());
+          pcoords->SetTypedTuple(order[i], s.data());
         }
       }
     });

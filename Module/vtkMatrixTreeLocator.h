@@ -97,8 +97,10 @@ public:
   ///@}
 
   ///@{
-  /** Where the tree is built and batches run: AUTO (default: OpenCL when a device is usable,
-   * else the host), OPENCL (an error when no device is usable), HOST. */
+  /** Where the tree is built and batches run: AUTO (default: OpenCL on a usable GPU or other
+   * accelerator; the host when the only device is a CPU, where the host runs the same code
+   * faster than an OpenCL CPU driver, as measured, or when no device is usable), OPENCL (an
+   * error when no device is usable), HOST. */
   vtkSetClampMacro(Backend, int, AUTO, HOST);
   vtkGetMacro(Backend, int);
   void SetBackendToAuto() { this->SetBackend(AUTO); }

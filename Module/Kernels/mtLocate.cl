@@ -49,6 +49,23 @@ __kernel void mtLocatePointsKernel(MT_TREE_ARGUMENTS, __global const mt_real* ge
   mtAddCounters(totals, &c);
 }
 
+/* Point location on the fast path: the plane test (`planes`: 16 reals per tetrahedron),
+ * certified against `bound` (0: plain signs). Results as mtLocatePointsKernel's. */
+__kernel void mtLocatePointsPlanesKernel(MT_TREE_ARGUMENTS, __global const mt_real* planes,
+  __global const mt_real* points, mt_real bound, __global int* result, __global int* totals, long n)
+{
+  const long i = (long)get_global_id(0);
+  if (i >= n)
+  {
+    return;
+  }
+  MT_TREE_VIEW
+  const mt_real p[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] };
+  mtTraversalCounters c = { 0, 0, 0, 0 };
+  result[i] = mtLocatePointPlanes(&tree, planes, p, bound, &c);
+  mtAddCounters(totals, &c);
+}
+
 /* First hits. Ray i: origin rays[9 at..], direction [+3], reciprocal direction [+6] (the host
  * computes reciprocals). Outputs: primitive (-1: none) and t; with `certify`, a hit closer to an
  * edge of its triangle than `edgeMargin` (in barycentric terms) is reported as -2: the caller

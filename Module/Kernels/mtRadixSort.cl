@@ -27,8 +27,8 @@ static inline uint mtDigit(MT_KEY key, uint shift, uint mask)
 }
 
 /* This work-item's digit counts, in a private array (fast on a CPU; a GPU keeps it in L1). */
-static inline void mtCountRun(__global const MT_KEY* keys, size_t begin, ulong n, uint shift,
-  uint mask, uint counts[MT_RADIX])
+static inline void mtCountRun(
+  __global const MT_KEY* keys, size_t begin, ulong n, uint shift, uint mask, uint counts[MT_RADIX])
 {
   for (uint d = 0; d < MT_RADIX; ++d)
   {

@@ -23,7 +23,7 @@
  * entries and may be reused once it returns. One definition per value type.
  */
 #define MT_DEFINE_GROUP_SCAN(NAME, T)                                                              \
-  static inline T NAME(T value, __local T* scratch, T* total)                                     \
+  static inline T NAME(T value, __local T* scratch, T* total)                                      \
   {                                                                                                \
     const uint lid = (uint)get_local_id(0);                                                        \
     scratch[lid] = value;                                                                          \

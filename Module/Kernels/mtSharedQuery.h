@@ -162,6 +162,59 @@ MT_FN mt_i32 mtLocatePoint(const mtTreeView* tree, MT_GLOBAL const mt_real* geom
   return MT_LOCATE_NONE;
 }
 
+/* The fast path of point location: a tetrahedron as its four face planes (unit outward
+ * normal n, offset d: n.x + d <= 0 inside), 16 reals per tetrahedron, computed once on the host
+ * in double. One plane test is a dot product; `bound` bounds its error over the whole domain
+ * (the rounding of the stored coefficients, of the query's local coordinates and of the
+ * evaluation), so a value beyond it is certain. Returns MT_INSIDE, MT_OUTSIDE_CELL or
+ * MT_UNCERTAIN (with bound 0: the plain signs, never uncertain). */
+MT_FN int mtTetrahedronContainsPlanes(
+  MT_GLOBAL const mt_real* planes, const mt_real p[3], mt_real bound)
+{
+  int strictlyInside = 1;
+  for (int f = 0; f < 4; ++f)
+  {
+    MT_GLOBAL const mt_real* q = planes + 4 * f;
+    const mt_real value = q[0] * p[0] + q[1] * p[1] + q[2] * p[2] + q[3];
+    if (value > bound)
+    {
+      return MT_OUTSIDE_CELL;
+    }
+    strictlyInside &= value < -bound || (bound == (mt_real)0 && value <= (mt_real)0);
+  }
+  return strictlyInside ? MT_INSIDE : MT_UNCERTAIN;
+}
+
+/* Point location with the plane test (see mtTetrahedronContainsPlanes and mtLocatePoint). */
+MT_FN mt_i32 mtLocatePointPlanes(const mtTreeView* tree, MT_GLOBAL const mt_real* planes,
+  const mt_real p[3], mt_real bound, mtTraversalCounters* c)
+{
+  const mt_real zero[3] = { (mt_real)0, (mt_real)0, (mt_real)0 };
+  mtNodeRef node;
+  mtBounds box;
+  if (mtTreeFindLeaf(tree, p, zero, &node, &box, c) != MT_FOUND_LEAF)
+  {
+    return MT_LOCATE_NONE;
+  }
+  const mt_i32 begin = tree->LeafStart[node.Entry];
+  const mt_i32 end = tree->LeafStart[node.Entry + 1];
+  for (mt_i32 k = begin; k < end; ++k)
+  {
+    const mt_i32 cell = tree->LeafItems[k];
+    c->PrimitiveTests += 1;
+    const int inside = mtTetrahedronContainsPlanes(planes + (mt_i64)16 * cell, p, bound);
+    if (inside == MT_INSIDE)
+    {
+      return cell;
+    }
+    if (inside == MT_UNCERTAIN)
+    {
+      return MT_LOCATE_UNCERTAIN;
+    }
+  }
+  return MT_LOCATE_NONE;
+}
+
 /* mtWatertightRay Definition: the per-ray setup of the watertight ray/triangle test (Woop,
  * Benthin and Wald, JCGT 2013): the axis kz of the largest direction component, kx and ky the
  * next two (swapped when dir[kz] < 0 to keep the winding), and the shear that maps the ray onto
