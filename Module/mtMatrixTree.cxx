@@ -160,8 +160,7 @@ mt::f64::mtTreeView mtMatrixTree::View() const
 //------------------------------------------------------------------------------
 void mtMatrixTree::UpdateFloatCopies()
 {
-  // Cell sizes are powers of two and convert exactly; splits round to the nearest float (the
-  // margin covers that, see mtMatrixTreeBuilder).
+  // Cell sizes are powers of two and convert exactly; splits are floats already.
   this->FloatLevels.resize(this->Levels.size());
   for (std::size_t l = 0; l < this->Levels.size(); ++l)
   {
@@ -181,7 +180,6 @@ void mtMatrixTree::UpdateFloatCopies()
     out.SplitAxis = in.SplitAxis;
     out.Pad0 = 0;
   }
-  this->FloatSplits.assign(this->Splits.begin(), this->Splits.end());
 }
 
 //------------------------------------------------------------------------------
@@ -192,7 +190,7 @@ mt::f32::mtTreeView mtMatrixTree::ViewFloat() const
   view.Directory = this->Directory.data();
   view.Tables = this->Tables.data();
   view.Nodes = this->Nodes.data();
-  view.Splits = this->FloatSplits.data();
+  view.Splits = this->Splits.data();
   view.LeafStart = this->LeafStart.data();
   view.LeafItems = this->LeafItems.data();
   view.NumberOfLevels = this->GetNumberOfLevels();
@@ -214,7 +212,7 @@ std::size_t mtMatrixTree::GetMemorySize() const
 {
   return sizeof(Level) * this->Levels.size() + sizeof(mt_i32) * this->Directory.size() +
     sizeof(mt_i32) * this->Tables.size() + sizeof(mt_i32) * this->Nodes.size() +
-    sizeof(double) * this->Splits.size() + sizeof(mt_i32) * this->LeafStart.size() +
+    sizeof(float) * this->Splits.size() + sizeof(mt_i32) * this->LeafStart.size() +
     sizeof(mt_i32) * this->LeafItems.size();
 }
 
@@ -357,7 +355,6 @@ void mtMatrixTree::Clear()
   this->LeafStart.clear();
   this->LeafItems.clear();
   this->FloatLevels.clear();
-  this->FloatSplits.clear();
   this->NumberOfPrimitives = 0;
   this->Times = mtBuildTimes();
 }

@@ -74,7 +74,7 @@ public:
   std::vector<mt_i32> Directory;
   std::vector<mt_i32> Tables;
   std::vector<mt_i32> Nodes;
-  std::vector<double> Splits; // general kd-trees: parallel to Nodes
+  std::vector<float> Splits; // general kd-trees: parallel to Nodes
   std::vector<mt_i32> LeafStart;
   std::vector<mt_i32> LeafItems;
   //@}
@@ -133,7 +133,6 @@ public:
 
 private:
   std::vector<mt::f32::mtTreeLevel> FloatLevels; // for ViewFloat()
-  std::vector<float> FloatSplits;
 };
 
 //------------------------------------------------------------------------------

@@ -248,6 +248,7 @@ private:
   std::map<std::string, std::vector<mt_i32>> PoolI32;
   std::map<std::string, std::vector<mt_u64>> PoolU64;
   std::map<std::string, std::vector<double>> PoolReal;
+  std::map<std::string, std::vector<float>> PoolFloat;
 };
 
 template <>
@@ -269,6 +270,11 @@ template <>
 std::map<std::string, std::vector<double>>& HostExecutor::Pool<double>()
 {
   return this->PoolReal;
+}
+template <>
+std::map<std::string, std::vector<float>>& HostExecutor::Pool<float>()
+{
+  return this->PoolFloat;
 }
 
 //==============================================================================
@@ -555,7 +561,7 @@ public:
           items = this->X.Scan(leafSizes, itemScan, nodes);
         });
       Array<mt_i32>& levelNodes = this->X.template Existing<mt_i32>(Name("out.nodes", l));
-      Array<Real>& levelSplits = this->X.template Existing<Real>(Name("out.splits", l));
+      Array<float>& levelSplits = this->X.template Existing<float>(Name("out.splits", l));
       Array<mt_i32>& leafStart = this->X.template Get<mt_i32>(Name("out.leafStart", l), leaves);
       Array<mt_i32>& leafItems = this->X.template Get<mt_i32>(Name("out.leafItems", l), items);
       this->LevelLeaves.push_back(static_cast<std::size_t>(leaves));
@@ -747,14 +753,14 @@ private:
       this->X.template Get<mt_i32>(Name("out.tables", l), tables << (3 * s));
     Array<mt_i32>& levelNodes =
       this->X.template Get<mt_i32>(Name("out.nodes", l), blocks << (3 * b));
-    Array<Real>& levelSplits = this->X.template Get<Real>(
+    Array<float>& levelSplits = this->X.template Get<float>(
       Name("out.splits", l), this->Tree.Kind == MT_GENERAL_KD_TREE ? blocks << (3 * b) : 0);
     this->X.Fill(directory, mt_i32(-1), topEntries);
     this->X.Fill(levelTables, mt_i32(-1), tables << (3 * s));
     this->X.Fill(levelNodes, mt_i32(MT_NODE_ABSENT), blocks << (3 * b));
     if (this->Tree.Kind == MT_GENERAL_KD_TREE)
     {
-      this->X.Fill(levelSplits, Real(0), blocks << (3 * b));
+      this->X.Fill(levelSplits, 0.0f, blocks << (3 * b));
     }
     for (int depth = 0; depth < depthCount; ++depth)
     {
@@ -791,7 +797,7 @@ private:
       this->Tree.Levels.back().SplitAxis = -1;
     }
     std::vector<mt_i32> buffer;
-    std::vector<Real> reals;
+    std::vector<float> floats;
     for (int l = 0; l < levels; ++l)
     {
       const int b = this->Tree.BlockBits;
@@ -809,8 +815,8 @@ private:
       if (this->Tree.Kind == MT_GENERAL_KD_TREE)
       {
         this->X.Download(
-          this->X.template Get<Real>(Name("out.splits", l), entries), entries, reals);
-        this->Tree.Splits.insert(this->Tree.Splits.end(), reals.begin(), reals.end());
+          this->X.template Get<float>(Name("out.splits", l), entries), entries, floats);
+        this->Tree.Splits.insert(this->Tree.Splits.end(), floats.begin(), floats.end());
       }
       this->X.Download(this->X.template Get<mt_i32>(Name("out.leafStart", l), this->LevelLeaves[l]),
         this->LevelLeaves[l], buffer);

@@ -177,7 +177,8 @@ struct vtkMatrixTreeLocatorInternals
   {
     mtOpenCLDevice* CL = nullptr;
     bool HasDouble = false;
-    cl::Buffer Levels[2], Splits[2], Geometry[2];
+    cl::Buffer Levels[2], Geometry[2];
+    cl::Buffer Splits; // float in both precisions
     cl::Buffer Planes; // float face planes of tetrahedra
     cl::Buffer Directory, Tables, Nodes, LeafStart, LeafItems;
     cl::Program Programs[2];
@@ -1287,16 +1288,14 @@ static vtkMatrixTreeLocatorInternals::Device* PrepareDevice(vtkMatrixTreeLocator
   const mt::f32::mtTreeView floatView = in.Tree.ViewFloat();
   std::vector<mt::f32::mtTreeLevel> floatLevels(
     floatView.Levels, floatView.Levels + in.Tree.GetNumberOfLevels());
-  std::vector<float> floatSplits(in.Tree.Splits.begin(), in.Tree.Splits.end());
   device->Levels[0] = UploadOrDummy(cl, floatLevels);
-  device->Splits[0] = UploadOrDummy(cl, floatSplits);
+  device->Splits = UploadOrDummy(cl, in.Tree.Splits);
   device->Geometry[0] = UploadOrDummy(cl, in.LocalFloat);
   device->Planes = UploadOrDummy(cl, in.Planes);
   device->Programs[0] = cl.GetSharedProgram("mtLocate", mtLocateSource, false);
   if (device->HasDouble)
   {
     device->Levels[1] = UploadOrDummy(cl, in.Tree.Levels);
-    device->Splits[1] = UploadOrDummy(cl, in.Tree.Splits);
     device->Geometry[1] = UploadOrDummy(cl, in.Local);
     device->Programs[1] = cl.GetSharedProgram("mtLocate", mtLocateSource, true);
   }
@@ -1318,7 +1317,7 @@ static cl_uint SetTreeArguments(cl::Kernel& kernel, const vtkMatrixTreeLocatorIn
   kernel.setArg(arg++, d.Directory);
   kernel.setArg(arg++, d.Tables);
   kernel.setArg(arg++, d.Nodes);
-  kernel.setArg(arg++, d.Splits[p]);
+  kernel.setArg(arg++, d.Splits);
   kernel.setArg(arg++, d.LeafStart);
   kernel.setArg(arg++, d.LeafItems);
   kernel.setArg(arg++, in.Tree.GetNumberOfLevels());
@@ -1507,7 +1506,7 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
       kernel.setArg(arg++, d.Directory);
       kernel.setArg(arg++, d.Tables);
       kernel.setArg(arg++, d.Nodes);
-      kernel.setArg(arg++, d.Splits[0]);
+      kernel.setArg(arg++, d.Splits);
       kernel.setArg(arg++, d.LeafStart);
       kernel.setArg(arg++, d.LeafItems);
       kernel.setArg(arg++, in.Tree.GetNumberOfLevels());

@@ -117,7 +117,7 @@ __kernel void mtPassChildInfoKernel(mtTreeLevel level, mtTreeLevel child, int ki
 __kernel void mtPassChooseSplitKernel(mtTreeLevel level, __global const mt_real* geometry,
   int vertices, __global const uint* split, __global const uint* first, __global const uint* counts,
   __global const uint* values, __global const mt_real* boxes, __global const int* slots,
-  __global mt_real* nodeSplits, __global mt_real* splits, long n)
+  __global mt_real* nodeSplits, __global float* splits, long n)
 {
   MT_ITEM
   mtPassChooseSplit(

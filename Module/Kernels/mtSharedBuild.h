@@ -357,7 +357,9 @@ MT_FN mt_real mtChooseSplit(MT_GLOBAL const mt_real* geometry, int n,
     }
   }
   best = best < 1 ? 1 : (best > MT_SPLIT_BINS - 1 ? MT_SPLIT_BINS - 1 : best);
-  return lo + width * (mt_real)best / (mt_real)MT_SPLIT_BINS;
+  /* Rounded to float: the tree stores split positions as floats for every precision, and the
+   * build must use the very value queries will read. */
+  return (mt_real)(float)(lo + width * (mt_real)best / (mt_real)MT_SPLIT_BINS);
 }
 
 /* mtPass Functions: item i of each build pass (mtMatrixTreeBuilder.cxx runs them in order).
@@ -571,7 +573,7 @@ MT_FN void mtPassChildInfo(mt_i64 j, mtTreeLevel level, mtTreeLevel child, int k
 MT_FN void mtPassChooseSplit(mt_i64 j, mtTreeLevel level, MT_GLOBAL const mt_real* geometry, int n,
   MT_GLOBAL const mt_u32* split, MT_GLOBAL const mt_u32* first, MT_GLOBAL const mt_u32* counts,
   MT_GLOBAL const mt_u32* values, MT_GLOBAL const mt_real* boxes, MT_GLOBAL const mt_i32* slots,
-  MT_GLOBAL mt_real* nodeSplits, MT_GLOBAL mt_real* splits)
+  MT_GLOBAL mt_real* nodeSplits, MT_GLOBAL float* splits)
 {
   if (!split[j])
   {
@@ -586,7 +588,7 @@ MT_FN void mtPassChooseSplit(mt_i64 j, mtTreeLevel level, MT_GLOBAL const mt_rea
   }
   const mt_real s = mtChooseSplit(geometry, n, values + first[j], counts[j], &box, level.SplitAxis);
   nodeSplits[j] = s;
-  splits[slots[j]] = s;
+  splits[slots[j]] = (float)s; /* exact: mtChooseSplit returns floats */
 }
 
 /* Step 2, per candidate pair: the children of its node that its primitive meets, and how many. */

@@ -57,7 +57,7 @@ typedef struct mtTreeView
   MT_GLOBAL const mt_i32* Directory;
   MT_GLOBAL const mt_i32* Tables; /* directory tables of S^3 slots each */
   MT_GLOBAL const mt_i32* Nodes;
-  MT_GLOBAL const mt_real* Splits; /* general kd-trees only; else unused */
+  MT_GLOBAL const float* Splits; /* general kd-trees only (float in every precision); else unused */
   MT_GLOBAL const mt_i32* LeafStart;
   MT_GLOBAL const mt_i32* LeafItems;
   mt_i32 NumberOfLevels;
@@ -229,7 +229,7 @@ MT_FN int mtTreeDescend(const mtTreeView* tree, const mt_real p[3], const mt_rea
       return MT_FOUND_LEAF;
     }
     const int a = tree->Levels[level].SplitAxis;
-    const mt_real split = tree->Splits[slot];
+    const mt_real split = (mt_real)tree->Splits[slot];
     const int upper = p[a] > split || (p[a] == split && !(dir[a] < (mt_real)0));
     node->Index[a] = 2 * node->Index[a] + upper;
     if (upper)

@@ -526,7 +526,7 @@ TEST_P(MatrixTreeScenes, LeafFindingEqualsBruteForceOnHostAndDevice)
     return cl::Buffer(device->Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
       std::max<std::size_t>(sizeof(T), sizeof(T) * v.size()), const_cast<T*>(v.data()));
   };
-  std::vector<double> splits = tree.Splits.empty() ? std::vector<double>(1, 0.0) : tree.Splits;
+  std::vector<float> splits = tree.Splits.empty() ? std::vector<float>(1, 0.0f) : tree.Splits;
   std::vector<mt_i32> tables = tree.Tables.empty() ? std::vector<mt_i32>(1, -1) : tree.Tables;
   cl::Buffer bl = buffer(tree.Levels), bd = buffer(tree.Directory), bt = buffer(tables),
              bn = buffer(tree.Nodes), bs = buffer(splits), bls = buffer(tree.LeafStart),
@@ -761,7 +761,7 @@ TEST_P(MatrixTreeScenes, RayTraversalVisitsExactlyTheLeavesItCrossesInOrder)
     return cl::Buffer(device->Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
       std::max<std::size_t>(sizeof(T), sizeof(T) * v.size()), const_cast<T*>(v.data()));
   };
-  std::vector<double> splits = tree.Splits.empty() ? std::vector<double>(1, 0.0) : tree.Splits;
+  std::vector<float> splits = tree.Splits.empty() ? std::vector<float>(1, 0.0f) : tree.Splits;
   std::vector<mt_i32> tables = tree.Tables.empty() ? std::vector<mt_i32>(1, -1) : tree.Tables;
   cl::Buffer bl = buffer(tree.Levels), bd = buffer(tree.Directory), bt = buffer(tables),
              bn = buffer(tree.Nodes), bs = buffer(splits), bls = buffer(tree.LeafStart),
@@ -844,7 +844,7 @@ TEST(MatrixTree, ShellAtHeight12UsesFarLessThanDenseIndirection)
     4 *
       (tree.Directory.size() + tree.Tables.size() + tree.Nodes.size() + tree.LeafStart.size() +
         tree.LeafItems.size()) +
-    8 * tree.Splits.size();
+    4 * tree.Splits.size();
   EXPECT_EQ(buffers, bytes);
   // Memory grows with the occupied nodes: the directories cost less than the node blocks they
   // index (a dense indirection at height 12 would be 4 bytes per block of the whole grid).

@@ -19,7 +19,7 @@
 
 #define MT_TREE_ARGUMENTS                                                                          \
   __global const mtTreeLevel *levels, __global const int *directory, __global const int *tables,   \
-    __global const int *nodes, __global const mt_real *splits, __global const int *leafStart,      \
+    __global const int *nodes, __global const float *splits, __global const int *leafStart,      \
     __global const int *leafItems, int numberOfLevels, int kind, int blockBits, int superBits
 
 /* Per point: found, level, i, j, k, entry, lookups. */
