@@ -166,6 +166,8 @@ struct vtkMatrixTreeLocatorInternals
   mtMatrixTree Tree;
   mtMatrixTreeBuilder Builder;
   bool Built = false;
+  vtkDataSet* BuiltFor = nullptr;      // the data set of the build (not owned)
+  std::array<int, 8> BuiltSettings{};  // vtkMatrixTreeLocator::StructureSettings() at the build
   bool BuiltWithOpenCL = false;
   double BuildSeconds = 0.0;
   double InputErrorDouble = 0.0; // bound on the rounding of a local coordinate
@@ -518,9 +520,14 @@ void vtkMatrixTreeLocator::BuildLocator()
   {
     return;
   }
-  if (this->Internals->Built && this->BuildTime > this->MTime && this->DataSet &&
-    this->BuildTime > this->DataSet->GetMTime())
+  auto& in = *this->Internals;
+  if (in.Built && this->DataSet == in.BuiltFor && this->DataSet &&
+    this->BuildTime > this->DataSet->GetMTime() &&
+    (this->BuildTime > this->MTime || in.BuiltSettings == this->StructureSettings()))
   {
+    // Nothing that shapes the structure changed since the build (the locator's other settings,
+    // Precision between FLOAT32 and ADAPTIVE, Backend when the built one serves, apply to
+    // queries only).
     return;
   }
   this->Build();
@@ -529,6 +536,24 @@ void vtkMatrixTreeLocator::BuildLocator()
 void vtkMatrixTreeLocator::ForceBuildLocator()
 {
   this->Build();
+}
+
+std::array<int, 8> vtkMatrixTreeLocator::StructureSettings() const
+{
+  // What shapes the tree: its kind, budget, height, blocks and whether its margin covers float
+  // queries. (The backend does not: both build the same tree.)
+  return { this->TreeType, this->LeafBudget, this->MaxHeight, this->BlockBits,
+    this->Precision != FLOAT64, this->Automatic ? 0 : this->MaxLevel + 1, 0, 0 };
+}
+
+bool vtkMatrixTreeLocator::UseOpenCL() const
+{
+  // AUTO picks by measurement (docs/benchmarks.md): on a CPU device (PoCL) the host runs the
+  // same shared code faster (1M tetrahedra: build 3.5 s host against 7.6 s PoCL, 1M points
+  // 0.23 s against 0.27 s), so OpenCL is used on GPUs and other accelerators; OPENCL forces it.
+  vtkMatrixTreeOpenCLContext* context = vtkMatrixTreeOpenCLContext::GetDefault();
+  return context->IsUsable() &&
+    (this->Backend == OPENCL || (this->Backend == AUTO && context->GetDeviceType() != "CPU"));
 }
 
 bool vtkMatrixTreeLocator::EnsureBuilt()
@@ -689,12 +714,7 @@ bool vtkMatrixTreeLocator::Build()
   settings.BlockBits = this->BlockBits;
   settings.FloatQueries = this->Precision != FLOAT64;
   vtkMatrixTreeOpenCLContext* context = vtkMatrixTreeOpenCLContext::GetDefault();
-  // AUTO picks by measurement (docs/benchmarks.md): on a CPU device (PoCL) the host build and
-  // host queries run the same shared code about twice as fast (1M tetrahedra: build 3.5 s host
-  // against 7.6 s PoCL, 1M points 0.23 s against 0.27 s), so OpenCL is used for GPUs and other
-  // accelerators; OPENCL forces it.
-  bool useOpenCL = context->IsUsable() &&
-    (this->Backend == OPENCL || (this->Backend == AUTO && context->GetDeviceType() != "CPU"));
+  bool useOpenCL = this->UseOpenCL();
   if (this->Backend == OPENCL && !context->IsUsable())
   {
     vtkErrorMacro(
@@ -767,6 +787,8 @@ bool vtkMatrixTreeLocator::Build()
   }
   this->Level = in.Tree.GetHeight();
   in.Built = true;
+  in.BuiltFor = data;
+  in.BuiltSettings = this->StructureSettings();
   in.BuildSeconds = std::chrono::duration<double>(Clock::now() - start).count();
   this->BuildTime.Modified();
 
@@ -1439,7 +1461,7 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
   // The path each query took: the fast one (float planes; FLOAT64: double), double, exact.
   const bool certify = this->Precision == ADAPTIVE;
   const bool fastInDouble = this->Precision == FLOAT64;
-  const bool onDevice = this->Backend != HOST && in.BuiltWithOpenCL && PrepareDevice(in);
+  const bool onDevice = this->UseOpenCL() && PrepareDevice(in);
   std::vector<cl_int> again; // uncertain after the fast path (indices into the batch)
 
   if (onDevice)
@@ -1743,7 +1765,7 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
   // A hit closer than this to an edge of its triangle (barycentric) is redone in double: which
   // of the triangles sharing the edge is hit first can depend on float rounding.
   const double edgeMargin = 1e-4;
-  const bool onDevice = this->Backend != HOST && in.BuiltWithOpenCL && PrepareDevice(in);
+  const bool onDevice = this->UseOpenCL() && PrepareDevice(in);
   std::vector<vtkIdType> redo;
   if (onDevice)
   {
@@ -1935,6 +1957,29 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
       }
     });
   in.RedoneInDouble += static_cast<vtkIdType>(redo.size());
+  if (certify)
+  {
+    // The float path found the triangle; its distance again in double (one triangle per ray).
+    vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        if (result[i] < 0)
+        {
+          continue;
+        }
+        const double* r = &rays[9 * i];
+        mt::f64::mtWatertightRay ray;
+        mt::f64::mtWatertightSetup(r, r + 3, &ray);
+        double v[4][3];
+        mt::f64::mtLoadPrimitive(in.Local.data(), 3, result[i], v);
+        double th, u, w;
+        if (mt::f64::mtIntersectTriangle(&ray, v[0], v[1], v[2], 0.0, tMax, &th, &u, &w))
+        {
+          hitT[i] = th;
+        }
+      }
+    });
+  }
   for (vtkIdType i = 0; i < n; ++i)
   {
     cellIds->SetValue(i, result[i] >= 0 ? in.PrimitiveCell[result[i]] : -1);

@@ -41,6 +41,7 @@
 #include "vtkMatrixTreeCoreModule.h" // for export macro
 #include "vtkVersion.h"              // for VTK_VERSION_NUMBER
 
+#include <array>  // for std::array
 #include <memory> // for std::unique_ptr
 #include <string> // for std::string
 
@@ -246,6 +247,10 @@ private:
 
   // Whether a structure exists that answers queries (building it if needed).
   bool EnsureBuilt();
+  // The settings that shape the structure (a change of any other setting needs no rebuild).
+  std::array<int, 8> StructureSettings() const;
+  // Whether builds and batches run in OpenCL (Backend, and AUTO's choice).
+  bool UseOpenCL() const;
   bool Build();
 
   std::unique_ptr<vtkMatrixTreeLocatorInternals> Internals;

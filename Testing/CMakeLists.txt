@@ -10,7 +10,8 @@ set(MATRIXTREE_BASELINE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/Baselines")
 file(MAKE_DIRECTORY "${MATRIXTREE_TEST_OUTPUT_DIR}")
 
 # The scene generators (Filters) and the test helpers every test links.
-add_library(mtTestSupport STATIC Cxx/mtTestSupport.cxx Cxx/mtReferenceTree.cxx)
+add_library(mtTestSupport STATIC Cxx/mtTestSupport.cxx Cxx/mtReferenceTree.cxx
+  Cxx/mtExactReference.cxx)
 target_include_directories(mtTestSupport PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
 target_link_libraries(mtTestSupport PUBLIC MatrixTree::Core MatrixTree::Filters GTest::gtest
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersSources VTK::FiltersGeneral

@@ -9,6 +9,7 @@
 //  - containment agreement with vtkStaticCellLocator and vtkCellTreeLocator;
 //  - watertight rays; thread safety; bad input; MTime rules.
 #include "mtExactPredicates.h"
+#include "mtExactReference.h"
 #include "mtTestSupport.h"
 
 #include "vtkCellArray.h"
@@ -49,112 +50,7 @@
 
 namespace
 {
-//------------------------------------------------------------------------------
-// Exact reference: the smallest id of the cells whose closed tetrahedron holds the point.
-struct ExactReference
-{
-  vtkUnstructuredGrid* Mesh;
-  std::vector<std::array<std::array<double, 3>, 4>> Tets;
-  std::vector<int> Sign;
-  int Grid = 1;
-  double Lo[3], Size[3];
-  std::vector<std::vector<vtkIdType>> Bins;
-
-  explicit ExactReference(vtkUnstructuredGrid* mesh)
-    : Mesh(mesh)
-  {
-    const vtkIdType n = mesh->GetNumberOfCells();
-    double bounds[6];
-    mesh->GetBounds(bounds);
-    this->Grid = std::max(1, static_cast<int>(std::cbrt(n / 4.0)));
-    for (int a = 0; a < 3; ++a)
-    {
-      this->Lo[a] = bounds[2 * a];
-      this->Size[a] = std::max(1e-300, (bounds[2 * a + 1] - bounds[2 * a]) / this->Grid);
-    }
-    this->Bins.resize(this->Grid * this->Grid * this->Grid);
-    vtkNew<vtkIdList> ids;
-    for (vtkIdType c = 0; c < n; ++c)
-    {
-      mesh->GetCellPoints(c, ids);
-      std::array<std::array<double, 3>, 4> t;
-      double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
-      for (int k = 0; k < 4; ++k)
-      {
-        mesh->GetPoint(ids->GetId(k), t[k].data());
-        for (int a = 0; a < 3; ++a)
-        {
-          lo[a] = std::min(lo[a], t[k][a]);
-          hi[a] = std::max(hi[a], t[k][a]);
-        }
-      }
-      this->Tets.push_back(t);
-      this->Sign.push_back(
-        mtTetrahedronOrientation(t[0].data(), t[1].data(), t[2].data(), t[3].data()));
-      int b0[3], b1[3];
-      this->Range(lo, b0);
-      this->Range(hi, b1);
-      for (int z = b0[2]; z <= b1[2]; ++z)
-        for (int y = b0[1]; y <= b1[1]; ++y)
-          for (int x = b0[0]; x <= b1[0]; ++x)
-            this->Bins[(z * this->Grid + y) * this->Grid + x].push_back(c);
-    }
-  }
-
-  void Range(const double p[3], int b[3]) const
-  {
-    for (int a = 0; a < 3; ++a)
-    {
-      b[a] = std::max(0,
-        std::min(
-          this->Grid - 1, static_cast<int>(std::floor((p[a] - this->Lo[a]) / this->Size[a]))));
-    }
-  }
-
-  bool Contains(vtkIdType c, const double p[3]) const
-  {
-    const auto& t = this->Tets[c];
-    const int s = this->Sign[c];
-    const double* v[4] = { t[0].data(), t[1].data(), t[2].data(), t[3].data() };
-    for (int k = 0; k < 4; ++k)
-    {
-      const double* w[4] = { v[0], v[1], v[2], v[3] };
-      w[k] = p;
-      const int o = mtTetrahedronOrientation(w[0], w[1], w[2], w[3]);
-      if (o != 0 && o != s)
-      {
-        return false;
-      }
-    }
-    return true;
-  }
-
-  vtkIdType Locate(const double p[3]) const
-  {
-    int b[3];
-    this->Range(p, b);
-    // Bins overlap by cell bounds; a point on a bin boundary may also sit in the neighbors'.
-    vtkIdType best = -1;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-        {
-          const int x = b[0] + dx, y = b[1] + dy, z = b[2] + dz;
-          if (x < 0 || y < 0 || z < 0 || x >= this->Grid || y >= this->Grid || z >= this->Grid)
-          {
-            continue;
-          }
-          for (vtkIdType c : this->Bins[(z * this->Grid + y) * this->Grid + x])
-          {
-            if ((best < 0 || c < best) && this->Contains(c, p))
-            {
-              best = c;
-            }
-          }
-        }
-    return best;
-  }
-};
+using ExactReference = mt::test::ExactPointReference;
 
 vtkSmartPointer<vtkUnstructuredGrid> TetScene(int which, vtkIdType cells, bool far = false)
 {
@@ -885,10 +781,24 @@ TEST(MatrixTreeLocator, RebuildsOnlyWhenTheLocatorOrTheDataChanged)
   locator->FindCell(x);
   EXPECT_GT(locator->GetBuildTime(), second);
   const vtkMTimeType third = locator->GetBuildTime();
+  // Settings that only change how queries run need no rebuild; a FLOAT64 tree has a smaller
+  // margin (no float queries to cover), so switching to it rebuilds.
+  locator->SetPrecisionToFloat32();
+  locator->SetBackendToHost();
+  locator->SetChunkSize(4096);
+  locator->FindCell(x);
+  EXPECT_EQ(third, locator->GetBuildTime());
+  locator->SetPrecisionToFloat64();
+  locator->FindCell(x);
+  EXPECT_GT(locator->GetBuildTime(), third);
+  locator->SetPrecisionToAdaptive();
+  locator->FindCell(x);
+  const vtkMTimeType fourth = locator->GetBuildTime();
+  EXPECT_GT(fourth, third);
   locator->UseExistingSearchStructureOn();
   mesh->Modified();
   locator->FindCell(x);
-  EXPECT_EQ(third, locator->GetBuildTime());
+  EXPECT_EQ(fourth, locator->GetBuildTime());
 }
 
 TEST(MatrixTreeLocator, StatisticsDescribeTheStructure)
@@ -931,4 +841,76 @@ TEST(MatrixTreeLocator, StatisticsDescribeTheStructure)
     crossing += b[4] <= 2.0 && b[5] >= 2.0;
   }
   EXPECT_EQ(crossing, cells->GetNumberOfIds());
+}
+
+//------------------------------------------------------------------------------
+// First hits against an independent reference (a uniform grid walk, double watertight test):
+// the same cells, the same distances.
+TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
+{
+  for (int scene : { vtkMatrixTreeSurfaceSceneSource::SPHERE, vtkMatrixTreeSurfaceSceneSource::NON_CONVEX,
+         vtkMatrixTreeSurfaceSceneSource::NEEDLES })
+  {
+    vtkNew<vtkMatrixTreeSurfaceSceneSource> source;
+    source->SetScene(scene);
+    source->SetTargetNumberOfCells(8000);
+    source->Update();
+    vtkPolyData* surface = source->GetOutput();
+    const mt::test::RayReference reference(surface);
+    double bounds[6];
+    surface->GetBounds(bounds);
+    const double center[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
+      0.5 * (bounds[4] + bounds[5]) };
+    const double radius = 0.5 * std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+      (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) + (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+    std::mt19937_64 rng(scene + 1);
+    std::normal_distribution<double> normal;
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    vtkNew<vtkDoubleArray> origins, directions;
+    origins->SetNumberOfComponents(3);
+    directions->SetNumberOfComponents(3);
+    const int n = 4000;
+    for (int r = 0; r < n; ++r)
+    {
+      double o[3], target[3];
+      const double g[3] = { normal(rng), normal(rng), normal(rng) };
+      const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+      for (int a = 0; a < 3; ++a)
+      {
+        o[a] = center[a] + 1.5 * radius * g[a] / len;
+        target[a] = center[a] + 0.5 * radius * unit(rng);
+      }
+      origins->InsertNextTuple(o);
+      const double d[3] = { target[0] - o[0], target[1] - o[1], target[2] - o[2] };
+      directions->InsertNextTuple(d);
+    }
+    for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
+    {
+      vtkNew<vtkMatrixTreeLocator> locator;
+      locator->SetDataSet(surface);
+      locator->SetBackend(backend);
+      locator->BuildLocator();
+      vtkNew<vtkIdTypeArray> ids;
+      vtkNew<vtkDoubleArray> t;
+      locator->IntersectRays(origins, directions, 3.0, ids, t);
+      int wrong = 0, hits = 0;
+      double worst = 0.0;
+      for (int r = 0; r < n; ++r)
+      {
+        double o[3], d[3], tr;
+        origins->GetTuple(r, o);
+        directions->GetTuple(r, d);
+        const vtkIdType expected = reference.FirstHit(o, d, 3.0, tr);
+        wrong += expected != ids->GetValue(r);
+        hits += expected >= 0;
+        if (expected >= 0 && expected == ids->GetValue(r))
+        {
+          worst = std::max(worst, std::abs(tr - t->GetValue(r)));
+        }
+      }
+      EXPECT_GT(hits, n / 40); // the needles are thin: most rays miss them
+      EXPECT_EQ(0, wrong) << "scene " << scene << " backend " << backend;
+      EXPECT_LT(worst, 1e-12 * radius); // ADAPTIVE: the hit's distance again in double
+    }
+  }
 }

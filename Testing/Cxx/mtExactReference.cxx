@@ -1,0 +1,252 @@
+#include "mtExactReference.h"
+
+#include "mtExactPredicates.h"
+#include "mtShared.h"
+
+#include "vtkCellArray.h"
+#include "vtkGenericCell.h"
+#include "vtkIdList.h"
+#include "vtkNew.h"
+#include "vtkPolyData.h"
+#include "vtkUnstructuredGrid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mt
+{
+namespace test
+{
+//------------------------------------------------------------------------------
+ExactPointReference::ExactPointReference(vtkUnstructuredGrid* mesh)
+{
+  const vtkIdType n = mesh->GetNumberOfCells();
+  double bounds[6];
+  mesh->GetBounds(bounds);
+  this->Grid = std::max(1, std::min(256, static_cast<int>(std::cbrt(n / 4.0))));
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Lo[a] = bounds[2 * a];
+    this->Size[a] = std::max(1e-300, (bounds[2 * a + 1] - bounds[2 * a]) / this->Grid);
+  }
+  this->Bins.resize(static_cast<std::size_t>(this->Grid) * this->Grid * this->Grid);
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    mesh->GetCellPoints(c, ids);
+    std::array<std::array<double, 3>, 4> t;
+    double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+    for (int k = 0; k < 4; ++k)
+    {
+      mesh->GetPoint(ids->GetId(k), t[k].data());
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], t[k][a]);
+        hi[a] = std::max(hi[a], t[k][a]);
+      }
+    }
+    this->Tets.push_back(t);
+    this->Sign.push_back(mtTetrahedronOrientation(t[0].data(), t[1].data(), t[2].data(), t[3].data()));
+    int b0[3], b1[3];
+    this->Range(lo, b0);
+    this->Range(hi, b1);
+    for (int z = b0[2]; z <= b1[2]; ++z)
+      for (int y = b0[1]; y <= b1[1]; ++y)
+        for (int x = b0[0]; x <= b1[0]; ++x)
+          this->Bins[(static_cast<std::size_t>(z) * this->Grid + y) * this->Grid + x].push_back(c);
+  }
+}
+
+void ExactPointReference::Range(const double p[3], int b[3]) const
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    b[a] = std::max(0,
+      std::min(this->Grid - 1, static_cast<int>(std::floor((p[a] - this->Lo[a]) / this->Size[a]))));
+  }
+}
+
+bool ExactPointReference::Contains(vtkIdType c, const double p[3]) const
+{
+  const auto& t = this->Tets[c];
+  const int s = this->Sign[c];
+  const double* v[4] = { t[0].data(), t[1].data(), t[2].data(), t[3].data() };
+  for (int k = 0; k < 4; ++k)
+  {
+    const double* w[4] = { v[0], v[1], v[2], v[3] };
+    w[k] = p;
+    const int o = mtTetrahedronOrientation(w[0], w[1], w[2], w[3]);
+    if (o != 0 && o != s)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+vtkIdType ExactPointReference::Locate(const double p[3]) const
+{
+  int b[3];
+  this->Range(p, b);
+  // Bins hold cells by their bounds; a point on a bin face may also sit in the neighbours'.
+  vtkIdType best = -1;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+      {
+        const int x = b[0] + dx, y = b[1] + dy, z = b[2] + dz;
+        if (x < 0 || y < 0 || z < 0 || x >= this->Grid || y >= this->Grid || z >= this->Grid)
+        {
+          continue;
+        }
+        for (vtkIdType c : this->Bins[(static_cast<std::size_t>(z) * this->Grid + y) * this->Grid + x])
+        {
+          if ((best < 0 || c < best) && this->Contains(c, p))
+          {
+            best = c;
+          }
+        }
+      }
+  return best;
+}
+
+//------------------------------------------------------------------------------
+RayReference::RayReference(vtkPolyData* surface)
+{
+  vtkNew<vtkGenericCell> cell;
+  vtkNew<vtkIdList> ids;
+  vtkNew<vtkPoints> points;
+  for (vtkIdType c = 0; c < surface->GetNumberOfCells(); ++c)
+  {
+    surface->GetCell(c, cell);
+    cell->Triangulate(0, ids, points);
+    for (vtkIdType k = 0; k + 2 < ids->GetNumberOfIds(); k += 3)
+    {
+      std::array<double, 9> t;
+      for (int j = 0; j < 3; ++j)
+      {
+        surface->GetPoint(ids->GetId(k + j), &t[3 * j]);
+      }
+      this->Triangles.push_back(t);
+      this->CellOf.push_back(c);
+    }
+  }
+  double bounds[6];
+  surface->GetBounds(bounds);
+  const double cells = std::max(1.0, this->Triangles.size() / 2.0);
+  double extent[3], volume = 1.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    extent[a] = std::max(bounds[2 * a + 1] - bounds[2 * a], 1e-9 * (bounds[1] - bounds[0] + bounds[3] - bounds[2] + bounds[5] - bounds[4]));
+    volume *= extent[a];
+  }
+  const double h = std::cbrt(volume / cells);
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Dims[a] = std::max(1, std::min(512, static_cast<int>(std::ceil(extent[a] / h))));
+    this->Lo[a] = bounds[2 * a] - 1e-9 * extent[a];
+    this->Size[a] = (extent[a] * (1.0 + 2e-9)) / this->Dims[a];
+  }
+  this->Bins.resize(static_cast<std::size_t>(this->Dims[0]) * this->Dims[1] * this->Dims[2]);
+  for (std::size_t t = 0; t < this->Triangles.size(); ++t)
+  {
+    int b0[3], b1[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const double* v = this->Triangles[t].data();
+      const double mn = std::min({ v[a], v[3 + a], v[6 + a] }), mx = std::max({ v[a], v[3 + a], v[6 + a] });
+      b0[a] = std::max(0, std::min(this->Dims[a] - 1, static_cast<int>(std::floor((mn - this->Lo[a]) / this->Size[a]))));
+      b1[a] = std::max(0, std::min(this->Dims[a] - 1, static_cast<int>(std::floor((mx - this->Lo[a]) / this->Size[a]))));
+    }
+    for (int z = b0[2]; z <= b1[2]; ++z)
+      for (int y = b0[1]; y <= b1[1]; ++y)
+        for (int x = b0[0]; x <= b1[0]; ++x)
+          this->Bins[(static_cast<std::size_t>(z) * this->Dims[1] + y) * this->Dims[0] + x].push_back(static_cast<int>(t));
+  }
+}
+
+vtkIdType RayReference::FirstHit(const double org[3], const double dir[3], double tMax, double& t) const
+{
+  // Clip to the grid's box, then walk its cells in order of t.
+  double t0 = 0.0, t1 = tMax;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double lo = this->Lo[a], hi = this->Lo[a] + this->Size[a] * this->Dims[a];
+    if (dir[a] == 0.0)
+    {
+      if (org[a] < lo || org[a] > hi)
+      {
+        return -1;
+      }
+      continue;
+    }
+    double u = (lo - org[a]) / dir[a], v = (hi - org[a]) / dir[a];
+    if (u > v)
+    {
+      std::swap(u, v);
+    }
+    t0 = std::max(t0, u);
+    t1 = std::min(t1, v);
+  }
+  if (t0 > t1)
+  {
+    return -1;
+  }
+  mt::f64::mtWatertightRay ray;
+  mt::f64::mtWatertightSetup(org, dir, &ray);
+  int cell[3], step[3];
+  double next[3], delta[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double x = org[a] + t0 * dir[a];
+    cell[a] = std::max(0, std::min(this->Dims[a] - 1, static_cast<int>(std::floor((x - this->Lo[a]) / this->Size[a]))));
+    step[a] = dir[a] > 0 ? 1 : (dir[a] < 0 ? -1 : 0);
+    if (step[a] == 0)
+    {
+      next[a] = 1e300;
+      delta[a] = 1e300;
+      continue;
+    }
+    const double face = this->Lo[a] + this->Size[a] * (cell[a] + (step[a] > 0 ? 1 : 0));
+    next[a] = (face - org[a]) / dir[a];
+    delta[a] = this->Size[a] / std::abs(dir[a]);
+  }
+  vtkIdType best = -1;
+  double bestT = tMax;
+  std::size_t bestTriangle = 0;
+  for (;;)
+  {
+    const std::size_t bin = (static_cast<std::size_t>(cell[2]) * this->Dims[1] + cell[1]) * this->Dims[0] + cell[0];
+    for (int tri : this->Bins[bin])
+    {
+      const double* v = this->Triangles[tri].data();
+      double th, u, w;
+      if (mt::f64::mtIntersectTriangle(&ray, v, v + 3, v + 6, 0.0, bestT, &th, &u, &w) &&
+        (th < bestT || (th == bestT && (best < 0 || static_cast<std::size_t>(tri) < bestTriangle))))
+      {
+        bestT = th;
+        best = this->CellOf[tri];
+        bestTriangle = tri;
+      }
+    }
+    const int a = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
+    if (best >= 0 && bestT <= next[a])
+    {
+      break;
+    }
+    if (next[a] > t1)
+    {
+      break;
+    }
+    cell[a] += step[a];
+    if (cell[a] < 0 || cell[a] >= this->Dims[a])
+    {
+      break;
+    }
+    next[a] += delta[a];
+  }
+  t = bestT;
+  return best;
+}
+} // namespace test
+} // namespace mt
