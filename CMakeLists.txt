@@ -30,7 +30,8 @@ set(matrixtree_vtk_components
   CommonCore CommonDataModel CommonExecutionModel CommonSystem
   FiltersCore FiltersGeneral FiltersSources FiltersGeometry FiltersModeling FiltersVerdict
   IOCore IOLegacy IOXML IOImage IOGeometry IOPLY
-  ImagingCore RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle)
+  ImagingCore RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle CommonMath
+  RenderingVolume RenderingVolumeOpenGL2)
 find_package(VTK 9.1 REQUIRED COMPONENTS ${matrixtree_vtk_components})
 string(REPLACE ";" " " matrixtree_vtk_public_components "${matrixtree_vtk_components}")
 find_package(OpenCL REQUIRED)
@@ -128,9 +129,10 @@ install(FILES
   DESTINATION "${matrixtree_cmake_destination}")
 
 #------------------------------------------------------------------------------
-add_subdirectory(Apps)
-
 if (MATRIXTREE_BUILD_TESTING)
   enable_testing()
   add_subdirectory(Testing)
 endif ()
+
+# After Testing: `matrixtree bench` links the benchmark report library defined there.
+add_subdirectory(Apps)

@@ -3,8 +3,13 @@
 //   matrixtree demo [--cells N] [--far]   generate the CFD-like channel (the default scene),
 //                                         print its size and quality, and the OpenCL device
 //   matrixtree devices                    list the OpenCL devices and the default choice
+//   matrixtree bench [--out DIR] [--quick] [files...]
+//                                         the speed-against-error report (docs/benchmarks.md)
 //
 // Exit code 0 on success, 2 on bad arguments, 1 on failure.
+#ifdef MATRIXTREE_WITH_BENCHMARK
+#include "mtBenchReport.h"
+#endif
 #include "vtkCellData.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -35,6 +40,11 @@ void Usage(std::ostream& os)
        "                            and quality statistics and the OpenCL device found;\n"
        "                            --far translates it to 1e6 with cells of 1e-3\n"
        "  devices                   list the OpenCL devices and the default choice\n"
+       "  bench [--out DIR] [--quick] [--points N] [--peer-points N] [mesh files...]\n"
+       "                            the speed-against-error report against VTK's locators:\n"
+       "                            DIR/benchmarks.md, benchmarks.csv and plots/*.png (default\n"
+       "                            DIR docs; plots need an X display: run under xvfb-run -a);\n"
+       "                            files (.vtu .vtp .vtk .stl) join the generated scenes\n"
        "  help                      this text\n";
 }
 
@@ -185,6 +195,29 @@ int main(int argc, char* argv[])
   {
     PrintDevices();
     return 0;
+  }
+  if (command == "bench")
+  {
+#ifdef MATRIXTREE_WITH_BENCHMARK
+    mtBenchOptions options;
+    std::string error;
+    if (!mtParseBenchArguments(args, options, error))
+    {
+      std::cerr << "matrixtree bench: " << error << "\n";
+      Usage(std::cerr);
+      return 2;
+    }
+    options.Command = "xvfb-run -a -s \"-screen 0 1280x1024x24\" matrixtree bench";
+    for (const std::string& a : args)
+    {
+      options.Command += " " + a;
+    }
+    return mtRunBenchmarkReport(options, std::cerr);
+#else
+    std::cerr << "matrixtree bench: this build has no benchmark report (configure with "
+                 "MATRIXTREE_BUILD_TESTING=ON and MATRIXTREE_BUILD_BENCHMARKS=ON)\n";
+    return 1;
+#endif
   }
   if (command == "help" || command == "--help" || command == "-h")
   {

@@ -9,11 +9,17 @@ set(MATRIXTREE_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/Testing/Temporary")
 set(MATRIXTREE_BASELINE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/Baselines")
 file(MAKE_DIRECTORY "${MATRIXTREE_TEST_OUTPUT_DIR}")
 
+# Exact references (point location by orient3d, first hits by a grid walk): shared by the tests
+# and the benchmark report, so no GoogleTest here.
+add_library(mtExactReference STATIC Cxx/mtExactReference.cxx)
+target_include_directories(mtExactReference PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
+target_link_libraries(mtExactReference PUBLIC MatrixTree::Core VTK::CommonCore
+  VTK::CommonDataModel)
+
 # The scene generators (Filters) and the test helpers every test links.
-add_library(mtTestSupport STATIC Cxx/mtTestSupport.cxx Cxx/mtReferenceTree.cxx
-  Cxx/mtExactReference.cxx)
+add_library(mtTestSupport STATIC Cxx/mtTestSupport.cxx Cxx/mtReferenceTree.cxx)
 target_include_directories(mtTestSupport PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
-target_link_libraries(mtTestSupport PUBLIC MatrixTree::Core MatrixTree::Filters GTest::gtest
+target_link_libraries(mtTestSupport PUBLIC mtExactReference MatrixTree::Core MatrixTree::Filters GTest::gtest
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::FiltersSources VTK::FiltersGeneral
   VTK::FiltersGeometry)
 target_compile_definitions(mtTestSupport PUBLIC
@@ -82,6 +88,20 @@ matrixtree_add_gtest(TestRenderingHarness
   LIBRARIES MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::FiltersGeometry
   RENDERING)
 
+matrixtree_add_gtest(TestRayCastMappers
+  SOURCES Cxx/TestRayCastMappers.cxx
+  LIBRARIES MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume
+    VTK::RenderingVolumeOpenGL2 VTK::FiltersGeometry VTK::FiltersCore VTK::FiltersSources VTK::IOImage
+  RENDERING TIMEOUT 1200 FILTER "-RayCastMappers.OpenCLBackendWithoutADevice*")
+vtk_module_autoinit(TARGETS TestRayCastMappers MODULES VTK::RenderingVolumeOpenGL2)
+# The mappers under OPENCL with no OpenCL platform: a clear error, and AUTO falls back.
+add_test(NAME RayCastMappers.NoOpenCLPlatform
+  COMMAND xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:TestRayCastMappers>
+    --gtest_filter=RayCastMappers.OpenCLBackendWithoutADeviceIsAClearError)
+set_tests_properties(RayCastMappers.NoOpenCLPlatform PROPERTIES
+  ENVIRONMENT "OCL_ICD_VENDORS=${CMAKE_CURRENT_BINARY_DIR}/no-icd-vendors"
+  LABELS rendering RESOURCE_LOCK xvfb FAIL_REGULAR_EXPRESSION "SKIPPED")
+
 # With no OpenCL platform at all (no ICD vendors), the runtime says why and host paths work.
 add_test(NAME NoOpenCLPlatform.HostPathsStillWork
   COMMAND TestOpenCLRuntime --gtest_filter=NoPlatform.*)
@@ -101,6 +121,7 @@ endforeach ()
 if (MATRIXTREE_BUILD_BENCHMARKS)
   add_subdirectory(Benchmarks)
 endif ()
+add_subdirectory(CLI)
 
 #------------------------------------------------------------------------------
 # Python tests: /usr/bin/python3 (the Python VTK's wrapping was built for), build-tree package.

@@ -294,8 +294,12 @@ typedef struct mtRayTraversal
   mt_real Next[3];   /* the point where the next node begins */
   mt_real Extent[3]; /* the domain: [0, Extent] */
   mt_i32 Done;
-  mt_i32 Pad0;
+  mt_i32 StepsLeft; /* a safety net: no ray takes more steps than this */
 } mtRayTraversal;
+
+/* More steps than any ray needs (each step crosses at least one face of the finest grid); a ray
+ * that exhausts it stops, so a traversal always ends. */
+#define MT_RAY_MAX_STEPS (1 << 20)
 
 /* Clips the ray [tMin, tMax] to the domain box and prepares the traversal. invDir is 1/dir per
  * axis (any value where dir is 0). Returns 0 when the ray misses the domain. */
@@ -334,7 +338,7 @@ MT_FN int mtRayTraversalBegin(const mtTreeView* tree, const mt_real org[3], cons
     const mt_real x = org[a] + t0 * dir[a];
     ray->Next[a] = MT_MIN(MT_MAX(x, (mt_real)0), ray->Extent[a]);
   }
-  ray->Pad0 = 0;
+  ray->StepsLeft = MT_RAY_MAX_STEPS;
   return !ray->Done;
 }
 
@@ -348,7 +352,7 @@ MT_FN int mtRayTraversalBegin(const mtTreeView* tree, const mt_real org[3], cons
 MT_FN int mtRayTraversalNext(const mtTreeView* tree, mtRayTraversal* ray, mtNodeRef* node,
   mtBounds* box, mt_real* t0, mt_real* t1, mtTraversalCounters* c)
 {
-  if (ray->Done || ray->T > ray->TEnd)
+  if (ray->Done || ray->T > ray->TEnd || --ray->StepsLeft < 0)
   {
     ray->Done = 1;
     return MT_FOUND_NONE;
@@ -379,7 +383,10 @@ MT_FN int mtRayTraversalNext(const mtTreeView* tree, mtRayTraversal* ray, mtNode
   int leaves = 0;
   for (int a = 0; a < 3; ++a)
   {
-    mt_real x = ray->Org[a] + exit * ray->Dir[a];
+    /* The exit point lies on the box: on the other axes the rounded ray may stray a hair
+     * outside it near an edge or corner, and a point outside would find a node behind this
+     * one (the ray would step back and forth forever). */
+    mt_real x = MT_MIN(MT_MAX(ray->Org[a] + exit * ray->Dir[a], box->Min[a]), box->Max[a]);
     if (ray->Dir[a] != (mt_real)0)
     {
       const mt_real face = ray->Dir[a] > (mt_real)0 ? box->Max[a] : box->Min[a];

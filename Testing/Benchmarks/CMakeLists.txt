@@ -13,3 +13,18 @@ endfunction ()
 matrixtree_add_benchmark(BenchPrimitives SOURCES BenchPrimitives.cxx)
 matrixtree_add_benchmark(BenchMatrixTree SOURCES BenchMatrixTree.cxx
   LIBRARIES MatrixTree::Filters VTK::FiltersGeneral VTK::CommonDataModel)
+
+# The speed-against-error report (docs/benchmarks.md): a library the `matrixtree bench`
+# subcommand runs. VTK's charts draw its plots; vtkModifiedBSPTree is one of the peers.
+find_package(VTK 9.1 REQUIRED COMPONENTS ChartsCore ViewsContext2D RenderingContext2D
+  RenderingContextOpenGL2 FiltersFlowPaths IOImage)
+add_library(mtBenchmark STATIC mtBenchReport.cxx mtBenchPlot.cxx)
+target_include_directories(mtBenchmark PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(mtBenchmark PUBLIC mtExactReference MatrixTree::Core MatrixTree::Filters
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonSystem VTK::FiltersGeneral VTK::FiltersCore
+  VTK::FiltersFlowPaths VTK::IOXML VTK::IOLegacy VTK::IOGeometry VTK::IOImage VTK::ChartsCore
+  VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2
+  VTK::RenderingOpenGL2 VTK::InteractionStyle)
+# The plot code includes the context headers, so its translation units register the factories.
+vtk_module_autoinit(TARGETS mtBenchmark MODULES VTK::RenderingOpenGL2
+  VTK::RenderingContextOpenGL2 VTK::InteractionStyle)

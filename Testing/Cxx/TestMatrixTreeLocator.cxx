@@ -848,8 +848,8 @@ TEST(MatrixTreeLocator, StatisticsDescribeTheStructure)
 // the same cells, the same distances.
 TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
 {
-  for (int scene : { vtkMatrixTreeSurfaceSceneSource::SPHERE, vtkMatrixTreeSurfaceSceneSource::NON_CONVEX,
-         vtkMatrixTreeSurfaceSceneSource::NEEDLES })
+  for (int scene : { vtkMatrixTreeSurfaceSceneSource::SPHERE,
+         vtkMatrixTreeSurfaceSceneSource::NON_CONVEX, vtkMatrixTreeSurfaceSceneSource::NEEDLES })
   {
     vtkNew<vtkMatrixTreeSurfaceSceneSource> source;
     source->SetScene(scene);
@@ -861,8 +861,10 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
     surface->GetBounds(bounds);
     const double center[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
       0.5 * (bounds[4] + bounds[5]) };
-    const double radius = 0.5 * std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
-      (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) + (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+    const double radius = 0.5 *
+      std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+        (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
+        (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
     std::mt19937_64 rng(scene + 1);
     std::normal_distribution<double> normal;
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -911,6 +913,88 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
       EXPECT_GT(hits, n / 40); // the needles are thin: most rays miss them
       EXPECT_EQ(0, wrong) << "scene " << scene << " backend " << backend;
       EXPECT_LT(worst, 1e-12 * radius); // ADAPTIVE: the hit's distance again in double
+    }
+  }
+}
+
+// A float32 ray passing a hair from a node's edge used to step back and forth between two
+// nodes forever: rounding put its exit point just outside the node it left, on the side it
+// came from. The exit point is now kept on the node's box (and every traversal has a step
+// budget). The ray below (found by the benchmark on the sphere of 1e5 triangles) and the
+// incoherent rays around it must finish and agree with the grid walk, on every tree kind.
+TEST(MatrixTreeLocator, Float32RaysGrazingNodeEdgesTerminateAndAgree)
+{
+  vtkNew<vtkMatrixTreeSurfaceSceneSource> source;
+  source->SetSceneToSphere();
+  source->SetTargetNumberOfCells(100000);
+  source->Update();
+  vtkPolyData* surface = source->GetOutput();
+  const mt::test::RayReference reference(surface);
+  double bounds[6];
+  surface->GetBounds(bounds);
+  double center[3], radius = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    center[a] = 0.5 * (bounds[2 * a] + bounds[2 * a + 1]);
+    radius += 0.25 * (bounds[2 * a + 1] - bounds[2 * a]) * (bounds[2 * a + 1] - bounds[2 * a]);
+  }
+  radius = std::sqrt(radius);
+  vtkNew<vtkDoubleArray> origins, directions;
+  origins->SetNumberOfComponents(3);
+  directions->SetNumberOfComponents(3);
+  const double grazingOrigin[3] = { -1.5399175305493051, -0.94282057882847004,
+    -1.8679679263556919 };
+  const double grazingDirection[3] = { 4.6162700934526884, 1.3995184401872121, 4.6473504797604077 };
+  origins->InsertNextTuple(grazingOrigin);
+  directions->InsertNextTuple(grazingDirection);
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int r = 0; r < 30000; ++r)
+  {
+    const double g[3] = { normal(rng), normal(rng), normal(rng) };
+    const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    double o[3], d[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      o[a] = center[a] + 1.5 * radius * g[a] / len;
+      d[a] = 2.0 * (center[a] + 0.5 * radius * unit(rng) - o[a]);
+    }
+    origins->InsertNextTuple(o);
+    directions->InsertNextTuple(d);
+  }
+  const vtkIdType n = origins->GetNumberOfTuples();
+  std::vector<vtkIdType> expected(n);
+  std::vector<double> expectedT(n);
+  for (vtkIdType r = 0; r < n; ++r)
+  {
+    expected[r] =
+      reference.FirstHit(origins->GetTuple3(r), directions->GetTuple3(r), 1.0, expectedT[r]);
+  }
+  ASSERT_GE(expected[0], 0) << "the grazing ray hits the sphere";
+  for (int kind : { vtkMatrixTreeLocator::OCTREE, vtkMatrixTreeLocator::KD_TREE,
+         vtkMatrixTreeLocator::GENERAL_KD_TREE })
+  {
+    for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
+    {
+      vtkNew<vtkMatrixTreeLocator> locator;
+      locator->SetDataSet(surface);
+      locator->SetTreeType(kind);
+      locator->SetPrecision(vtkMatrixTreeLocator::FLOAT32);
+      locator->SetBackend(backend);
+      vtkNew<vtkIdTypeArray> ids;
+      vtkNew<vtkDoubleArray> t;
+      locator->IntersectRays(origins, directions, 1.0, ids, t);
+      int wrong = 0;
+      for (vtkIdType r = 0; r < n; ++r)
+      {
+        // float32 distances: a different triangle at the same distance is a tie on an edge.
+        const bool tie = expected[r] >= 0 && ids->GetValue(r) >= 0 &&
+          std::abs(t->GetValue(r) - expectedT[r]) < 1e-5;
+        wrong += expected[r] != ids->GetValue(r) && !tie;
+      }
+      EXPECT_EQ(expected[0], ids->GetValue(0)) << "kind " << kind << " backend " << backend;
+      EXPECT_EQ(0, wrong) << "kind " << kind << " backend " << backend;
     }
   }
 }

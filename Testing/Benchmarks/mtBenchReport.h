@@ -1,0 +1,38 @@
+/**
+ * @file mtBenchReport.h
+ * @brief The speed-against-error report (docs/benchmarks.md): scenes x methods x settings.
+ *
+ * Runs the generated scenes (and any .vtu/.vtp/.vtk/.stl files given) through
+ * vtkMatrixTreeLocator (each tree kind, precision and backend) and VTK's locators
+ * (vtkStaticCellLocator, vtkCellTreeLocator, vtkCellLocator, vtkModifiedBSPTree, and vtkOBBTree
+ * for rays; serially and over all cores), measures build time, bytes, point-location and ray
+ * throughput and the error of each against exact references, sweeps the error axes, and writes
+ * a Markdown report, a CSV and PNG plots (VTK charts: run under xvfb-run for the plots).
+ */
+#ifndef mtBenchReport_h
+#define mtBenchReport_h
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+struct mtBenchOptions
+{
+  std::string OutputDirectory = "docs"; // benchmarks.md, benchmarks.csv, plots/
+  std::string Command;                  // the command line, for the report's first line
+  bool Quick = false;                   // tiny sizes: a smoke test of the whole report
+  std::vector<std::string> Files;       // extra scenes
+  long long Points = 1000000;           // point queries per scene for our locator
+  long long PeerPoints = 200000;        // at most, for each VTK peer (rates are per query)
+  double PeerSeconds = 1.0;             // time box of each VTK peer's queries
+};
+
+/** Runs the report; returns 0 on success. Progress goes to `log`. */
+int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log);
+
+/** Parses `bench` arguments (--out DIR, --quick, --points N, --peer-points N, files...);
+ * returns false with a message on bad arguments. */
+bool mtParseBenchArguments(
+  const std::vector<std::string>& args, mtBenchOptions& options, std::string& error);
+
+#endif
