@@ -22,7 +22,7 @@ packages=(
   libvtk9-dev python3-vtk9 python3-numpy libeigen3-dev
   pocl-opencl-icd ocl-icd-opencl-dev opencl-clhpp-headers clinfo
   libtet1.5-dev libgtest-dev libbenchmark-dev
-  xvfb xauth libgl1-mesa-dri
+  xvfb xauth libgl1-mesa-dri libembree-dev
 )
 missing=()
 for package in "${packages[@]}"; do

@@ -1,10 +1,15 @@
-# The command-line tool: the main job (demo), device listing, and the benchmark report (bench)
-# when the tests and benchmarks are built (it shares their exact references).
-add_executable(matrixtree matrixtree.cxx)
+# The command-line tool: the main job (demo), the default scene, locate, probe, render, device
+# listing, and the benchmark report (bench) when the tests and benchmarks are built (it shares
+# their exact references).
+add_executable(matrixtree matrixtree.cxx mtCliCommands.cxx mtCliSupport.cxx)
 target_link_libraries(matrixtree PRIVATE
   MatrixTree::Core MatrixTree::Filters MatrixTree::Rendering
-  VTK::CommonCore VTK::CommonDataModel VTK::CommonSystem VTK::FiltersVerdict VTK::IOXML)
-set(matrixtree_autoinit_modules VTK::RenderingOpenGL2)
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonSystem VTK::FiltersVerdict VTK::FiltersCore
+  VTK::FiltersGeometry VTK::FiltersSources VTK::IOXML VTK::IOLegacy VTK::IOGeometry VTK::IOPLY
+  VTK::IOImage VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2
+  VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::FiltersGeneral)
+set(matrixtree_autoinit_modules VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
+  VTK::InteractionStyle)
 if (TARGET mtBenchmark)
   target_link_libraries(matrixtree PRIVATE mtBenchmark)
   target_compile_definitions(matrixtree PRIVATE MATRIXTREE_WITH_BENCHMARK)

@@ -1,15 +1,21 @@
-// matrixtree — the command-line tool for the main job on the embedded default scene.
+// matrixtree — the command-line tool: the main job on the embedded default scene, and the
+// locator, probe, renderers and benchmark for users' own meshes.
 //
-//   matrixtree demo [--cells N] [--far]   generate the CFD-like channel (the default scene),
-//                                         print its size and quality, and the OpenCL device
-//   matrixtree devices                    list the OpenCL devices and the default choice
-//   matrixtree bench [--out DIR] [--quick] [files...]
-//                                         the speed-against-error report (docs/benchmarks.md)
+//   matrixtree demo [--cells N] [--points N] [--out DIR]   the main job (README)
+//   matrixtree scene [--cells N] [--far] [--out FILE]       the default scene and its quality
+//   matrixtree locate MESH POINTS [--out FILE]              cell ids and interpolated values
+//   matrixtree probe [MESH] --line|--plane|--points ...     probe along a line, plane, cloud
+//   matrixtree render [MESH] [--out PNG] [--mode ...]       ray-cast pictures
+//   matrixtree bench [--out DIR] [--quick] [files...]       the speed-against-error report
+//   matrixtree devices                                      the OpenCL devices
 //
-// Exit code 0 on success, 2 on bad arguments, 1 on failure.
+// Exit code 0 on success, 2 on bad arguments, 1 on failure (with a message on stderr).
 #ifdef MATRIXTREE_WITH_BENCHMARK
 #include "mtBenchReport.h"
 #endif
+#include "mtCliCommands.h"
+#include "mtCliSupport.h"
+
 #include "vtkCellData.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -32,20 +38,34 @@ namespace
 {
 void Usage(std::ostream& os)
 {
-  os
-    << "usage: matrixtree <command> [options]\n"
-       "commands:\n"
-       "  demo [--cells N] [--far]  generate the default scene (the CFD-like channel around a\n"
-       "                            cylinder, about N tetrahedra, default 200000), print its size\n"
-       "                            and quality statistics and the OpenCL device found;\n"
-       "                            --far translates it to 1e6 with cells of 1e-3\n"
-       "  devices                   list the OpenCL devices and the default choice\n"
-       "  bench [--out DIR] [--quick] [--points N] [--peer-points N] [mesh files...]\n"
-       "                            the speed-against-error report against VTK's locators:\n"
-       "                            DIR/benchmarks.md, benchmarks.csv and plots/*.png (default\n"
-       "                            DIR docs; plots need an X display: run under xvfb-run -a);\n"
-       "                            files (.vtu .vtp .vtk .stl) join the generated scenes\n"
-       "  help                      this text\n";
+  os << "usage: matrixtree <command> [options]\n"
+        "commands:\n"
+        "  demo [--cells N] [--points N] [--out DIR] [--no-render]\n"
+        "      the main job on the default scene (the CFD-like channel around a cylinder, about N\n"
+        "      tetrahedra, default 200000): probe N random points (default 1000000) through the\n"
+        "      matrix tree, compare speed and agreement with vtkProbeFilter, write DIR/channel-\n"
+        "      probed.vtp and surface and volume pictures (default DIR matrixtree-output)\n"
+        "  scene [--cells N] [--far] [--out FILE.vtu]\n"
+        "      generate the default scene, print its size and quality; --far moves it to 1e6\n"
+        "  locate MESH POINTS [--out FILE] [--backend auto|opencl|host]\n"
+        "         [--precision float32|float64|adaptive]\n"
+        "      the cell of each point (vtkCellId, -1 outside) and the mesh's arrays interpolated\n"
+        "      there; POINTS is a .csv of x,y,z rows or any mesh file; output .csv (default: to\n"
+        "      stdout), .vtp or .vtk\n"
+        "  probe [MESH] (--line X0,Y0,Z0,X1,Y1,Z1 [--samples N] | --plane CX,CY,CZ,NX,NY,NZ\n"
+        "         [--size S] [--resolution N] | --points FILE) [--out FILE] [--backend ...]\n"
+        "      probe a line, a plane or a point cloud through MESH (the default scene if none)\n"
+        "  render [MESH] [--out FILE.png] [--mode surface|volume|both|auto] [--array NAME]\n"
+        "         [--size WxH]\n"
+        "      ray-cast pictures (surface and, for tetrahedra, volume) of MESH or the default "
+        "scene\n"
+        "  bench [--out DIR] [--quick] [--no-render] [--points N] [--peer-points N] [files...]\n"
+        "      the speed-against-error report against VTK's locators: DIR/benchmarks.md, .csv and\n"
+        "      plots/*.png (default DIR docs)\n"
+        "  devices   list the OpenCL devices and the default choice\n"
+        "  help      this text\n"
+        "Meshes: .vtu .vtk .vtp .stl .ply .obj. Pictures need an X display: run under xvfb-run "
+        "-a.\n";
 }
 
 void PrintDevices()
@@ -93,33 +113,28 @@ Statistic Measure(vtkUnstructuredGrid* mesh, void (vtkMeshQuality::*select)())
   return s;
 }
 
-int Demo(const std::vector<std::string>& args)
+int Scene(const std::vector<std::string>& args)
 {
   vtkIdType cells = 200000;
   bool far = false;
+  std::string out;
   for (std::size_t i = 0; i < args.size(); ++i)
   {
-    if (args[i] == "--cells" && i + 1 < args.size())
+    if (args[i] == "--cells")
     {
-      char* end = nullptr;
-      const long long value = std::strtoll(args[++i].c_str(), &end, 10);
-      if (!end || *end != '\0' || value < 100 || value > 4000000)
-      {
-        std::cerr << "matrixtree demo: --cells needs an integer in [100, 4000000], got '" << args[i]
-                  << "'\n";
-        return 2;
-      }
-      cells = static_cast<vtkIdType>(value);
+      cells = static_cast<vtkIdType>(mtParseCount(mtOptionValue(args, i), 100, 4000000, "--cells"));
     }
     else if (args[i] == "--far")
     {
       far = true;
     }
+    else if (args[i] == "--out")
+    {
+      out = mtOptionValue(args, i);
+    }
     else
     {
-      std::cerr << "matrixtree demo: unknown argument '" << args[i] << "'\n";
-      Usage(std::cerr);
-      return 2;
+      throw mtCliError{ 2, "unknown argument '" + args[i] + "'" };
     }
   }
 
@@ -136,8 +151,7 @@ int Demo(const std::vector<std::string>& args)
   vtkUnstructuredGrid* mesh = scene->GetOutput();
   if (mesh->GetNumberOfCells() == 0)
   {
-    std::cerr << "matrixtree demo: generating the channel failed\n";
-    return 1;
+    throw mtCliError{ 1, "generating the channel failed" };
   }
 
   double bounds[6];
@@ -174,7 +188,35 @@ int Demo(const std::vector<std::string>& args)
     const Statistic s = Measure(mesh, measure.Select);
     std::printf("  %-26s %12.4g %12.4g %12.4g\n", measure.Name, s.Min, s.Mean, s.Max);
   }
+  if (!out.empty())
+  {
+    mtWriteDataSet(mesh, out);
+    std::printf("\nwrote %s\n", out.c_str());
+  }
   return 0;
+}
+
+int Bench(const std::vector<std::string>& args)
+{
+#ifdef MATRIXTREE_WITH_BENCHMARK
+  mtBenchOptions options;
+  std::string error;
+  if (!mtParseBenchArguments(args, options, error))
+  {
+    throw mtCliError{ 2, error };
+  }
+  options.Command = "xvfb-run -a -s \"-screen 0 1280x1024x24\" matrixtree bench";
+  for (const std::string& a : args)
+  {
+    options.Command += " " + a;
+  }
+  return mtRunBenchmarkReport(options, std::cerr);
+#else
+  (void)args;
+  throw mtCliError{ 1,
+    "this build has no benchmark report (configure with MATRIXTREE_BUILD_TESTING=ON "
+    "and MATRIXTREE_BUILD_BENCHMARKS=ON)" };
+#endif
 }
 } // namespace
 
@@ -187,42 +229,41 @@ int main(int argc, char* argv[])
   }
   const std::string command = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
-  if (command == "demo")
+  using Command = int (*)(const std::vector<std::string>&);
+  const struct
   {
-    return Demo(args);
-  }
+    const char* Name;
+    Command Run;
+  } commands[] = { { "demo", &mtMainJob }, { "scene", &Scene }, { "locate", &mtLocateCommand },
+    { "probe", &mtProbeCommand }, { "render", &mtRenderCommand }, { "bench", &Bench } };
   if (command == "devices")
   {
     PrintDevices();
     return 0;
   }
-  if (command == "bench")
-  {
-#ifdef MATRIXTREE_WITH_BENCHMARK
-    mtBenchOptions options;
-    std::string error;
-    if (!mtParseBenchArguments(args, options, error))
-    {
-      std::cerr << "matrixtree bench: " << error << "\n";
-      Usage(std::cerr);
-      return 2;
-    }
-    options.Command = "xvfb-run -a -s \"-screen 0 1280x1024x24\" matrixtree bench";
-    for (const std::string& a : args)
-    {
-      options.Command += " " + a;
-    }
-    return mtRunBenchmarkReport(options, std::cerr);
-#else
-    std::cerr << "matrixtree bench: this build has no benchmark report (configure with "
-                 "MATRIXTREE_BUILD_TESTING=ON and MATRIXTREE_BUILD_BENCHMARKS=ON)\n";
-    return 1;
-#endif
-  }
   if (command == "help" || command == "--help" || command == "-h")
   {
     Usage(std::cout);
     return 0;
+  }
+  for (const auto& c : commands)
+  {
+    if (command == c.Name)
+    {
+      try
+      {
+        return c.Run(args);
+      }
+      catch (const mtCliError& e)
+      {
+        std::cerr << "matrixtree " << command << ": " << e.Message << "\n";
+        if (e.Code == 2)
+        {
+          std::cerr << "(matrixtree help lists the commands and their options)\n";
+        }
+        return e.Code;
+      }
+    }
   }
   std::cerr << "matrixtree: unknown command '" << command << "'\n";
   Usage(std::cerr);

@@ -1,4 +1,6 @@
 set(classes
+  vtkMatrixTreeProbeFilter
+  vtkMatrixTreeRepresentation
   vtkMatrixTreeSurfaceSceneSource
   vtkMatrixTreeTetSceneSource
   vtkTetGenMesher)

@@ -25,6 +25,7 @@
 #include "mtOpenCL.h"
 
 #include "vtkCellArray.h"
+#include "vtkCellData.h"
 #include "vtkCellType.h"
 #include "vtkCellTypes.h"
 #include "vtkDataArray.h"
@@ -32,6 +33,7 @@
 #include "vtkGenericCell.h"
 #include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
+#include "vtkIntArray.h"
 #include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkObjectFactory.h"
 #include "vtkPoints.h"
@@ -50,6 +52,7 @@
 #include <limits>
 #include <queue>
 #include <sstream>
+#include <unordered_map>
 #include <vector>
 
 vtkStandardNewMacro(vtkMatrixTreeLocator);
@@ -166,8 +169,8 @@ struct vtkMatrixTreeLocatorInternals
   mtMatrixTree Tree;
   mtMatrixTreeBuilder Builder;
   bool Built = false;
-  vtkDataSet* BuiltFor = nullptr;      // the data set of the build (not owned)
-  std::array<int, 8> BuiltSettings{};  // vtkMatrixTreeLocator::StructureSettings() at the build
+  vtkDataSet* BuiltFor = nullptr;     // the data set of the build (not owned)
+  std::array<int, 8> BuiltSettings{}; // vtkMatrixTreeLocator::StructureSettings() at the build
   bool BuiltWithOpenCL = false;
   double BuildSeconds = 0.0;
   double InputErrorDouble = 0.0; // bound on the rounding of a local coordinate
@@ -904,7 +907,7 @@ int vtkMatrixTreeLocator::IntersectWithLine(const double p1[3], const double p2[
   {
     mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
     mt::f64::mtRayHit hit;
-    mt::f64::mtRayFirstHit(&view, in.Local.data(), org, dir, inv, 0.0, 1.0, &hit, &c);
+    mt::f64::mtRayFirstHit(&view, in.Local.data(), org, dir, inv, 0.0, 1.0, 0, &hit, &c);
     if (hit.Primitive >= 0)
     {
       cellId = in.PrimitiveCell[hit.Primitive];
@@ -1213,17 +1216,65 @@ void vtkMatrixTreeLocator::GenerateRepresentation(int level, vtkPolyData* pd)
     return;
   }
   auto& in = *this->Internals;
+  const mtMatrixTree& tree = in.Tree;
+  const int levels = tree.GetNumberOfLevels();
+
+  // Primitive references per node: a leaf's own, an inner node's the sum over its children
+  // (deepest level first, each node adding its count to its parent).
+  auto key = [](const mt_i32 ijk[3])
+  {
+    return (static_cast<std::uint64_t>(ijk[0]) << 42) ^ (static_cast<std::uint64_t>(ijk[1]) << 21) ^
+      static_cast<std::uint64_t>(ijk[2]);
+  };
+  struct Node
+  {
+    mt_i32 Index[3];
+    mt_i32 Entry;
+    long long Count;
+  };
+  std::vector<std::unordered_map<std::uint64_t, Node>> nodes(levels);
+  for (int l = 0; l < levels; ++l)
+  {
+    tree.VisitNodes(l,
+      [&](int, const mt_i32 ijk[3], mt_i32 entry, mt_i32)
+      {
+        Node n{ { ijk[0], ijk[1], ijk[2] }, entry,
+          entry >= 0 ? tree.LeafStart[entry + 1] - tree.LeafStart[entry] : 0 };
+        nodes[l][key(ijk)] = n;
+      });
+  }
+  for (int l = levels - 1; l > 0; --l)
+  {
+    const mt::f64::mtLevel child = tree.Levels[l].Grid;
+    const mt::f64::mtLevel parent = tree.Levels[l - 1].Grid;
+    for (const auto& entry : nodes[l])
+    {
+      mt_i32 up[3];
+      mt::f64::mtLevelAncestorIndex(&child, &parent, entry.second.Index, up);
+      auto at = nodes[l - 1].find(key(up));
+      if (at != nodes[l - 1].end())
+      {
+        at->second.Count += entry.second.Count;
+      }
+    }
+  }
+
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   vtkNew<vtkCellArray> quads;
-  auto addBox = [&](const mt::f64::mtBounds& box)
+  vtkNew<vtkIntArray> levelArray, leafArray;
+  vtkNew<vtkIdTypeArray> countArray;
+  levelArray->SetName("Level");
+  leafArray->SetName("IsLeaf");
+  countArray->SetName("PrimitiveCount");
+  auto addBox = [&](const mt::f64::mtBounds& box, int lv, const Node& node)
   {
     const vtkIdType base = points->GetNumberOfPoints();
     for (int c = 0; c < 8; ++c)
     {
-      points->InsertNextPoint((c & 1 ? box.Max[0] : box.Min[0]) + in.Tree.Origin[0],
-        (c & 2 ? box.Max[1] : box.Min[1]) + in.Tree.Origin[1],
-        (c & 4 ? box.Max[2] : box.Min[2]) + in.Tree.Origin[2]);
+      points->InsertNextPoint((c & 1 ? box.Max[0] : box.Min[0]) + tree.Origin[0],
+        (c & 2 ? box.Max[1] : box.Min[1]) + tree.Origin[1],
+        (c & 4 ? box.Max[2] : box.Min[2]) + tree.Origin[2]);
     }
     static const vtkIdType faces[6][4] = { { 0, 2, 3, 1 }, { 4, 5, 7, 6 }, { 0, 1, 5, 4 },
       { 2, 6, 7, 3 }, { 0, 4, 6, 2 }, { 1, 3, 7, 5 } };
@@ -1231,25 +1282,32 @@ void vtkMatrixTreeLocator::GenerateRepresentation(int level, vtkPolyData* pd)
     {
       const vtkIdType ids[4] = { base + f[0], base + f[1], base + f[2], base + f[3] };
       quads->InsertNextCell(4, ids);
+      levelArray->InsertNextValue(lv);
+      leafArray->InsertNextValue(node.Entry >= 0);
+      countArray->InsertNextValue(node.Count);
     }
   };
-  for (int l = 0; l < in.Tree.GetNumberOfLevels(); ++l)
+  for (int l = 0; l < levels; ++l)
   {
     if (level >= 0 && l != level)
     {
       continue;
     }
-    in.Tree.VisitNodes(l,
+    // In a fixed order (the directory's), not the hash map's.
+    tree.VisitNodes(l,
       [&](int lv, const mt_i32 ijk[3], mt_i32 entry, mt_i32)
       {
         if (level >= 0 || entry >= 0)
         {
-          addBox(in.Tree.NodeBounds(lv, ijk));
+          addBox(tree.NodeBounds(lv, ijk), lv, nodes[lv][key(ijk)]);
         }
       });
   }
   pd->SetPoints(points);
   pd->SetPolys(quads);
+  pd->GetCellData()->AddArray(levelArray);
+  pd->GetCellData()->AddArray(leafArray);
+  pd->GetCellData()->SetScalars(countArray);
 }
 
 //------------------------------------------------------------------------------
@@ -1903,11 +1961,14 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
             mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
             mt::f32::mtRayHit hit;
             mt::f32::mtRayFirstHit(&floatView, in.LocalFloat.data(), rf, rf + 3, rf + 6, 0.0f,
-              static_cast<float>(tMax), &hit, &c);
+              static_cast<float>(tMax), certify ? 1 : 0, &hit, &c);
             result[i] = hit.Primitive;
             hitT[i] = hit.T;
-            if (certify && hit.Primitive >= 0 &&
-              (hit.U < edgeMargin || hit.V < edgeMargin || 1.0 - hit.U - hit.V < edgeMargin))
+            if (certify &&
+              (hit.NearMiss ||
+                (hit.Primitive >= 0 &&
+                  mt::f32::mtRayHitNeedsDouble(
+                    in.LocalFloat.data(), rf, &hit, static_cast<float>(edgeMargin)))))
             {
               result[i] = -2;
             }
@@ -1918,7 +1979,7 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
           {
             mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
             mt::f64::mtRayHit hit;
-            mt::f64::mtRayFirstHit(&view, in.Local.data(), r, r + 3, r + 6, 0.0, tMax, &hit, &c);
+            mt::f64::mtRayFirstHit(&view, in.Local.data(), r, r + 3, r + 6, 0.0, tMax, 0, &hit, &c);
             result[i] = hit.Primitive;
             hitT[i] = hit.T;
             local[0] += c.Lookups;
@@ -1951,7 +2012,7 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
         const double* r = &rays[9 * i];
         mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
         mt::f64::mtRayHit hit;
-        mt::f64::mtRayFirstHit(&view, in.Local.data(), r, r + 3, r + 6, 0.0, tMax, &hit, &c);
+        mt::f64::mtRayFirstHit(&view, in.Local.data(), r, r + 3, r + 6, 0.0, tMax, 0, &hit, &c);
         result[i] = hit.Primitive;
         hitT[i] = hit.T;
       }
@@ -1960,25 +2021,57 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
   if (certify)
   {
     // The float path found the triangle; its distance again in double (one triangle per ray).
-    vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
-      for (vtkIdType i = b; i < e; ++i)
+    // Should double find no hit on it (float rounding beyond the margin), the whole ray is
+    // decided again in double.
+    std::vector<unsigned char> doubt(n, 0);
+    vtkSMPTools::For(0, n,
+      [&](vtkIdType b, vtkIdType e)
       {
-        if (result[i] < 0)
+        for (vtkIdType i = b; i < e; ++i)
         {
-          continue;
+          if (result[i] < 0)
+          {
+            continue;
+          }
+          const double* r = &rays[9 * i];
+          mt::f64::mtWatertightRay ray;
+          mt::f64::mtWatertightSetup(r, r + 3, &ray);
+          double v[4][3];
+          mt::f64::mtLoadPrimitive(in.Local.data(), 3, result[i], v);
+          double th, u, w;
+          if (mt::f64::mtIntersectTriangle(&ray, v[0], v[1], v[2], 0.0, tMax, &th, &u, &w))
+          {
+            hitT[i] = th;
+          }
+          else
+          {
+            doubt[i] = 1;
+          }
         }
-        const double* r = &rays[9 * i];
-        mt::f64::mtWatertightRay ray;
-        mt::f64::mtWatertightSetup(r, r + 3, &ray);
-        double v[4][3];
-        mt::f64::mtLoadPrimitive(in.Local.data(), 3, result[i], v);
-        double th, u, w;
-        if (mt::f64::mtIntersectTriangle(&ray, v[0], v[1], v[2], 0.0, tMax, &th, &u, &w))
-        {
-          hitT[i] = th;
-        }
+      });
+    std::vector<vtkIdType> again;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      if (doubt[i])
+      {
+        again.push_back(i);
       }
-    });
+    }
+    vtkSMPTools::For(0, static_cast<vtkIdType>(again.size()),
+      [&](vtkIdType b, vtkIdType e)
+      {
+        for (vtkIdType k = b; k < e; ++k)
+        {
+          const vtkIdType i = again[k];
+          const double* r = &rays[9 * i];
+          mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+          mt::f64::mtRayHit hit;
+          mt::f64::mtRayFirstHit(&view, in.Local.data(), r, r + 3, r + 6, 0.0, tMax, 0, &hit, &c);
+          result[i] = hit.Primitive;
+          hitT[i] = hit.T;
+        }
+      });
+    in.RedoneInDouble += static_cast<vtkIdType>(again.size());
   }
   for (vtkIdType i = 0; i < n; ++i)
   {

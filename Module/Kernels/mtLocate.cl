@@ -67,9 +67,9 @@ __kernel void mtLocatePointsPlanesKernel(MT_TREE_ARGUMENTS, __global const mt_re
 }
 
 /* First hits. Ray i: origin rays[9 at..], direction [+3], reciprocal direction [+6] (the host
- * computes reciprocals). Outputs: primitive (-1: none) and t; with `certify`, a hit closer to an
- * edge of its triangle than `edgeMargin` (in barycentric terms) is reported as -2: the caller
- * decides it again in double. */
+ * computes reciprocals). Outputs: primitive (-1: none) and t; with `certify`, a hit too close to
+ * an edge of its triangle for this precision (mtRayHitNeedsDouble, at least `edgeMargin` in
+ * barycentric terms) is reported as -2: the caller decides it again in double. */
 __kernel void mtIntersectRaysKernel(MT_TREE_ARGUMENTS, __global const mt_real* geometry,
   __global const mt_real* rays, __global const int* index, int indexed, mt_real tMax, int certify,
   mt_real edgeMargin, __global int* result, __global mt_real* t, __global int* totals, long n)
@@ -87,15 +87,12 @@ __kernel void mtIntersectRaysKernel(MT_TREE_ARGUMENTS, __global const mt_real* g
   const mt_real inv[3] = { r[6], r[7], r[8] };
   mtTraversalCounters c = { 0, 0, 0, 0 };
   mtRayHit hit;
-  mtRayFirstHit(&tree, geometry, org, dir, inv, (mt_real)0, tMax, &hit, &c);
+  mtRayFirstHit(&tree, geometry, org, dir, inv, (mt_real)0, tMax, certify, &hit, &c);
   int primitive = hit.Primitive;
-  if (certify && primitive >= 0)
+  if (certify &&
+    (hit.NearMiss || (primitive >= 0 && mtRayHitNeedsDouble(geometry, org, &hit, edgeMargin))))
   {
-    const mt_real w = (mt_real)1 - hit.U - hit.V;
-    if (hit.U < edgeMargin || hit.V < edgeMargin || w < edgeMargin)
-    {
-      primitive = -2;
-    }
+    primitive = -2;
   }
   result[i] = primitive;
   t[i] = hit.T;

@@ -33,6 +33,7 @@ typedef long mt_i64; /* long is 64-bit in OpenCL C */
 typedef ulong mt_u64;
 #define MT_FLOOR(x) floor(x)
 #define MT_FABS(x) fabs(x)
+#define MT_SQRT(x) sqrt(x)
 #else
 #include <cmath>
 #include <cstdint>
@@ -47,6 +48,7 @@ typedef std::int64_t mt_i64;
 typedef std::uint64_t mt_u64;
 #define MT_FLOOR(x) std::floor(x)
 #define MT_FABS(x) std::fabs(x)
+#define MT_SQRT(x) std::sqrt(x)
 #endif
 
 /* Branch-free-friendly min/max with C semantics on both sides (no NaN special cases). */

@@ -256,9 +256,14 @@ MT_FN void mtWatertightSetup(const mt_real org[3], const mt_real dir[3], mtWater
 /* Whether the ray hits triangle (a, b, c) at t in [tMin, tMax]; t and the barycentric weights
  * of b and c (u, v) come out. Watertight: an edge shared by two triangles has exactly opposite
  * edge functions in both, so a ray through it hits at least one; an edge function of zero counts
- * as a hit (closed triangles). Degenerate triangles (det 0) are never hit. */
-MT_FN int mtIntersectTriangle(const mtWatertightRay* r, const mt_real a[3], const mt_real b[3],
-  const mt_real c[3], mt_real tMin, mt_real tMax, mt_real* t, mt_real* u, mt_real* v)
+ * as a hit (closed triangles). Degenerate triangles (det 0) are never hit.
+ *
+ * With `nearMiss` non-null, a miss whose negative edge functions all lie within their rounding
+ * error of zero (and whose plane is crossed in [tMin, tMax]) sets *nearMiss: in this precision
+ * the ray may have missed a triangle it hits (an open surface's edge, a thin needle). */
+MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3],
+  const mt_real b[3], const mt_real c[3], mt_real tMin, mt_real tMax, mt_real* t, mt_real* u,
+  mt_real* v, mt_i32* nearMiss)
 {
   const mt_real Ax = a[r->Kx] - r->Org[r->Kx], Ay = a[r->Ky] - r->Org[r->Ky],
                 Az = a[r->Kz] - r->Org[r->Kz];
@@ -272,20 +277,34 @@ MT_FN int mtIntersectTriangle(const mtWatertightRay* r, const mt_real a[3], cons
   const mt_real U = cx * by - cy * bx;
   const mt_real V = ax * cy - ay * cx;
   const mt_real W = bx * ay - by * ax;
-  if ((U < (mt_real)0 || V < (mt_real)0 || W < (mt_real)0) &&
-    (U > (mt_real)0 || V > (mt_real)0 || W > (mt_real)0))
-  {
-    return 0;
-  }
   const mt_real det = U + V + W;
-  if (det == (mt_real)0)
-  {
-    return 0;
-  }
   const mt_real T = (U * Az + V * Bz + W * Cz) * r->Sz;
   /* t = T / det, compared without dividing first. */
   const mt_real sign = det < (mt_real)0 ? (mt_real)-1 : (mt_real)1;
-  if (T * sign < tMin * det * sign || T * sign > tMax * det * sign)
+  const int inRange =
+    det != (mt_real)0 && !(T * sign < tMin * det * sign || T * sign > tMax * det * sign);
+  if ((U < (mt_real)0 || V < (mt_real)0 || W < (mt_real)0) &&
+    (U > (mt_real)0 || V > (mt_real)0 || W > (mt_real)0))
+  {
+    if (nearMiss && inRange)
+    {
+      /* Rounding bounds of the edge functions (inputs rounded once each, products, one
+       * difference): a few ulps of the operands' magnitudes. */
+      const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
+      const mt_real na = MT_FABS(ax) + MT_FABS(ay), nb = MT_FABS(bx) + MT_FABS(by),
+                    nc = MT_FABS(cx) + MT_FABS(cy);
+      const mt_real k = (mt_real)16 * epsilon;
+      const int nearU = !(U * sign < (mt_real)0) || -U * sign <= k * nc * nb;
+      const int nearV = !(V * sign < (mt_real)0) || -V * sign <= k * na * nc;
+      const int nearW = !(W * sign < (mt_real)0) || -W * sign <= k * nb * na;
+      if (nearU && nearV && nearW)
+      {
+        *nearMiss = 1;
+      }
+    }
+    return 0;
+  }
+  if (!inRange)
   {
     return 0;
   }
@@ -296,27 +315,71 @@ MT_FN int mtIntersectTriangle(const mtWatertightRay* r, const mt_real a[3], cons
   return 1;
 }
 
+MT_FN int mtIntersectTriangle(const mtWatertightRay* r, const mt_real a[3], const mt_real b[3],
+  const mt_real c[3], mt_real tMin, mt_real tMax, mt_real* t, mt_real* u, mt_real* v)
+{
+  return mtIntersectTriangleChecked(r, a, b, c, tMin, tMax, t, u, v, 0);
+}
+
 /* mtRayHit Definition: the first hit of a ray. */
 typedef struct mtRayHit
 {
   mt_i32 Primitive; /* -1: no hit */
-  mt_i32 Pad0;
+  mt_i32 NearMiss;  /* a triangle before the hit (or anywhere, without one) nearly hit */
   mt_real T;
   mt_real U, V; /* barycentric weights of the triangle's second and third points */
 } mtRayHit;
+
+/* Whether a first hit found in this precision must be decided again in double: it lies closer
+ * to an edge of its triangle (in barycentric terms) than the rounding of the edge functions can
+ * resolve, which grows with the coordinates' magnitude over the triangle's size (a tiny
+ * triangle far from the ray's origin), and never less than `floorMargin`. */
+MT_FN int mtRayHitNeedsDouble(
+  MT_GLOBAL const mt_real* geometry, const mt_real org[3], const mtRayHit* hit, mt_real floorMargin)
+{
+  mt_real v[4][3];
+  mtLoadPrimitive(geometry, 3, hit->Primitive, v);
+  mt_real scale = MT_MAX(MT_MAX(MT_FABS(org[0]), MT_FABS(org[1])), MT_FABS(org[2]));
+  for (int k = 0; k < 3; ++k)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      scale = MT_MAX(scale, MT_FABS(v[k][a]));
+    }
+  }
+  const mt_real e1[3] = { v[1][0] - v[0][0], v[1][1] - v[0][1], v[1][2] - v[0][2] };
+  const mt_real e2[3] = { v[2][0] - v[0][0], v[2][1] - v[0][1], v[2][2] - v[0][2] };
+  const mt_real n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+    e1[0] * e2[1] - e1[1] * e2[0] };
+  const mt_real size = MT_SQRT(MT_SQRT(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]));
+  const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
+  mt_real margin = floorMargin;
+  if (size > (mt_real)0)
+  {
+    margin = MT_MAX(margin, (mt_real)32 * epsilon * scale / size);
+  }
+  else
+  {
+    return 1;
+  }
+  const mt_real w = (mt_real)1 - hit->U - hit->V;
+  return hit->U < margin || hit->V < margin || w < margin;
+}
 
 #define MT_MAILBOX 8
 
 /* The first triangle the ray (local coordinates; invDir per axis, any value where dir is 0)
  * hits in [tMin, tMax]: leaves in order of t, each triangle tested once per ray (a small
  * mailbox of the last tested ids; a straddling triangle found again later is skipped), the
- * search ends when the best hit lies before the current leaf's exit. Equal t: smaller id. */
+ * search ends when the best hit lies before the current leaf's exit. Equal t: smaller id. With
+ * trackNearMisses, hit->NearMiss says a triangle before the hit was missed by no more than the
+ * rounding of this precision (see mtIntersectTriangleChecked). */
 MT_FN void mtRayFirstHit(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
   const mt_real org[3], const mt_real dir[3], const mt_real invDir[3], mt_real tMin, mt_real tMax,
-  mtRayHit* hit, mtTraversalCounters* c)
+  int trackNearMisses, mtRayHit* hit, mtTraversalCounters* c)
 {
   hit->Primitive = -1;
-  hit->Pad0 = 0;
+  hit->NearMiss = 0;
   hit->T = tMax;
   hit->U = (mt_real)0;
   hit->V = (mt_real)0;
@@ -363,7 +426,8 @@ MT_FN void mtRayFirstHit(const mtTreeView* tree, MT_GLOBAL const mt_real* geomet
       mtLoadPrimitive(geometry, 3, primitive, v);
       c->PrimitiveTests += 1;
       mt_real t, u, vv;
-      if (mtIntersectTriangle(&w, v[0], v[1], v[2], tMin, hit->T, &t, &u, &vv) &&
+      if (mtIntersectTriangleChecked(&w, v[0], v[1], v[2], tMin, hit->T, &t, &u, &vv,
+            trackNearMisses ? &hit->NearMiss : 0) &&
         (t < hit->T || (t == hit->T && (hit->Primitive < 0 || primitive < hit->Primitive))))
       {
         hit->Primitive = primitive;

@@ -18,13 +18,22 @@ matrixtree_add_benchmark(BenchMatrixTree SOURCES BenchMatrixTree.cxx
 # subcommand runs. VTK's charts draw its plots; vtkModifiedBSPTree is one of the peers.
 find_package(VTK 9.1 REQUIRED COMPONENTS ChartsCore ViewsContext2D RenderingContext2D
   RenderingContextOpenGL2 FiltersFlowPaths IOImage)
-add_library(mtBenchmark STATIC mtBenchReport.cxx mtBenchPlot.cxx)
+add_library(mtBenchmark STATIC mtBenchReport.cxx mtBenchPlot.cxx mtBenchRender.cxx)
 target_include_directories(mtBenchmark PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(mtBenchmark PUBLIC mtExactReference MatrixTree::Core MatrixTree::Filters
   VTK::CommonCore VTK::CommonDataModel VTK::CommonSystem VTK::FiltersGeneral VTK::FiltersCore
   VTK::FiltersFlowPaths VTK::IOXML VTK::IOLegacy VTK::IOGeometry VTK::IOImage VTK::ChartsCore
   VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2
-  VTK::RenderingOpenGL2 VTK::InteractionStyle)
+  VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingVolume VTK::RenderingVolumeOpenGL2
+  MatrixTree::Rendering VTK::FiltersCore)
+# Embree 3 (libembree-dev) is the ray-tracing peer of the rendering section when present.
+find_package(embree 3 QUIET)
+if (embree_FOUND)
+  target_link_libraries(mtBenchmark PRIVATE embree)
+  target_compile_definitions(mtBenchmark PRIVATE MATRIXTREE_WITH_EMBREE)
+else ()
+  message(STATUS "MatrixTree: Embree 3 not found; the benchmark's rendering section leaves it out")
+endif ()
 # The plot code includes the context headers, so its translation units register the factories.
 vtk_module_autoinit(TARGETS mtBenchmark MODULES VTK::RenderingOpenGL2
-  VTK::RenderingContextOpenGL2 VTK::InteractionStyle)
+  VTK::RenderingContextOpenGL2 VTK::InteractionStyle VTK::RenderingVolumeOpenGL2)

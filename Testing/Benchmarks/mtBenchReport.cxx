@@ -18,6 +18,7 @@
 #include "mtBenchReport.h"
 
 #include "mtBenchPlot.h"
+#include "mtBenchRender.h"
 #include "mtExactReference.h"
 
 #include "vtkCellLocator.h"
@@ -758,7 +759,9 @@ struct Report
     SceneSphere(s.Surface, c, r);
     this->RayErrors(rays, expected, expectedT, got, gotT, r, n, row);
     row.Note = "tests/ray " + Fixed(double(locator->GetLastPrimitiveTests()) / n, 1) +
-      ", lookups/ray " + Fixed(double(locator->GetLastNodeLookups()) / n, 1);
+      ", lookups/ray " + Fixed(double(locator->GetLastNodeLookups()) / n, 1) +
+      ", redone in double " + std::to_string(locator->GetLastRedoneInDouble()) + ", height " +
+      std::to_string(locator->GetTreeHeight());
     // Leaks on rays aimed at vertices and edges.
     auto ao = Array3(aimed.Origins), ad = Array3(aimed.Directions);
     locator->IntersectRays(ao, ad, 2.0, ids, t);
@@ -1493,6 +1496,10 @@ bool mtParseBenchArguments(
     {
       options.Quick = true;
     }
+    else if (a == "--no-render")
+    {
+      options.SkipRendering = true;
+    }
     else if (a == "--points")
     {
       if (!value(options.Points))
@@ -1564,7 +1571,8 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
   surfaces.push_back(SurfaceScene("sphere", vtkMatrixTreeSurfaceSceneSource::SPHERE, medium));
   surfaces.push_back(SurfaceScene("sphere", vtkMatrixTreeSurfaceSceneSource::SPHERE, large));
   surfaces.push_back(SurfaceScene("torus", vtkMatrixTreeSurfaceSceneSource::NON_CONVEX, medium));
-  surfaces.push_back(SurfaceScene("needles", vtkMatrixTreeSurfaceSceneSource::NEEDLES, medium));
+  // Needles span the domain: no split separates them (see the analysis), so a small scene.
+  surfaces.push_back(SurfaceScene("needles", vtkMatrixTreeSurfaceSceneSource::NEEDLES, small));
   for (const std::string& file : options.Files)
   {
     Scene s;
@@ -1732,6 +1740,10 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
   }
   md << "\n## Plots\n\n";
   report.Plots(out, md);
+  if (!options.SkipRendering)
+  {
+    mtRenderBenchmarks(options, log, md);
+  }
   log << "bench: report written to " << out << "/benchmarks.md in " << Fixed(Since(start), 0)
       << " s\n";
   return 0;

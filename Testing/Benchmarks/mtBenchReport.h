@@ -25,12 +25,14 @@ struct mtBenchOptions
   long long Points = 1000000;           // point queries per scene for our locator
   long long PeerPoints = 200000;        // at most, for each VTK peer (rates are per query)
   double PeerSeconds = 1.0;             // time box of each VTK peer's queries
+  bool SkipRendering = false;           // --no-render: leave out the mappers' section
 };
 
 /** Runs the report; returns 0 on success. Progress goes to `log`. */
 int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log);
 
-/** Parses `bench` arguments (--out DIR, --quick, --points N, --peer-points N, files...);
+/** Parses `bench` arguments (--out DIR, --quick, --points N, --peer-points N, --no-render,
+ * files...);
  * returns false with a message on bad arguments. */
 bool mtParseBenchArguments(
   const std::vector<std::string>& args, mtBenchOptions& options, std::string& error);

@@ -62,3 +62,46 @@ if (TARGET mtBenchmark)
     COMMAND bench "${matrixtree_cli_out}/no-such-mesh.vtu"
     EXIT 2 OUTPUT "no such file")
 endif ()
+
+#------------------------------------------------------------------------------
+# The Python examples (Examples/Python), pvpython style, run with the Python VTK wraps for on a
+# mesh the CLI writes first.
+if (MATRIXTREE_WRAP_PYTHON)
+  set(examples "${CMAKE_SOURCE_DIR}/Examples/Python")
+  set(eout "${matrixtree_cli_out}/examples")
+  matrixtree_add_cli_test(ExamplesMesh
+    COMMAND scene --cells 20000 --out "${eout}/channel.vtu"
+    CLEAN "${eout}" FILES "${eout}/channel.vtu" OUTPUT "wrote")
+  set_tests_properties(CLI.ExamplesMesh PROPERTIES FIXTURES_SETUP examples_mesh)
+  set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/${MATRIXTREE_PYTHON_DESTINATION}")
+
+  #[==[ matrixtree_add_example(<name> SCRIPT <file> ARGS <arg>... [XVFB] [OUTPUT <regex>...]
+                                [FILES <path>...] [CONTAINS <path|regex>...]) #]==]
+  function (matrixtree_add_example name)
+    cmake_parse_arguments(PARSE_ARGV 1 arg "XVFB" "SCRIPT" "ARGS;OUTPUT;FILES;CONTAINS")
+    set(command "${Python3_EXECUTABLE}" "${examples}/${arg_SCRIPT}" ${arg_ARGS})
+    set(props)
+    if (arg_XVFB)
+      set(command xvfb-run -a -s "-screen 0 1280x1024x24" ${command})
+      set(props RESOURCE_LOCK xvfb)
+    endif ()
+    string(REPLACE ";" "|;" command_arg "${command}")
+    add_test(NAME Examples.${name}
+      COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${command_arg}" "-DEXPECT_OUTPUT=${arg_OUTPUT}"
+        "-DEXPECT_FILES=${arg_FILES}" "-DFILE_CONTAINS=${arg_CONTAINS}" -P "${matrixtree_check}")
+    set_tests_properties(Examples.${name} PROPERTIES ENVIRONMENT "${python_env}"
+      FIXTURES_REQUIRED examples_mesh LABELS python TIMEOUT 600 ${props})
+  endfunction ()
+
+  matrixtree_add_example(ProbeLineToCsv SCRIPT probe_line.py
+    ARGS "${eout}/channel.vtu" "${eout}/line.csv"
+    OUTPUT "200 samples, [0-9]+ inside the mesh"
+    FILES "${eout}/line.csv"
+    CONTAINS "${eout}/line.csv|x,y,z,.*pressure.*,valid")
+  matrixtree_add_example(LocateNumpyPoints SCRIPT locate_numpy.py
+    ARGS "${eout}/channel.vtu" 50000
+    OUTPUT "50000 points: [0-9]+ inside" "vtkCellTreeLocator agrees on ([0-9]+) of \\1 points")
+  matrixtree_add_example(RenderToPng SCRIPT render_png.py XVFB
+    ARGS "${eout}/channel.vtu" "${eout}/picture.png" pressure
+    FILES "${eout}/picture-surface.png" "${eout}/picture-volume.png")
+endif ()

@@ -10,6 +10,7 @@ import vtkmodules.vtkCommonCore  # noqa: F401
 import vtkmodules.vtkCommonDataModel  # noqa: F401
 import vtkmodules.vtkCommonExecutionModel  # noqa: F401
 import vtkmodules.vtkRenderingCore  # noqa: F401
+import vtkmodules.vtkRenderingVolume  # noqa: F401
 
 from .vtkMatrixTreeCore import *  # noqa: F401,F403
 from .vtkMatrixTreeFilters import *  # noqa: F401,F403

@@ -1,0 +1,127 @@
+/**
+ * @class   vtkMatrixTreeProbeFilter
+ * @brief   Batch probing of tetrahedral meshes through a matrix tree: vtkProbeFilter's job in
+ *          one locator query for all points.
+ *
+ * Input (port 0): the points to probe, any vtkDataSet (its points). Source (port 1): a
+ * vtkUnstructuredGrid of linear tetrahedra, or a vtkPartitionedDataSet / vtkMultiBlockDataSet
+ * / vtkPartitionedDataSetCollection of them (a point takes the first block that contains it).
+ * All points are located in one vtkMatrixTreeLocator::FindCellsForPoints batch per block (with
+ * its certified precision: a point in the closure of the mesh is never reported outside), then
+ * every point array of the source is interpolated with the tetrahedron's barycentric weights
+ * and every cell array is passed as the value of the containing cell. As vtkProbeFilter does,
+ * the output has the input's structure, a `vtkValidPointMask` char array (1 where a cell was
+ * found; values elsewhere are 0), and, when asked, the input's own point, cell and field arrays.
+ *
+ * The locators are kept between updates and rebuilt only when a source block changed: moving
+ * or replacing the probe points reuses them (GetNumberOfLocatorBuilds counts the builds).
+ * Progress is reported and AbortExecute is honoured between blocks and arrays.
+ */
+#ifndef vtkMatrixTreeProbeFilter_h
+#define vtkMatrixTreeProbeFilter_h
+
+#include "vtkDataSetAlgorithm.h"
+#include "vtkMatrixTreeFiltersModule.h" // export
+
+#include <memory>
+
+class vtkIdTypeArray;
+
+class VTKMATRIXTREEFILTERS_EXPORT vtkMatrixTreeProbeFilter : public vtkDataSetAlgorithm
+{
+public:
+  static vtkMatrixTreeProbeFilter* New();
+  vtkTypeMacro(vtkMatrixTreeProbeFilter, vtkDataSetAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /** The mesh to probe (port 1). */
+  void SetSourceData(vtkDataObject* source);
+  vtkDataObject* GetSource();
+  void SetSourceConnection(vtkAlgorithmOutput* algOutput);
+  ///@}
+
+  ///@{
+  /** Keep the input's point, cell and field arrays in the output (off by default, as
+   * vtkProbeFilter). A probed array replaces an input point array of the same name. */
+  vtkSetMacro(PassPointArrays, bool);
+  vtkGetMacro(PassPointArrays, bool);
+  vtkBooleanMacro(PassPointArrays, bool);
+  vtkSetMacro(PassCellArrays, bool);
+  vtkGetMacro(PassCellArrays, bool);
+  vtkBooleanMacro(PassCellArrays, bool);
+  vtkSetMacro(PassFieldArrays, bool);
+  vtkGetMacro(PassFieldArrays, bool);
+  vtkBooleanMacro(PassFieldArrays, bool);
+  ///@}
+
+  ///@{
+  /** Also write the id of the containing cell as the point array "vtkCellId" (-1 outside; for a
+   * composite source, the cell's id in its block, and "vtkBlockId" the block's index). Off by
+   * default. */
+  vtkSetMacro(OutputCellIds, bool);
+  vtkGetMacro(OutputCellIds, bool);
+  vtkBooleanMacro(OutputCellIds, bool);
+  ///@}
+
+  ///@{
+  /** The name of the mask array (default "vtkValidPointMask"). */
+  vtkSetStringMacro(ValidPointMaskArrayName);
+  vtkGetStringMacro(ValidPointMaskArrayName);
+  ///@}
+
+  ///@{
+  /** The locator's settings (vtkMatrixTreeLocator's values): backend, tree kind, precision. */
+  vtkSetClampMacro(Backend, int, 0, 2);
+  vtkGetMacro(Backend, int);
+  vtkSetClampMacro(TreeType, int, 0, 2);
+  vtkGetMacro(TreeType, int);
+  vtkSetClampMacro(Precision, int, 0, 2);
+  vtkGetMacro(Precision, int);
+  ///@}
+
+  /** The ids of the points that found a cell in the last update (as vtkProbeFilter). */
+  vtkIdTypeArray* GetValidPoints();
+
+  ///@{
+  /** Figures of the last update: locator builds so far, seconds building, locating and
+   * interpolating, and the backend that located ("OpenCL" or "host"). */
+  int GetNumberOfLocatorBuilds() const { return this->NumberOfLocatorBuilds; }
+  double GetLastBuildSeconds() const { return this->LastBuildSeconds; }
+  double GetLastLocateSeconds() const { return this->LastLocateSeconds; }
+  double GetLastInterpolateSeconds() const { return this->LastInterpolateSeconds; }
+  const char* GetLastBackendUsed() const;
+  ///@}
+
+protected:
+  vtkMatrixTreeProbeFilter();
+  ~vtkMatrixTreeProbeFilter() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  bool PassPointArrays = false;
+  bool PassCellArrays = false;
+  bool PassFieldArrays = false;
+  bool OutputCellIds = false;
+  char* ValidPointMaskArrayName = nullptr;
+  int Backend = 0;
+  int TreeType = 0;
+  int Precision = 2;
+
+  int NumberOfLocatorBuilds = 0;
+  double LastBuildSeconds = 0.0;
+  double LastLocateSeconds = 0.0;
+  double LastInterpolateSeconds = 0.0;
+
+private:
+  vtkMatrixTreeProbeFilter(const vtkMatrixTreeProbeFilter&) = delete;
+  void operator=(const vtkMatrixTreeProbeFilter&) = delete;
+
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
+};
+
+#endif
