@@ -52,8 +52,8 @@ cmake --build "$build_dir" -j "$jobs" >"$build_dir/build.log" 2>&1 ||
   { grep -E "error|Error" -A5 "$build_dir/build.log" | head -100; exit 1; }
 
 if [ "$mode" = run ]; then
-  echo "== main job: matrixtree demo"
-  exec "$build_dir/bin/matrixtree" demo
+  echo "== main job: matrixtree demo (pictures through Xvfb)"
+  exec xvfb-run -a -s "-screen 0 1280x1024x24" "$build_dir/bin/matrixtree" demo
 else
   echo "== tests"
   exec ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"

@@ -83,6 +83,8 @@ matrixtree_add_gtest(TestMatrixTree
   KERNELS Cxx/Kernels/mtTreeQueriesTest.cl
   TIMEOUT 1200)
 matrixtree_add_gtest(TestSceneSources SOURCES Cxx/TestSceneSources.cxx)
+matrixtree_add_gtest(TestProbeFilter SOURCES Cxx/TestProbeFilter.cxx
+  LIBRARIES VTK::FiltersCore VTK::FiltersGeneral TIMEOUT 1200)
 matrixtree_add_gtest(TestRenderingHarness
   SOURCES Cxx/TestRenderingHarness.cxx
   LIBRARIES MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::FiltersGeometry

@@ -45,15 +45,30 @@ def main(argv):
     # Every point found inside has barycentric weights in [0, 1] in its cell.
     weights = np.column_stack([1 - params.sum(axis=1), params])
     assert (weights[inside] > -1e-9).all(), "a point outside the cell it was given"
-    # VTK's vtkCellTreeLocator agrees on points well inside a cell.
+    # VTK's vtkCellTreeLocator agrees on points well inside a cell, except where it takes a
+    # neighbor that misses the point by less than its parametric tolerance (1e-3).
     reference = vtkCellTreeLocator()
     reference.SetDataSet(mesh)
     reference.BuildLocator()
     clear = np.flatnonzero(inside & (weights.min(axis=1) > 1e-6))[:1000]
-    agree = sum(reference.FindCell(points[i].tolist()) == cells[i] for i in clear)
-    print(f"vtkCellTreeLocator agrees on {agree} of {len(clear)} points well inside their cells")
-    return 0 if agree == len(clear) else 1
+    agree = tolerated = 0
+    for i in clear:
+        theirs = reference.FindCell(points[i].tolist())
+        if theirs == cells[i]:
+            agree += 1
+        elif -1e-3 < barycentric(mesh, theirs, points[i]).min() < 0:
+            tolerated += 1
+    print(f"vtkCellTreeLocator agrees on {agree} of {len(clear)} points well inside their cells; "
+          f"{tolerated} it placed in a neighbor within its tolerance outside")
+    return 0 if agree + tolerated == len(clear) else 1
 
+
+def barycentric(mesh, cell_id, x):
+    """The barycentric weights of x in tetrahedron cell_id."""
+    ids = mesh.GetCell(cell_id).GetPointIds()
+    corners = np.array([mesh.GetPoint(ids.GetId(k)) for k in range(4)])
+    lam = np.linalg.solve((corners[1:] - corners[0]).T, x - corners[0])
+    return np.concatenate([[1.0 - lam.sum()], lam])
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv))

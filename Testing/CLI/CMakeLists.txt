@@ -7,10 +7,10 @@ file(MAKE_DIRECTORY "${matrixtree_cli_out}")
 #[==[
 matrixtree_add_cli_test(<name> COMMAND <arg>... [EXIT <code>] [OUTPUT <regex>...]
                         [FORBID <regex>...] [FILES <path>...] [CONTAINS <path|regex>...]
-                        [CLEAN <dir>] [XVFB] [TIMEOUT <s>])
+                        [CLEAN <dir>] [MKDIR <dir>] [XVFB] [TIMEOUT <s>])
 #]==]
 function (matrixtree_add_cli_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "XVFB" "EXIT;CLEAN;TIMEOUT" "COMMAND;OUTPUT;FORBID;FILES;CONTAINS")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "XVFB" "EXIT;CLEAN;MKDIR;TIMEOUT" "COMMAND;OUTPUT;FORBID;FILES;CONTAINS")
   if (NOT DEFINED arg_EXIT)
     set(arg_EXIT 0)
   endif ()
@@ -32,6 +32,7 @@ function (matrixtree_add_cli_test name)
       "-DEXPECT_FILES=${arg_FILES}"
       "-DFILE_CONTAINS=${arg_CONTAINS}"
       "-DCLEAN=${arg_CLEAN}"
+      "-DMKDIR=${arg_MKDIR}"
       -P "${matrixtree_check}")
   set(labels cli)
   set(props TIMEOUT ${arg_TIMEOUT})
@@ -66,13 +67,14 @@ endif ()
 #------------------------------------------------------------------------------
 # The Python examples (Examples/Python), pvpython style, run with the Python VTK wraps for on a
 # mesh the CLI writes first.
+set(eout "${matrixtree_cli_out}/examples")
+matrixtree_add_cli_test(ExamplesMesh
+  COMMAND scene --cells 20000 --out "${eout}/channel.vtu"
+  CLEAN "${eout}" MKDIR "${eout}" FILES "${eout}/channel.vtu" OUTPUT "wrote")
+set_tests_properties(CLI.ExamplesMesh PROPERTIES FIXTURES_SETUP examples_mesh)
+
 if (MATRIXTREE_WRAP_PYTHON)
   set(examples "${CMAKE_SOURCE_DIR}/Examples/Python")
-  set(eout "${matrixtree_cli_out}/examples")
-  matrixtree_add_cli_test(ExamplesMesh
-    COMMAND scene --cells 20000 --out "${eout}/channel.vtu"
-    CLEAN "${eout}" FILES "${eout}/channel.vtu" OUTPUT "wrote")
-  set_tests_properties(CLI.ExamplesMesh PROPERTIES FIXTURES_SETUP examples_mesh)
   set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/${MATRIXTREE_PYTHON_DESTINATION}")
 
   #[==[ matrixtree_add_example(<name> SCRIPT <file> ARGS <arg>... [XVFB] [OUTPUT <regex>...]
@@ -100,8 +102,101 @@ if (MATRIXTREE_WRAP_PYTHON)
     CONTAINS "${eout}/line.csv|x,y,z,.*pressure.*,valid")
   matrixtree_add_example(LocateNumpyPoints SCRIPT locate_numpy.py
     ARGS "${eout}/channel.vtu" 50000
-    OUTPUT "50000 points: [0-9]+ inside" "vtkCellTreeLocator agrees on ([0-9]+) of \\1 points")
+    OUTPUT "50000 points: [0-9]+ inside" "vtkCellTreeLocator agrees on [0-9]+ of [0-9]+ points")
   matrixtree_add_example(RenderToPng SCRIPT render_png.py XVFB
     ARGS "${eout}/channel.vtu" "${eout}/picture.png" pressure
     FILES "${eout}/picture-surface.png" "${eout}/picture-volume.png")
 endif ()
+
+#------------------------------------------------------------------------------
+# The subcommands on the mesh the scene subcommand wrote (fixture), and their errors.
+set(mesh "${eout}/channel.vtu")
+set(inputs "${CMAKE_CURRENT_BINARY_DIR}/inputs")
+file(MAKE_DIRECTORY "${inputs}")
+# Three points: inside the channel, inside, and far outside.
+file(WRITE "${inputs}/points.csv" "x,y,z\n1.0,4.0,2.0\n12.5,2.0,1.0\n-50,0,0\n")
+file(WRITE "${inputs}/bad.csv" "x,y,z\n1.0,4.0\nnot,a,number\n")
+file(WRITE "${inputs}/garbage.vtu" "this is not a VTK file\n")
+# A legacy-VTK triangle: a surface, not tetrahedra.
+file(WRITE "${inputs}/triangle.vtk" "# vtk DataFile Version 3.0\ntriangle\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 1 4\n3 0 1 2\n")
+
+function (matrixtree_add_mesh_test name)
+  matrixtree_add_cli_test(${name} ${ARGN})
+  set_tests_properties(CLI.${name} PROPERTIES FIXTURES_REQUIRED examples_mesh)
+endfunction ()
+
+matrixtree_add_mesh_test(LocateToCsv
+  COMMAND locate "${mesh}" "${inputs}/points.csv"
+  OUTPUT "id,x,y,z,.*pressure.*vtkValidPointMask.*vtkCellId" "\n2,-50,0,0,[^\n]*,0,-1\n"
+    "located 3 points \\(2 inside\\)")
+matrixtree_add_mesh_test(LocateToVtp
+  COMMAND locate "${mesh}" "${inputs}/points.csv" --out "${matrixtree_cli_out}/located.vtp" --backend host
+  FILES "${matrixtree_cli_out}/located.vtp" OUTPUT "wrote")
+matrixtree_add_mesh_test(LocateNeedsTwoFiles
+  COMMAND locate "${mesh}" EXIT 2 OUTPUT "locate needs a mesh and a points file")
+matrixtree_add_mesh_test(LocateMissingMesh
+  COMMAND locate "${inputs}/missing.vtu" "${inputs}/points.csv" EXIT 1 OUTPUT "no such file")
+matrixtree_add_mesh_test(LocateUnreadableMesh
+  COMMAND locate "${inputs}/garbage.vtu" "${inputs}/points.csv" EXIT 1 OUTPUT "cannot read .*garbage.vtu")
+matrixtree_add_mesh_test(LocateUnknownExtension
+  COMMAND locate "${inputs}/points.csv" "${inputs}/points.csv" EXIT 1 OUTPUT "unknown extension '.csv'")
+matrixtree_add_mesh_test(LocateSurfaceIsNotTetrahedra
+  COMMAND locate "${inputs}/triangle.vtk" "${inputs}/points.csv" EXIT 1
+  OUTPUT "not an unstructured grid of tetrahedra")
+matrixtree_add_mesh_test(LocateBadPointsFile
+  COMMAND locate "${mesh}" "${inputs}/bad.csv" EXIT 1 OUTPUT "bad.csv:2: expected x,y,z numbers")
+matrixtree_add_mesh_test(LocateBadPrecision
+  COMMAND locate "${mesh}" "${inputs}/points.csv" --precision double EXIT 2
+  OUTPUT "--precision needs float32, float64 or adaptive")
+matrixtree_add_mesh_test(LocateBadOutputExtension
+  COMMAND locate "${mesh}" "${inputs}/points.csv" --out "${matrixtree_cli_out}/x.vtu" EXIT 2
+  OUTPUT "write it as .vtp")
+
+matrixtree_add_mesh_test(ProbeLine
+  COMMAND probe "${mesh}" --line 0.5,4,2,19.5,4,2 --samples 50
+  OUTPUT "id,x,y,z,.*velocity_0" "\n49,19.5,4,2,")
+matrixtree_add_mesh_test(ProbePlane
+  COMMAND probe "${mesh}" --plane 10,4,2,0,0,1 --resolution 20 --size 6 --out "${matrixtree_cli_out}/plane.vtp"
+  FILES "${matrixtree_cli_out}/plane.vtp" OUTPUT "441 points")
+matrixtree_add_mesh_test(ProbePoints
+  COMMAND probe "${mesh}" --points "${inputs}/points.csv" OUTPUT "\n1,12.5,2,1,")
+matrixtree_add_mesh_test(ProbeBadLine
+  COMMAND probe "${mesh}" --line 1,2,3 EXIT 2 OUTPUT "--line needs 6 comma-separated numbers")
+matrixtree_add_mesh_test(ProbeNeedsOneShape
+  COMMAND probe "${mesh}" EXIT 2 OUTPUT "exactly one of --line, --plane or --points")
+matrixtree_add_mesh_test(ProbeBadSamples
+  COMMAND probe "${mesh}" --line 0,0,0,1,1,1 --samples 1 EXIT 2 OUTPUT "--samples needs an integer")
+
+matrixtree_add_mesh_test(RenderMesh XVFB
+  COMMAND render "${mesh}" --out "${matrixtree_cli_out}/render.png" --size 240x160 --array pressure
+  FILES "${matrixtree_cli_out}/render-surface.png" "${matrixtree_cli_out}/render-volume.png"
+  OUTPUT "surface ray cast" "volume ray cast")
+matrixtree_add_mesh_test(RenderSurfaceOfASurface XVFB
+  COMMAND render "${inputs}/triangle.vtk" --out "${matrixtree_cli_out}/triangle.png" --size 64x64
+  FILES "${matrixtree_cli_out}/triangle.png")
+matrixtree_add_mesh_test(RenderVolumeNeedsTetrahedra XVFB
+  COMMAND render "${inputs}/triangle.vtk" --mode volume EXIT 2 OUTPUT "needs an unstructured grid")
+matrixtree_add_mesh_test(RenderBadOutput
+  COMMAND render "${mesh}" --out picture.jpg EXIT 2 OUTPUT "--out needs a .png file")
+matrixtree_add_mesh_test(RenderBadArray XVFB
+  COMMAND render "${mesh}" --array nope --out "${matrixtree_cli_out}/nope.png" EXIT 2
+  OUTPUT "no point array 'nope'")
+# Without an X display: a clear error, not a crash.
+add_test(NAME CLI.RenderWithoutDisplay
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${CMAKE_COMMAND}|;-E|;env|;--unset=DISPLAY|;$<TARGET_FILE:matrixtree>|;render|;${mesh}"
+    -DEXPECT_EXIT=1 "-DEXPECT_OUTPUT=needs an X display" -P "${matrixtree_check}")
+set_tests_properties(CLI.RenderWithoutDisplay PROPERTIES LABELS cli FIXTURES_REQUIRED examples_mesh)
+
+# The main job, small: probed data, pictures and the table against vtkProbeFilter.
+matrixtree_add_cli_test(MainJobSmall XVFB
+  COMMAND demo --cells 5000 --points 20000 --out "${matrixtree_cli_out}/job"
+  CLEAN "${matrixtree_cli_out}/job"
+  OUTPUT "vtkMatrixTreeProbeFilter" "vtkProbeFilter \\+ vtkCellTreeLocator" "max \\|dv\\|"
+  FILES "${matrixtree_cli_out}/job/channel-probed.vtp" "${matrixtree_cli_out}/job/channel-surface.png"
+    "${matrixtree_cli_out}/job/channel-volume.png")
+matrixtree_add_cli_test(MainJobBadArgument
+  COMMAND demo --cells lots EXIT 2 OUTPUT "--cells needs an integer")
+matrixtree_add_cli_test(SceneBadOutput
+  COMMAND scene --cells 500 --out "${matrixtree_cli_out}/no-such-dir/x.vtu" EXIT 1 OUTPUT "no directory")
+matrixtree_add_cli_test(UnknownCommand COMMAND frobnicate EXIT 2 OUTPUT "unknown command 'frobnicate'")
+matrixtree_add_cli_test(Help COMMAND help OUTPUT "usage: matrixtree" "locate MESH POINTS")

@@ -7,8 +7,12 @@
 #   -DEXPECT_FILES=<path;...>     files that must exist and be non-empty afterwards
 #   -DFILE_CONTAINS=<path|regex;...>  a file's contents must match a regex
 #   -DCLEAN=<dir>                 removed before the run
+#   -DMKDIR=<dir>                 created (after CLEAN) before the run
 if (CLEAN)
   file(REMOVE_RECURSE "${CLEAN}")
+endif ()
+if (MKDIR)
+  file(MAKE_DIRECTORY "${MKDIR}")
 endif ()
 if (NOT DEFINED EXPECT_EXIT)
   set(EXPECT_EXIT 0)
