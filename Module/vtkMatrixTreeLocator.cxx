@@ -2086,6 +2086,11 @@ vtkIdType vtkMatrixTreeLocator::GetMemorySize()
   return static_cast<vtkIdType>(this->Internals->Tree.GetMemorySize());
 }
 
+vtkIdType vtkMatrixTreeLocator::GetPointerTreeMemorySize()
+{
+  return static_cast<vtkIdType>(this->Internals->Tree.GetPointerTreeMemorySize());
+}
+
 vtkIdType vtkMatrixTreeLocator::GetNumberOfNodes()
 {
   return static_cast<vtkIdType>(this->Internals->Tree.GetNumberOfNodes());

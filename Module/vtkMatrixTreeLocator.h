@@ -205,8 +205,11 @@ public:
   ///@{
   /** The structure: bytes of the tree's buffers (exact), nodes, leaves, height, seconds of the
    * last build, and the bytes of the geometry kept for queries (not part of the tree).
-   * (vtkLocator::GetBuildTime() is the build's time stamp, hence GetLastBuildTime for seconds.) */
+   * (vtkLocator::GetBuildTime() is the build's time stamp, hence GetLastBuildTime for seconds.)
+   * GetPointerTreeMemorySize: what a conventional pointer-based tree with the same nodes and
+   * leaf lists would take (64-bit child pointers), for comparison. */
   vtkIdType GetMemorySize();
+  vtkIdType GetPointerTreeMemorySize();
   vtkIdType GetNumberOfNodes();
   vtkIdType GetNumberOfLeaves();
   int GetTreeHeight();

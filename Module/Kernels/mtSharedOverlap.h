@@ -177,16 +177,24 @@ MT_FN int mtSeparatingAxesOverlap(mtSeparatingAxes* s, const mtBounds* box)
 {
   mt_real c[3];
   mt_real h[3];
+  int contained = 1;
   for (int a = 0; a < 3; ++a)
   {
     if (s->Lo[a] > box->Max[a] || s->Hi[a] < box->Min[a]) /* the box normals, exactly */
     {
       return 0;
     }
+    contained &= box->Min[a] <= s->Lo[a] && s->Hi[a] <= box->Max[a];
     const mt_real lo = box->Min[a] - s->Origin[a];
     const mt_real hi = box->Max[a] - s->Origin[a];
     c[a] = (lo + hi) * (mt_real)0.5;
     h[a] = (hi - lo) * (mt_real)0.5;
+  }
+  /* A primitive whose bounds lie in the box meets it (exact comparisons): the common case high
+   * in the tree, where nodes are larger than the primitives. */
+  if (contained)
+  {
+    return 1;
   }
   const int normals = 3 * s->Edges;
   int inside = s->Normals == 4;

@@ -82,6 +82,15 @@ std::string Fixed(double value, int digits)
   return buffer;
 }
 
+// Millions per second: three decimals, or three significant digits for slow peers.
+std::string MRate(double perSecond)
+{
+  const double m = perSecond / 1e6;
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), m >= 0.1 || m == 0.0 ? "%.3f" : "%.3g", m);
+  return buffer;
+}
+
 std::string Sci(double value)
 {
   if (value == 0.0)
@@ -105,6 +114,7 @@ struct Row
   std::string Scene, Workload, Method;
   long long Cells = 0;
   double BuildSeconds = 0, Bytes = 0;
+  double PointerTreeBytes = 0; // ours: a pointer-based tree with the same nodes and leaves
   long long Queries = 0;
   double Seconds = 0;    // for the queries
   double Rate = 0;       // queries per second
@@ -123,6 +133,7 @@ struct Scene
   vtkSmartPointer<vtkUnstructuredGrid> Volume;
   vtkSmartPointer<vtkPolyData> Surface;
   bool Channel = false; // the analytic field applies (streamlines)
+  int RaySide = 512;    // primary rays: RaySide^2, as many incoherent
 };
 
 // "channel 1e6": the scene's name with its cell count rounded to a power of ten.
@@ -434,6 +445,12 @@ vtkSmartPointer<vtkAbstractCellLocator> MakePeer(const std::string& name)
   return vtkSmartPointer<vtkOBBTree>::New();
 }
 
+// VTK 9.1's vtkModifiedBSPTree::BuildLocator does nothing: the first query builds the tree.
+bool BuildsAtFirstQuery(const std::string& name)
+{
+  return name == "vtkModifiedBSPTree";
+}
+
 // VTK 9.1's locators whose queries may not be shared across threads: vtkModifiedBSPTree's
 // FindCell and IntersectWithLine crash (measured: segfault in FindCell under vtkSMPTools).
 // Their SMP rows are left out and the report says why.
@@ -489,7 +506,8 @@ struct Report
   {
     vtkSmartPointer<vtkObject> Locator;
     double Seconds = 0, Bytes = 0;
-    double Leaks = -1; // rays: measured once per locator
+    double PointerTreeBytes = 0; // ours: a pointer-based tree with the same nodes and leaves
+    double Leaks = -1;           // rays: measured once per locator
   };
   std::map<std::string, Built> Cache;
 
@@ -548,10 +566,12 @@ struct Report
       locator->BuildLocator();
       b.Seconds = Since(t0);
       b.Bytes = static_cast<double>(locator->GetMemorySize());
+      b.PointerTreeBytes = static_cast<double>(locator->GetPointerTreeMemorySize());
       b.Locator = locator;
     }
     row.BuildSeconds = b.Seconds;
     row.Bytes = b.Bytes;
+    row.PointerTreeBytes = b.PointerTreeBytes;
     return vtkMatrixTreeLocator::SafeDownCast(b.Locator);
   }
 
@@ -572,12 +592,24 @@ struct Report
       const std::size_t before = HeapInUse();
       const auto t0 = Clock::now();
       locator->BuildLocator();
+      if (BuildsAtFirstQuery(name))
+      {
+        double center[3];
+        data->GetCenter(center);
+        vtkNew<vtkGenericCell> cell;
+        double pcoords[3], weights[32];
+        locator->FindCell(center, 0.0, cell, pcoords, weights);
+      }
       b.Seconds = Since(t0);
       b.Bytes = static_cast<double>(HeapInUse() - before);
       b.Locator = locator;
     }
     row.BuildSeconds = b.Seconds;
     row.Bytes = b.Bytes;
+    if (BuildsAtFirstQuery(name))
+    {
+      row.Note = "build: BuildLocator and one query (VTK 9.1 builds it at the first query)";
+    }
     return vtkAbstractCellLocator::SafeDownCast(b.Locator);
   }
 
@@ -849,8 +881,8 @@ struct Report
   void Add(const Row& row)
   {
     this->Log << "  " << row.Scene << " | " << row.Workload << " | " << row.Method << ": "
-              << Fixed(row.Rate / 1e6, 3) << " M/s, build " << Fixed(row.BuildSeconds, 3)
-              << " s, errors " << Sci(row.Errors) << " " << row.Note << "\n";
+              << MRate(row.Rate) << " M/s, build " << Fixed(row.BuildSeconds, 3) << " s, errors "
+              << Sci(row.Errors) << " " << row.Note << "\n";
     this->Log.flush();
     this->Rows.push_back(row);
   }
@@ -939,7 +971,7 @@ struct Report
       std::vector<double> ExpectedT;
     };
     std::vector<Workload> workloads;
-    const int side = this->Options.Quick ? 48 : 512;
+    const int side = this->Options.Quick ? 48 : s.RaySide;
     workloads.push_back({ "rays primary", PrimaryRays(s.Surface, side), {}, {} });
     workloads.push_back({ "rays incoherent", IncoherentRays(s.Surface, side * side, 4), {}, {} });
     for (Workload& w : workloads)
@@ -1046,7 +1078,7 @@ struct Report
           Row row =
             this->PeerPoints(s, "sweep", peer, false, points, expected, reference, tolerance, tol2);
           this->Sweeps << "| " << peer << " | " << Sci(tolerance) << " | " << Sci(tol2) << " | "
-                       << Fixed(row.Rate / 1e6, 3) << " | " << Sci(row.Errors) << " | "
+                       << MRate(row.Rate) << " | " << Sci(row.Errors) << " | "
                        << Sci(row.WrongCells) << " |\n";
         }
       }
@@ -1063,14 +1095,14 @@ struct Report
                  << (height ? std::to_string(height) : "auto") << " | "
                  << (heightAt != std::string::npos ? row.Note.substr(heightAt + 7) : "?") << " | "
                  << Fixed(row.BuildSeconds, 3) << " | " << Bytes(row.Bytes) << " | "
-                 << Fixed(row.Rate / 1e6, 3) << " | " << Sci(row.Errors) << " | "
-                 << Sci(row.WrongCells) << " | "
+                 << MRate(row.Rate) << " | " << Sci(row.Errors) << " | " << Sci(row.WrongCells)
+                 << " | "
                  << row.Note.substr(row.Note.find("tests/query ") + 12,
                       row.Note.find(',', row.Note.find("tests/query")) -
                         row.Note.find("tests/query ") - 12)
                  << " |\n";
-    this->Log << "  sweep budget " << budget << " height " << height << ": "
-              << Fixed(row.Rate / 1e6, 3) << " M/s\n";
+    this->Log << "  sweep budget " << budget << " height " << height << ": " << MRate(row.Rate)
+              << " M/s\n";
   }
 
   //----------------------------------------------------------------------------
@@ -1155,10 +1187,13 @@ struct Report
         rows.emplace_back(s.Name + " | " + kind.first + " | " + std::to_string(n),
           std::map<std::string, std::string>());
         auto& cellsOf = rows.back().second;
-        auto tally = [&](const std::string& method, const std::vector<vtkIdType>& got)
+        // `done`: the queries a time-boxed peer answered (a prefix; the kinds are interleaved
+        // over random cells, so a prefix is a fair sample).
+        auto tally = [&](
+                       const std::string& method, const std::vector<vtkIdType>& got, long long done)
         {
           long long misses = 0, wrong = 0;
-          for (long long i = 0; i < n; ++i)
+          for (long long i = 0; i < done; ++i)
           {
             misses += expected[i] >= 0 && got[i] < 0;
             wrong += got[i] >= 0 && !reference.Contains(got[i], &points[3 * i]);
@@ -1167,7 +1202,8 @@ struct Report
           {
             methods.push_back(method);
           }
-          cellsOf[method] = std::to_string(misses) + " / " + std::to_string(wrong);
+          cellsOf[method] = std::to_string(misses) + " / " + std::to_string(wrong) +
+            (done < n ? " (of " + std::to_string(done) + ", time box)" : "");
           if (method.find("adaptive") != std::string::npos && (misses || wrong))
           {
             this->AdaptiveHardFailures += misses + wrong;
@@ -1177,19 +1213,28 @@ struct Report
         {
           vtkNew<vtkIdTypeArray> out;
           entry.second->FindCellsForPoints(Array3(points), out);
-          tally(entry.first, std::vector<vtkIdType>(out->GetPointer(0), out->GetPointer(0) + n));
+          tally(entry.first, std::vector<vtkIdType>(out->GetPointer(0), out->GetPointer(0) + n), n);
         }
         for (const auto& entry : peers)
         {
+          // Peers are time-boxed: vtkCellTreeLocator takes minutes on the far copy (its
+          // buckets degenerate there).
           std::vector<vtkIdType> got(n);
           vtkNew<vtkGenericCell> cell;
           double pcoords[3], weights[32];
-          for (long long i = 0; i < n; ++i)
+          const auto begin = Clock::now();
+          const double box = 5.0 * this->Options.PeerSeconds;
+          long long done = 0;
+          for (; done < n; ++done)
           {
-            double x[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] };
-            got[i] = entry.second->FindCell(x, 0.0, cell, pcoords, weights);
+            if (done % 256 == 255 && Since(begin) > box)
+            {
+              break;
+            }
+            double x[3] = { points[3 * done], points[3 * done + 1], points[3 * done + 2] };
+            got[done] = entry.second->FindCell(x, 0.0, cell, pcoords, weights);
           }
-          tally(entry.first, got);
+          tally(entry.first, got, done);
         }
       }
     }
@@ -1343,8 +1388,8 @@ struct Report
       }
       md << "#### " << g.first << " (" << cells << (rays ? " triangles" : " tetrahedra") << "), "
          << g.second << "\n\n";
-      md << "Best VTK peer: " << serialName << " " << Fixed(serial / 1e6, 3) << " M/s serially, "
-         << smpName << " " << Fixed(smp / 1e6, 3) << " M/s over all cores.\n\n";
+      md << "Best VTK peer: " << serialName << " " << MRate(serial) << " M/s serially, " << smpName
+         << " " << MRate(smp) << " M/s over all cores.\n\n";
       if (rays)
       {
         md << "| method | build s | bytes | Mrays/s | vs best serial | vs best SMP | wrong first "
@@ -1364,7 +1409,7 @@ struct Report
           continue;
         }
         md << "| " << r.Method << " | " << Fixed(r.BuildSeconds, 3) << " | " << Bytes(r.Bytes)
-           << " | " << Fixed(r.Rate / 1e6, 3) << " | " << Fixed(serial > 0 ? r.Rate / serial : 0, 2)
+           << " | " << MRate(r.Rate) << " | " << Fixed(serial > 0 ? r.Rate / serial : 0, 2)
            << "x | " << Fixed(smp > 0 ? r.Rate / smp : 0, 2) << "x | " << Sci(r.Errors) << " | ";
         if (rays)
         {
@@ -1573,6 +1618,7 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
   surfaces.push_back(SurfaceScene("torus", vtkMatrixTreeSurfaceSceneSource::NON_CONVEX, medium));
   // Needles span the domain: no split separates them (see the analysis), so a small scene.
   surfaces.push_back(SurfaceScene("needles", vtkMatrixTreeSurfaceSceneSource::NEEDLES, small));
+  surfaces.back().RaySide = 256; // ~1000 triangle tests per ray
   for (const std::string& file : options.Files)
   {
     Scene s;
@@ -1626,13 +1672,14 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
   //--------------------------------------------------------------------------
   // The report.
   report.WriteCsv(out + "/benchmarks.csv");
-  std::ofstream md(out + "/benchmarks.md");
+  // Written at the end: the first line states the whole run's time, rendering included.
+  std::ostringstream md;
   const std::time_t now = std::time(nullptr);
   char date[64];
   std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
   md << "# MatrixTree: speed against error\n\n";
-  md << "Regenerate (about " << Fixed(Since(start) / 60.0, 0) << " minutes here):\n\n```sh\n"
-     << options.Command << "\n```\n\n";
+  const std::string timePlaceholder = "@MINUTES@";
+  md << "Regenerate (" << timePlaceholder << " here):\n\n```sh\n" << options.Command << "\n```\n\n";
   md << "Generated " << date
      << " by `matrixtree bench`. Analysis: [benchmarks-analysis.md](benchmarks-analysis.md). "
      << "CSV: [benchmarks.csv](benchmarks.csv).\n\n";
@@ -1689,6 +1736,9 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
       md << "| bytes vs vtkCellTreeLocator | " << Bytes(ours->Bytes) << " | "
          << Bytes(cellTreeBytes->Bytes) << " | " << Fixed(ours->Bytes / cellTreeBytes->Bytes, 1)
          << "x | <= 1x |\n";
+      md << "| bytes vs a pointer-based octree of the same nodes and leaves | "
+         << Bytes(ours->Bytes) << " | " << Bytes(ours->PointerTreeBytes) << " | "
+         << Fixed(ours->Bytes / ours->PointerTreeBytes, 2) << "x | <= 0.5x |\n";
       (void)serial;
     }
     const std::string raysScene = surfaces[2].Name;
@@ -1697,8 +1747,8 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
     if (oursRays && raySmp > 0)
     {
       md << "| primary rays vs best VTK peer over all cores (" << smpName << ", " << raysScene
-         << ") | " << Fixed(oursRays->Rate / 1e6, 2) << " M/s | " << Fixed(raySmp / 1e6, 3)
-         << " M/s | " << Fixed(oursRays->Rate / raySmp, 1) << "x | >= 50x |\n";
+         << ") | " << Fixed(oursRays->Rate / 1e6, 2) << " M/s | " << MRate(raySmp) << " M/s | "
+         << Fixed(oursRays->Rate / raySmp, 1) << "x | >= 50x |\n";
     }
     md << "\n";
   }
@@ -1743,6 +1793,17 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
   if (!options.SkipRendering)
   {
     mtRenderBenchmarks(options, log, md);
+  }
+  std::string text = md.str();
+  const double minutes = Since(start) / 60.0;
+  text.replace(text.find(timePlaceholder), timePlaceholder.size(),
+    minutes < 1.0 ? std::string("under a minute") : "about " + Fixed(minutes, 1) + " minutes");
+  std::ofstream file(out + "/benchmarks.md");
+  file << text;
+  if (!file)
+  {
+    log << "bench: cannot write " << out << "/benchmarks.md\n";
+    return 1;
   }
   log << "bench: report written to " << out << "/benchmarks.md in " << Fixed(Since(start), 0)
       << " s\n";
