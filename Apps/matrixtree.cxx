@@ -26,6 +26,7 @@
 #include "vtkPointData.h"
 #include "vtkTimerLog.h"
 #include "vtkUnstructuredGrid.h"
+#include "vtksys/SystemTools.hxx"
 
 #include <cstdio>
 #include <cstdlib>
@@ -204,6 +205,10 @@ int Bench(const std::vector<std::string>& args)
   if (!mtParseBenchArguments(args, options, error))
   {
     throw mtCliError{ 2, error };
+  }
+  for (const std::string& file : options.Files)
+  {
+    options.Meshes.emplace_back(vtksys::SystemTools::GetFilenameName(file), mtReadDataSet(file));
   }
   options.Command = "xvfb-run -a -s \"-screen 0 1280x1024x24\" matrixtree bench";
   for (const std::string& a : args)

@@ -43,6 +43,8 @@
 #include <cstdlib>
 #include <iostream>
 #include <random>
+#include <utility>
+#include <vector>
 
 namespace
 {
@@ -52,38 +54,34 @@ double Since(Clock::time_point start)
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// One of a few named values of an option, or a usage error naming them.
+int ParseChoice(const std::string& option, const std::string& text,
+  const std::vector<std::pair<std::string, int>>& choices)
+{
+  std::string names;
+  for (const auto& choice : choices)
+  {
+    if (text == choice.first)
+    {
+      return choice.second;
+    }
+    names += (names.empty() ? "" : &choice == &choices.back() ? " or " : ", ") + choice.first;
+  }
+  throw mtCliError{ 2, option + " needs " + names + ", got '" + text + "'" };
+}
+
 int ParseBackend(const std::string& text)
 {
-  if (text == "auto")
-  {
-    return vtkMatrixTreeLocator::AUTO;
-  }
-  if (text == "opencl")
-  {
-    return vtkMatrixTreeLocator::OPENCL;
-  }
-  if (text == "host")
-  {
-    return vtkMatrixTreeLocator::HOST;
-  }
-  throw mtCliError{ 2, "--backend needs auto, opencl or host, got '" + text + "'" };
+  return ParseChoice("--backend", text,
+    { { "auto", vtkMatrixTreeLocator::AUTO }, { "opencl", vtkMatrixTreeLocator::OPENCL },
+      { "host", vtkMatrixTreeLocator::HOST } });
 }
 
 int ParsePrecision(const std::string& text)
 {
-  if (text == "float32")
-  {
-    return vtkMatrixTreeLocator::FLOAT32;
-  }
-  if (text == "float64")
-  {
-    return vtkMatrixTreeLocator::FLOAT64;
-  }
-  if (text == "adaptive")
-  {
-    return vtkMatrixTreeLocator::ADAPTIVE;
-  }
-  throw mtCliError{ 2, "--precision needs float32, float64 or adaptive, got '" + text + "'" };
+  return ParseChoice("--precision", text,
+    { { "float32", vtkMatrixTreeLocator::FLOAT32 }, { "float64", vtkMatrixTreeLocator::FLOAT64 },
+      { "adaptive", vtkMatrixTreeLocator::ADAPTIVE } });
 }
 
 vtkUnstructuredGrid* RequireTetrahedra(vtkDataSet* data, const std::string& file)

@@ -44,10 +44,12 @@ struct Hit
 };
 
 // out[i] = sum_k w_k src[cell point k] for the points that landed in `block` (zeros
-// elsewhere are left as they are: the output starts at zero).
-template <typename T>
-void InterpolateTyped(const T* src, T* out, int components, const std::vector<Hit>& hits, int block,
-  vtkUnstructuredGrid* grid)
+// elsewhere are left as they are: the output starts at zero). `get(point, component)` reads the
+// source, `set(i, component, value)` writes the output; integers are rounded, as
+// vtkDataArray::InterpolateTuple does.
+template <typename Get, typename Set>
+void InterpolateWith(Get get, Set set, int components, bool integral, const std::vector<Hit>& hits,
+  int block, vtkUnstructuredGrid* grid)
 {
   vtkSMPTools::For(0, static_cast<vtkIdType>(hits.size()),
     [&](vtkIdType b, vtkIdType e)
@@ -67,16 +69,21 @@ void InterpolateTyped(const T* src, T* out, int components, const std::vector<Hi
           double v = 0.0;
           for (int k = 0; k < 4; ++k)
           {
-            v += h.W[k] * static_cast<double>(src[pts[k] * components + c]);
+            v += h.W[k] * get(pts[k], c);
           }
-          if (std::is_integral<T>::value)
-          {
-            v = std::floor(v + 0.5); // as vtkDataArray::InterpolateTuple rounds integers
-          }
-          out[i * components + c] = static_cast<T>(v);
+          set(i, c, integral ? std::floor(v + 0.5) : v);
         }
       }
     });
+}
+
+template <typename T>
+void InterpolateTyped(const T* src, T* out, int components, const std::vector<Hit>& hits, int block,
+  vtkUnstructuredGrid* grid)
+{
+  InterpolateWith([&](vtkIdType p, int c) { return static_cast<double>(src[p * components + c]); },
+    [&](vtkIdType i, int c, double v) { out[i * components + c] = static_cast<T>(v); }, components,
+    std::is_integral<T>::value, hits, block, grid);
 }
 
 void Interpolate(vtkDataArray* src, vtkDataArray* out, const std::vector<Hit>& hits, int block,
@@ -96,30 +103,10 @@ void Interpolate(vtkDataArray* src, vtkDataArray* out, const std::vector<Hit>& h
     return;
   }
   // Other layouts: through doubles.
-  vtkSMPTools::For(0, static_cast<vtkIdType>(hits.size()),
-    [&](vtkIdType b, vtkIdType e)
-    {
-      for (vtkIdType i = b; i < e; ++i)
-      {
-        const Hit& h = hits[i];
-        if (h.Block != block)
-        {
-          continue;
-        }
-        vtkIdType n;
-        const vtkIdType* pts;
-        grid->GetCellPoints(h.Cell, n, pts);
-        for (int c = 0; c < components; ++c)
-        {
-          double v = 0.0;
-          for (int k = 0; k < 4; ++k)
-          {
-            v += h.W[k] * src->GetComponent(pts[k], c);
-          }
-          out->SetComponent(i, c, v);
-        }
-      }
-    });
+  const int type = out->GetDataType();
+  InterpolateWith([&](vtkIdType p, int c) { return src->GetComponent(p, c); },
+    [&](vtkIdType i, int c, double v) { out->SetComponent(i, c, v); }, components,
+    type != VTK_FLOAT && type != VTK_DOUBLE, hits, block, grid);
 }
 
 // The value of the containing cell.

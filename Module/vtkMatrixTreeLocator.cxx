@@ -2001,23 +2001,28 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
     }
     in.CertifiedFloat = useFloat ? n - static_cast<vtkIdType>(redo.size()) : 0;
   }
-  // Near-edge hits that no device redid: in double on the host.
+  // Rays traced again in double on the host, whole.
   const mt::f64::mtTreeView view = in.Tree.View();
-  vtkSMPTools::For(0, static_cast<vtkIdType>(redo.size()),
-    [&](vtkIdType b, vtkIdType e)
-    {
-      for (vtkIdType k = b; k < e; ++k)
+  auto redoInDouble = [&](const std::vector<vtkIdType>& which)
+  {
+    vtkSMPTools::For(0, static_cast<vtkIdType>(which.size()),
+      [&](vtkIdType b, vtkIdType e)
       {
-        const vtkIdType i = redo[k];
-        const double* r = &rays[9 * i];
-        mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
-        mt::f64::mtRayHit hit;
-        mt::f64::mtRayFirstHit(&view, in.Local.data(), r, r + 3, r + 6, 0.0, tMax, 0, &hit, &c);
-        result[i] = hit.Primitive;
-        hitT[i] = hit.T;
-      }
-    });
-  in.RedoneInDouble += static_cast<vtkIdType>(redo.size());
+        for (vtkIdType k = b; k < e; ++k)
+        {
+          const vtkIdType i = which[k];
+          const double* r = &rays[9 * i];
+          mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+          mt::f64::mtRayHit hit;
+          mt::f64::mtRayFirstHit(&view, in.Local.data(), r, r + 3, r + 6, 0.0, tMax, 0, &hit, &c);
+          result[i] = hit.Primitive;
+          hitT[i] = hit.T;
+        }
+      });
+    in.RedoneInDouble += static_cast<vtkIdType>(which.size());
+  };
+  // Near-edge hits that no device redid.
+  redoInDouble(redo);
   if (certify)
   {
     // The float path found the triangle; its distance again in double (one triangle per ray).
@@ -2057,21 +2062,7 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
         again.push_back(i);
       }
     }
-    vtkSMPTools::For(0, static_cast<vtkIdType>(again.size()),
-      [&](vtkIdType b, vtkIdType e)
-      {
-        for (vtkIdType k = b; k < e; ++k)
-        {
-          const vtkIdType i = again[k];
-          const double* r = &rays[9 * i];
-          mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
-          mt::f64::mtRayHit hit;
-          mt::f64::mtRayFirstHit(&view, in.Local.data(), r, r + 3, r + 6, 0.0, tMax, 0, &hit, &c);
-          result[i] = hit.Primitive;
-          hitT[i] = hit.T;
-        }
-      });
-    in.RedoneInDouble += static_cast<vtkIdType>(again.size());
+    redoInDouble(again);
   }
   for (vtkIdType i = 0; i < n; ++i)
   {

@@ -23,7 +23,6 @@
 
 #include "vtkCellLocator.h"
 #include "vtkCellTreeLocator.h"
-#include "vtkDataSetReader.h"
 #include "vtkDoubleArray.h"
 #include "vtkGenericCell.h"
 #include "vtkIdList.h"
@@ -38,13 +37,9 @@
 #include "vtkPolyData.h"
 #include "vtkSMPThreadLocalObject.h"
 #include "vtkSMPTools.h"
-#include "vtkSTLReader.h"
 #include "vtkStaticCellLocator.h"
-#include "vtkTriangleFilter.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkVersion.h"
-#include "vtkXMLPolyDataReader.h"
-#include "vtkXMLUnstructuredGridReader.h"
 #include "vtksys/SystemTools.hxx"
 
 #include <malloc.h>
@@ -171,50 +166,15 @@ Scene SurfaceScene(const std::string& name, int which, vtkIdType cells, bool siz
   return s;
 }
 
-bool ReadScene(const std::string& file, Scene& scene, std::string& error)
+// A mesh the caller read (the CLI reads by extension): tetrahedra or a triangle surface.
+bool ClassifyScene(const std::string& name, vtkDataSet* data, Scene& scene, std::string& error)
 {
-  const std::string ext =
-    vtksys::SystemTools::LowerCase(vtksys::SystemTools::GetFilenameLastExtension(file));
-  vtkSmartPointer<vtkDataSet> data;
-  if (ext == ".vtu")
-  {
-    vtkNew<vtkXMLUnstructuredGridReader> reader;
-    reader->SetFileName(file.c_str());
-    reader->Update();
-    data = reader->GetOutput();
-  }
-  else if (ext == ".vtp")
-  {
-    vtkNew<vtkXMLPolyDataReader> reader;
-    reader->SetFileName(file.c_str());
-    reader->Update();
-    data = reader->GetOutput();
-  }
-  else if (ext == ".stl")
-  {
-    vtkNew<vtkSTLReader> reader;
-    reader->SetFileName(file.c_str());
-    reader->Update();
-    data = reader->GetOutput();
-  }
-  else if (ext == ".vtk")
-  {
-    vtkNew<vtkDataSetReader> reader;
-    reader->SetFileName(file.c_str());
-    reader->Update();
-    data = reader->GetOutput();
-  }
-  else
-  {
-    error = file + ": unknown extension (want .vtu, .vtp, .vtk or .stl)";
-    return false;
-  }
-  scene.Name = vtksys::SystemTools::GetFilenameName(file);
+  scene.Name = name;
   scene.Volume = vtkUnstructuredGrid::SafeDownCast(data);
   scene.Surface = vtkPolyData::SafeDownCast(data);
-  if ((!scene.Volume && !scene.Surface) || data->GetNumberOfCells() == 0)
+  if ((!scene.Volume && !scene.Surface) || !data || data->GetNumberOfCells() == 0)
   {
-    error = file + ": not an unstructured grid of tetrahedra or a polydata surface, or empty";
+    error = name + ": not an unstructured grid of tetrahedra or a polydata surface, or empty";
     return false;
   }
   return true;
@@ -1619,11 +1579,11 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
   // Needles span the domain: no split separates them (see the analysis), so a small scene.
   surfaces.push_back(SurfaceScene("needles", vtkMatrixTreeSurfaceSceneSource::NEEDLES, small));
   surfaces.back().RaySide = 256; // ~1000 triangle tests per ray
-  for (const std::string& file : options.Files)
+  for (const auto& mesh : options.Meshes)
   {
     Scene s;
     std::string error;
-    if (!ReadScene(file, s, error))
+    if (!ClassifyScene(mesh.first, mesh.second, s, error))
     {
       log << "bench: " << error << "\n";
       return 1;

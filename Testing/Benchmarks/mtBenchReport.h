@@ -2,7 +2,7 @@
  * @file mtBenchReport.h
  * @brief The speed-against-error report (docs/benchmarks.md): scenes x methods x settings.
  *
- * Runs the generated scenes (and any .vtu/.vtp/.vtk/.stl files given) through
+ * Runs the generated scenes (and any meshes the caller read from files) through
  * vtkMatrixTreeLocator (each tree kind, precision and backend) and VTK's locators
  * (vtkStaticCellLocator, vtkCellTreeLocator, vtkCellLocator, vtkModifiedBSPTree, and vtkOBBTree
  * for rays; serially and over all cores), measures build time, bytes, point-location and ray
@@ -12,8 +12,12 @@
 #ifndef mtBenchReport_h
 #define mtBenchReport_h
 
+#include "vtkDataSet.h"
+#include "vtkSmartPointer.h"
+
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 struct mtBenchOptions
@@ -21,11 +25,12 @@ struct mtBenchOptions
   std::string OutputDirectory = "docs"; // benchmarks.md, benchmarks.csv, plots/
   std::string Command;                  // the command line, for the report's first line
   bool Quick = false;                   // tiny sizes: a smoke test of the whole report
-  std::vector<std::string> Files;       // extra scenes
-  long long Points = 1000000;           // point queries per scene for our locator
-  long long PeerPoints = 200000;        // at most, for each VTK peer (rates are per query)
-  double PeerSeconds = 1.0;             // time box of each VTK peer's queries
-  bool SkipRendering = false;           // --no-render: leave out the mappers' section
+  std::vector<std::string> Files;       // extra scenes, as given (the caller reads them)
+  std::vector<std::pair<std::string, vtkSmartPointer<vtkDataSet>>> Meshes; // what they hold
+  long long Points = 1000000;    // point queries per scene for our locator
+  long long PeerPoints = 200000; // at most, for each VTK peer (rates are per query)
+  double PeerSeconds = 1.0;      // time box of each VTK peer's queries
+  bool SkipRendering = false;    // --no-render: leave out the mappers' section
 };
 
 /** Runs the report; returns 0 on success. Progress goes to `log`. */

@@ -200,3 +200,7 @@ matrixtree_add_cli_test(SceneBadOutput
   COMMAND scene --cells 500 --out "${matrixtree_cli_out}/no-such-dir/x.vtu" EXIT 1 OUTPUT "no directory")
 matrixtree_add_cli_test(UnknownCommand COMMAND frobnicate EXIT 2 OUTPUT "unknown command 'frobnicate'")
 matrixtree_add_cli_test(Help COMMAND help OUTPUT "usage: matrixtree" "locate MESH POINTS")
+if (TARGET mtBenchmark)
+  matrixtree_add_cli_test(BenchUnreadableFile
+    COMMAND bench "${inputs}/garbage.vtu" EXIT 1 OUTPUT "cannot read .*garbage.vtu")
+endif ()
