@@ -270,6 +270,71 @@ TEST(ProbeFilter, ReproducesTheChannelsAnalyticFieldToInterpolationAccuracy)
   }
 }
 
+TEST(ProbeFilter, ReproducesTheAnalyticFieldOnTheFarCopyAsNearTheOrigin)
+{
+  // The far copy is the near mesh scaled and translated (same points, same order): the same
+  // probe points mapped there interpolate the same analytic field with the same error, up to
+  // the rounding of coordinates near 1e6 (relative 1e-10 / 1e-3 = 1e-7 in the weights).
+  auto nearGrid = Channel(20000);
+  auto farGrid = Channel(20000, true);
+  ASSERT_EQ(nearGrid->GetNumberOfPoints(), farGrid->GetNumberOfPoints());
+  double nb[6], fb[6];
+  nearGrid->GetBounds(nb);
+  farGrid->GetBounds(fb);
+  const double scale = (fb[1] - fb[0]) / (nb[1] - nb[0]);
+  auto nearCloud = RandomCloud(nearGrid, 50000, 4, 0.0);
+  vtkNew<vtkPoints> farPoints;
+  farPoints->SetDataTypeToDouble();
+  for (vtkIdType i = 0; i < nearCloud->GetNumberOfPoints(); ++i)
+  {
+    const double* x = nearCloud->GetPoint(i);
+    farPoints->InsertNextPoint(fb[0] + (x[0] - nb[0]) * scale, fb[2] + (x[1] - nb[2]) * scale,
+      fb[4] + (x[2] - nb[4]) * scale);
+  }
+  vtkNew<vtkPolyData> farCloud;
+  farCloud->SetPoints(farPoints);
+  vtkNew<vtkMatrixTreeProbeFilter> nearProbe, farProbe;
+  nearProbe->SetInputData(nearCloud);
+  nearProbe->SetSourceData(nearGrid);
+  nearProbe->Update();
+  farProbe->SetInputData(farCloud);
+  farProbe->SetSourceData(farGrid);
+  farProbe->Update();
+  vtkDataArray* nv = nearProbe->GetOutput()->GetPointData()->GetArray("velocity");
+  vtkDataArray* fv = farProbe->GetOutput()->GetPointData()->GetArray("velocity");
+  vtkDataArray* nm = nearProbe->GetOutput()->GetPointData()->GetArray("vtkValidPointMask");
+  vtkDataArray* fm = farProbe->GetOutput()->GetPointData()->GetArray("vtkValidPointMask");
+  ASSERT_TRUE(nv && fv && nm && fm);
+  double nearSum2 = 0.0, farSum2 = 0.0;
+  vtkIdType both = 0, onlyOne = 0;
+  for (vtkIdType i = 0; i < nearCloud->GetNumberOfPoints(); ++i)
+  {
+    const bool inNear = nm->GetComponent(i, 0) != 0, inFar = fm->GetComponent(i, 0) != 0;
+    onlyOne += inNear != inFar;
+    if (!inNear || !inFar)
+    {
+      continue;
+    }
+    ++both;
+    double exact[3];
+    vtkMatrixTreeTetSceneSource::EvaluateChannelVelocity(nearCloud->GetPoint(i), exact);
+    for (int a = 0; a < 3; ++a)
+    {
+      nearSum2 += std::pow(nv->GetComponent(i, a) - exact[a], 2);
+      farSum2 += std::pow(fv->GetComponent(i, a) - exact[a], 2);
+    }
+  }
+  const double nearRms = std::sqrt(nearSum2 / (3.0 * both));
+  const double farRms = std::sqrt(farSum2 / (3.0 * both));
+  std::printf("[ figures  ] RMS velocity error near %.6g, far %.6g over %lld points (%lld inside "
+              "only one of the two, on the boundary)\n",
+    nearRms, farRms, static_cast<long long>(both), static_cast<long long>(onlyOne));
+  EXPECT_GT(both, 40000);
+  EXPECT_LT(onlyOne, 50);
+  EXPECT_LT(farRms, 0.05);
+  EXPECT_NEAR(farRms, nearRms, 1e-3 * nearRms);
+}
+
 TEST(ProbeFilter, CompositeSourcesAndPassedArrays)
 {
   // Two halves of the channel as blocks: every point finds the block that holds it.
