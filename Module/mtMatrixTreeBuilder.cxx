@@ -58,8 +58,14 @@
 namespace
 {
 //==============================================================================
-// The passes: the name of the kernel and the host's per-item function.
-#define MT_PASS(NAME)                                                                              \
+// The passes: the name of the kernel, the host's per-item function, and what the host may
+// prefetch for item i (in range) while it works on an earlier one (by default nothing).
+#define MT_PASS_PREFETCH_NOTHING                                                                   \
+  template <typename... A>                                                                         \
+  static void Prefetch(mt_i64, A...)                                                               \
+  {                                                                                                \
+  }
+#define MT_PASS_WITH(NAME, PREFETCH)                                                               \
   struct NAME                                                                                      \
   {                                                                                                \
     static constexpr const char* Kernel = "mt" #NAME "Kernel";                                     \
@@ -68,6 +74,19 @@ namespace
     {                                                                                              \
       mt::f64::mt##NAME(i, a...);                                                                  \
     }                                                                                              \
+    PREFETCH                                                                                       \
+  }
+#define MT_PASS(NAME) MT_PASS_WITH(NAME, MT_PASS_PREFETCH_NOTHING)
+// The child-mask pass reads each candidate's primitive from a random place (pairs are sorted by
+// node): on the host that load was most of the pass (perf), so the vertices are fetched ahead.
+#define MT_PASS_PREFETCH_PRIMITIVE                                                                 \
+  template <typename L, typename... Rest>                                                          \
+  static void Prefetch(mt_i64 c, L, L, int, const double* geometry, int n, double, int, int,       \
+    const mt_u32* candidates, const mt_u32*, const mt_u32* values, Rest...)                        \
+  {                                                                                                \
+    const double* g = geometry + static_cast<mt_i64>(3 * n) * values[candidates[c]];               \
+    __builtin_prefetch(g);                                                                         \
+    __builtin_prefetch(g + 3 * n - 1);                                                             \
   }
 MT_PASS(PassCountRoots);
 MT_PASS(PassEmitRoots);
@@ -83,9 +102,12 @@ MT_PASS(PassCandidateFlags);
 MT_PASS(PassRootInfo);
 MT_PASS(PassChildInfo);
 MT_PASS(PassChooseSplit);
-MT_PASS(PassChildMask);
+MT_PASS_WITH(PassChildMask, MT_PASS_PREFETCH_PRIMITIVE);
 MT_PASS(PassEmitChildren);
 #undef MT_PASS
+#undef MT_PASS_WITH
+#undef MT_PASS_PREFETCH_NOTHING
+#undef MT_PASS_PREFETCH_PRIMITIVE
 
 // The shared types of one precision.
 template <typename Real>
@@ -184,8 +206,13 @@ public:
     vtkSMPTools::For(0, static_cast<vtkIdType>(n),
       [&](vtkIdType begin, vtkIdType end)
       {
+        constexpr vtkIdType ahead = 16;
         for (vtkIdType i = begin; i < end; ++i)
         {
+          if (i + ahead < end)
+          {
+            Pass::Prefetch(static_cast<mt_i64>(i + ahead), HostArgument(args)...);
+          }
           Pass::Host(static_cast<mt_i64>(i), HostArgument(args)...);
         }
       });

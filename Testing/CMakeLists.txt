@@ -6,6 +6,8 @@ include(GoogleTest)
 include(MatrixTreeEmbed)
 
 set(MATRIXTREE_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/Testing/Temporary")
+# Every rendering test runs under its own Xvfb through this script (see it for why).
+set(MATRIXTREE_XVFB_RUN "${CMAKE_CURRENT_SOURCE_DIR}/mtXvfbRun.sh")
 set(MATRIXTREE_BASELINE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/Baselines")
 file(MAKE_DIRECTORY "${MATRIXTREE_TEST_OUTPUT_DIR}")
 
@@ -54,8 +56,7 @@ function (matrixtree_add_gtest name)
       VTK::RenderingFreeType)
     vtk_module_autoinit(TARGETS ${name} MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle
       VTK::RenderingFreeType)
-    set_property(TARGET ${name} PROPERTY CROSSCOMPILING_EMULATOR
-      xvfb-run -a -s "-screen 0 1280x1024x24")
+    set_property(TARGET ${name} PROPERTY CROSSCOMPILING_EMULATOR ${MATRIXTREE_XVFB_RUN})
     set(labels rendering)
     set(locks RESOURCE_LOCK xvfb) # xvfb-run -a can race for a display number
   endif ()
@@ -98,7 +99,7 @@ matrixtree_add_gtest(TestRayCastMappers
 vtk_module_autoinit(TARGETS TestRayCastMappers MODULES VTK::RenderingVolumeOpenGL2)
 # The mappers under OPENCL with no OpenCL platform: a clear error, and AUTO falls back.
 add_test(NAME RayCastMappers.NoOpenCLPlatform
-  COMMAND xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:TestRayCastMappers>
+  COMMAND ${MATRIXTREE_XVFB_RUN} $<TARGET_FILE:TestRayCastMappers>
     --gtest_filter=RayCastMappers.OpenCLBackendWithoutADeviceIsAClearError)
 set_tests_properties(RayCastMappers.NoOpenCLPlatform PROPERTIES
   ENVIRONMENT "OCL_ICD_VENDORS=${CMAKE_CURRENT_BINARY_DIR}/no-icd-vendors"

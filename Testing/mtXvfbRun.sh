@@ -1,0 +1,24 @@
+#!/bin/sh
+# Runs a command under its own Xvfb (xvfb-run -a), as every rendering test does.
+#
+# xvfb-run -a can hand the command a display it cannot connect to ("bad X server connection"),
+# and then leaves its server behind; it happened about once in six full test runs here, always
+# to a different test. Only that failure is retried, once, on a fresh server: any other result,
+# pass or fail, is the command's own. Standard output and error stay apart (test discovery reads
+# standard output).
+out=$(mktemp) || exit 1
+err=$(mktemp) || exit 1
+attempt=1
+while :; do
+  xvfb-run -a -s "-screen 0 1280x1024x24" "$@" >"$out" 2>"$err"
+  rc=$?
+  if [ $rc -ne 0 ] && [ $attempt -eq 1 ] && grep -q "bad X server connection" "$out" "$err"; then
+    echo "mtXvfbRun: the X server did not answer; running again on a fresh one" >&2
+    attempt=2
+    continue
+  fi
+  cat "$out"
+  cat "$err" >&2
+  rm -f "$out" "$err"
+  exit $rc
+done
