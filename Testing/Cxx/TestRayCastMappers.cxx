@@ -564,6 +564,11 @@ double Rmse(const std::vector<float>& a, const std::vector<float>& b)
 }
 } // namespace
 
+// Known quirk of the reference, not of our mapper: in one process, after other rendering tests
+// (e.g. --gtest_filter with SurfaceRayCastMapper.SilhouetteAndDepthAgreeWithOpenGL first and
+// --gtest_repeat), VTK 9.1's Bunyk mapper sometimes draws its image about 1.3x larger (mean pixel
+// 0.068 instead of 0.051) while our image still matches its baseline. ctest runs every test in
+// its own process, where this test has always measured RMSE 0.00217.
 TEST(VolumeRayCastMapper, ExactModeAgreesWithBunykAndFixedStepConverges)
 {
   VolumeScene scene(20000);
