@@ -251,6 +251,10 @@ std::vector<double> StreamlinePoints(long long n, unsigned seed)
 struct Rays
 {
   std::vector<double> Origins, Directions; // direction: to the end point (t in [0, 1])
+  // Aimed rays: whether the exact reference hits the surface by the aimed point (t <= 1). A ray
+  // aimed at a vertex or edge that only grazes the surface (a needle's tip, the torus's
+  // silhouette) may rightly miss: only the rays the reference hits can leak.
+  std::vector<char> ReferenceHits;
   long long Count() const { return static_cast<long long>(this->Origins.size() / 3); }
 };
 
@@ -335,8 +339,8 @@ Rays IncoherentRays(vtkDataSet* data, long long n, unsigned seed)
   return rays;
 }
 
-// Rays aimed exactly at vertices and edge midpoints from outside, roughly along the radius:
-// they cross the surface there, so a miss or a first hit beyond the aimed point is a leak.
+// Rays aimed exactly at vertices and edge midpoints from outside, roughly along the radius: on
+// a convex surface they cross it there; elsewhere some only graze it (see the report's text).
 Rays AimedRays(vtkPolyData* surface, long long n, unsigned seed)
 {
   double c[3], r;
@@ -715,14 +719,21 @@ struct Report
     row.DistanceError = worst;
   }
 
-  static double LeakShare(const std::vector<vtkIdType>& got, const std::vector<double>& t)
+  // A leak: the reference hits by the aimed point, the method misses or hits beyond it.
+  static bool Leaks(const Rays& aimed, long long i, bool hit, double t)
   {
-    long long leaks = 0;
+    return aimed.ReferenceHits[i] && (!hit || t > 1.0 + 1e-9);
+  }
+  static double LeakShare(
+    const Rays& aimed, const std::vector<vtkIdType>& got, const std::vector<double>& t)
+  {
+    long long leaks = 0, crossing = 0;
     for (std::size_t i = 0; i < got.size(); ++i)
     {
-      leaks += got[i] < 0 || t[i] > 1.0 + 1e-9;
+      crossing += aimed.ReferenceHits[i];
+      leaks += Leaks(aimed, static_cast<long long>(i), got[i] >= 0, t[i]);
     }
-    return got.empty() ? 0.0 : static_cast<double>(leaks) / got.size();
+    return crossing ? static_cast<double>(leaks) / crossing : 0.0;
   }
 
   Row OursRays(const Scene& s, const std::string& workload, int kind, int precision, int backend,
@@ -759,7 +770,7 @@ struct Report
     locator->IntersectRays(ao, ad, 2.0, ids, t);
     std::vector<vtkIdType> aimedGot(ids->GetPointer(0), ids->GetPointer(0) + aimed.Count());
     std::vector<double> aimedT(t->GetPointer(0), t->GetPointer(0) + aimed.Count());
-    row.Leaks = LeakShare(aimedGot, aimedT);
+    row.Leaks = LeakShare(aimed, aimedGot, aimedT);
     return row;
   }
 
@@ -818,7 +829,7 @@ struct Report
       return row;
     }
     vtkNew<vtkGenericCell> cell;
-    long long leaks = 0, m = 0;
+    long long leaks = 0, m = 0, crossing = 0;
     const long long cap2 = std::min<long long>(aimed.Count(), 4000);
     const auto t2 = Clock::now();
     for (long long i = 0; i < cap2 && (i < 64 || Since(t2) < this->Options.PeerSeconds); ++i, ++m)
@@ -831,9 +842,10 @@ struct Report
       vtkIdType cellId = -1;
       const int hit =
         locator->IntersectWithLine(o, end, tolerance, t, x, pcoords, subId, cellId, cell);
-      leaks += !hit || 2.0 * t > 1.0 + 1e-9;
+      crossing += aimed.ReferenceHits[i];
+      leaks += Leaks(aimed, i, hit != 0, 2.0 * t);
     }
-    row.Leaks = m ? static_cast<double>(leaks) / m : 0.0;
+    row.Leaks = crossing ? static_cast<double>(leaks) / crossing : 0.0;
     built.Leaks = row.Leaks;
     return row;
   }
@@ -922,7 +934,19 @@ struct Report
   {
     this->Log << "scene " << s.Name << " (" << s.Surface->GetNumberOfCells() << " triangles)\n";
     const mt::test::RayReference reference(s.Surface);
-    const Rays aimed = AimedRays(s.Surface, this->Scaled(20000), 3);
+    Rays aimed = AimedRays(s.Surface, this->Scaled(20000), 3);
+    aimed.ReferenceHits.assign(aimed.Count(), 0);
+    vtkSMPTools::For(0, aimed.Count(),
+      [&](vtkIdType b, vtkIdType e)
+      {
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          double t = 2.0;
+          const vtkIdType hit =
+            reference.FirstHit(&aimed.Origins[3 * i], &aimed.Directions[3 * i], 2.0, t);
+          aimed.ReferenceHits[i] = hit >= 0 && t <= 1.0 + 1e-9;
+        }
+      });
     struct Workload
     {
       std::string Name;
@@ -1715,7 +1739,15 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
 
   md << "## Point location\n\n";
   report.Tables(md, "points");
-  md << "## First hits of rays\n\n";
+  md << "## First hits of rays\n\n"
+     << "Leaks: rays aimed exactly at a vertex or an edge midpoint, from outside and roughly "
+        "along the radius from the scene's center, that the exact reference (the grid walk with "
+        "the double watertight test, in global coordinates) hits by the aimed point, while the "
+        "method misses or hits farther. On the sphere every such ray crosses the surface there. "
+        "On the torus and the needles some only graze it (a silhouette vertex, a needle's tip): "
+        "whether a grazing ray touches is decided by rounding, in our local coordinates and in "
+        "the reference's global ones alike, so those rows count grazing rays too and are an upper "
+        "bound on true leaks.\n\n";
   report.Tables(md, "rays");
   md << "## Error axes\n\n" << report.Sweeps.str();
   md
