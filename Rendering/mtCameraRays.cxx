@@ -1,6 +1,7 @@
 #include "mtCameraRays.h"
 
 #include "vtkCamera.h"
+#include "vtkDoubleArray.h"
 #include "vtkMatrix4x4.h"
 #include "vtkRenderer.h"
 
@@ -90,4 +91,13 @@ double mtCameraRays::ParameterOfDepth(int i, int j, double depth) const
     den += direction[a] * direction[a];
   }
   return den > 0 ? num / den : 1.0;
+}
+
+//------------------------------------------------------------------------------
+vtkSmartPointer<vtkDoubleArray> mtWrapTriples(std::vector<double>& values)
+{
+  auto a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetNumberOfComponents(3);
+  a->SetArray(values.data(), static_cast<vtkIdType>(values.size()), 1);
+  return a;
 }

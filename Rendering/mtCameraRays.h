@@ -10,11 +10,17 @@
 #ifndef mtCameraRays_h
 #define mtCameraRays_h
 
+#include "vtkSmartPointer.h"
 #include "vtkType.h"
 
 #include <vector>
 
+class vtkDoubleArray;
 class vtkRenderer;
+
+/** An N x 3 vtkDoubleArray over a std::vector's storage (no copy; the vector must outlive it):
+ * how the mappers hand their ray batches to vtkMatrixTreeLocator::IntersectRays. */
+vtkSmartPointer<vtkDoubleArray> mtWrapTriples(std::vector<double>& values);
 
 struct mtCameraRays
 {

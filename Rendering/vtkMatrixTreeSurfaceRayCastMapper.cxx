@@ -48,15 +48,6 @@ double Since(Clock::time_point start)
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Wraps a std::vector as an N x 3 vtkDoubleArray without copying.
-vtkSmartPointer<vtkDoubleArray> View3(std::vector<double>& values)
-{
-  auto a = vtkSmartPointer<vtkDoubleArray>::New();
-  a->SetNumberOfComponents(3);
-  a->SetArray(values.data(), static_cast<vtkIdType>(values.size()), 1);
-  return a;
-}
-
 // A small deterministic hash for the ambient-occlusion directions (same image every frame).
 inline double Hash01(std::uint64_t x)
 {
@@ -180,7 +171,7 @@ bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkAct
     const std::size_t last = static_cast<std::size_t>(height) * (b + 1) / bands * width;
     std::vector<double> o(origins.begin() + 3 * first, origins.begin() + 3 * last);
     std::vector<double> d(directions.begin() + 3 * first, directions.begin() + 3 * last);
-    in.Locator->IntersectRays(View3(o), View3(d), 1.0, ids, ts);
+    in.Locator->IntersectRays(mtWrapTriples(o), mtWrapTriples(d), 1.0, ids, ts);
     std::copy(ids->GetPointer(0), ids->GetPointer(0) + (last - first), hitCell.begin() + first);
     std::copy(ts->GetPointer(0), ts->GetPointer(0) + (last - first), hitT.begin() + first);
     this->UpdateProgress(0.8 * (b + 1) / bands);
@@ -246,7 +237,7 @@ bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkAct
     sd.resize(3 * n);
     if (n)
     {
-      in.Locator->IntersectRays(View3(so), View3(sd), 1.0, ids, ts);
+      in.Locator->IntersectRays(mtWrapTriples(so), mtWrapTriples(sd), 1.0, ids, ts);
       for (std::size_t r = 0; r < n; ++r)
       {
         lit[which[r]] = ids->GetValue(static_cast<vtkIdType>(r)) < 0;
@@ -290,7 +281,7 @@ bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkAct
       });
     if (!hitPixels.empty())
     {
-      in.Locator->IntersectRays(View3(ao), View3(ad), 1.0, ids, ts);
+      in.Locator->IntersectRays(mtWrapTriples(ao), mtWrapTriples(ad), 1.0, ids, ts);
       for (std::size_t q = 0; q < hitPixels.size(); ++q)
       {
         int open = 0;

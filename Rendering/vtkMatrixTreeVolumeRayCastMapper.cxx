@@ -38,14 +38,6 @@ double Since(Clock::time_point start)
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-vtkSmartPointer<vtkDoubleArray> View3(std::vector<double>& values)
-{
-  auto a = vtkSmartPointer<vtkDoubleArray>::New();
-  a->SetNumberOfComponents(3);
-  a->SetArray(values.data(), static_cast<vtkIdType>(values.size()), 1);
-  return a;
-}
-
 // The transfer functions tabulated at Nodes + 1 evenly spaced scalars over the data's range:
 // piecewise linear between nodes, so a segment splits at node crossings into linear pieces.
 struct TransferTable
@@ -415,7 +407,7 @@ bool vtkMatrixTreeVolumeRayCastMapper::TraceImage(vtkRenderer* renderer, vtkVolu
           d[3 * q + a] = span * directions[3 * k + a];
         }
       }
-      in.Locator->IntersectRays(View3(o), View3(d), 1.0, ids, ts);
+      in.Locator->IntersectRays(mtWrapTriples(o), mtWrapTriples(d), 1.0, ids, ts);
       std::vector<double> again(active.size(), -1.0);
       vtkSMPTools::For(0, static_cast<vtkIdType>(active.size()),
         [&](vtkIdType qb, vtkIdType qe)
