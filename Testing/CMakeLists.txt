@@ -139,6 +139,17 @@ if (MATRIXTREE_WRAP_PYTHON)
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/${MATRIXTREE_PYTHON_DESTINATION};MATRIXTREE_TEST_OUTPUT_DIR=${MATRIXTREE_TEST_OUTPUT_DIR}"
       LABELS python TIMEOUT 600)
   endforeach ()
+  # The benchmark's aimed rays that ADAPTIVE does not hit are grazing, never leaks (exact
+  # rational arithmetic decides; the script fails on a leak).
+  foreach (aimed_scene IN ITEMS "torus;2000" "needles;1000")
+    list(GET aimed_scene 0 aimed_name)
+    add_test(NAME Python.AimedRayMissesAreNotLeaks.${aimed_name}
+      COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/aimed_ray_misses.py"
+        ${aimed_scene})
+    set_tests_properties(Python.AimedRayMissesAreNotLeaks.${aimed_name} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/${MATRIXTREE_PYTHON_DESTINATION}"
+      FAIL_REGULAR_EXPRESSION "LEAK" LABELS python TIMEOUT 600)
+  endforeach ()
 endif ()
 
 #------------------------------------------------------------------------------
