@@ -3,9 +3,9 @@
 vertices and edge midpoints (the construction of mtBenchReport's AimedRays) that our locator
 (ADAPTIVE, host) does not hit by the aimed point, decide with exact rational arithmetic what the
 ray does there: passes through the interior of faces (an odd count is a crossing, so a leak; an
-even count is in and out again), touches only edges or vertices (all touched faces facing the
-same way along the ray: it passes through, a leak; both ways: it grazes a ridge, a valley or a
-vertex), or touches nothing (only a tolerance would hit).
+even count is in and out again), touches only edges or vertices (then a parallel ray moved by
+1e-9 of the length decides: an odd count of face crossings means the surface is crossed there,
+a leak; even, the ray grazes), or touches nothing (only a tolerance would hit).
 
     PYTHONPATH=build/lib/python3/dist-packages /usr/bin/python3 \\
         Testing/Benchmarks/aimed_ray_misses.py torus 2000
@@ -52,7 +52,7 @@ def aimed_rays(points, triangles, bounds, n=4000, seed=3):
         out /= np.linalg.norm(out) + 1e-300
         o = target + 0.5 * radius * (out + 0.3 * rng.uniform(-1, 1, 3))
         origins.append(o)
-        directions.append(2.0 * (target - o))  # the aimed point at t = 0.5
+        directions.append(target - o)  # the aimed point at t = 1
     return np.array(origins), np.array(directions)
 
 
@@ -76,7 +76,7 @@ def touches(o, d, points, triangles):
     u = np.einsum("ij,ij->i", s, p) / safe
     v = np.einsum("j,ij->i", d, q) / safe
     t = np.einsum("ij,ij->i", e2, q) / safe
-    near = (det != 0) & (u > -1e-6) & (v > -1e-6) & (u + v < 1 + 1e-6) & (abs(t - 0.5) < 1e-6)
+    near = (det != 0) & (u > -1e-6) & (v > -1e-6) & (u + v < 1 + 1e-6) & (abs(t - 1.0) < 1e-6)
     hits = []
     for j in np.flatnonzero(near):  # exact from here on
         va, vb, vc = ([Fraction(x) for x in points[i]] for i in triangles[j])
@@ -89,7 +89,7 @@ def touches(o, d, points, triangles):
         if det_exact == 0:
             continue
         uu, vv, tt = dot(fs, pv) / det_exact, dot(dd, qv) / det_exact, dot(f2, qv) / det_exact
-        if uu >= 0 and vv >= 0 and uu + vv <= 1 and 0 <= tt <= 1:
+        if uu >= 0 and vv >= 0 and uu + vv <= 1 and abs(float(tt) - 1.0) < 1e-6:
             hits.append((tt, uu, vv, dot(cross(f1, f2), dd)))
     return hits
 
@@ -114,8 +114,13 @@ def main(argv):
         if interior:
             verdicts["LEAK: crosses a face" if len(interior) % 2 else "in and out again"] += 1
         elif hits:
-            same_way = len({h[3] > 0 for h in hits}) == 1
-            verdicts["LEAK: passes through an edge or vertex" if same_way else "grazes"] += 1
+            # Exactly through edges or vertices: the parity of face crossings of a slightly
+            # moved, parallel ray decides (odd: the ray crosses the surface there, a leak).
+            rng = np.random.default_rng(int(i))
+            shift = 1e-9 * np.linalg.norm(directions[i]) * rng.uniform(-1, 1, 3)
+            moved = touches(origins[i] + shift, directions[i], points, triangles)
+            crossings = sum(1 for h in moved if h[1] > 0 and h[2] > 0 and h[1] + h[2] < 1)
+            verdicts["LEAK: crosses at an edge or vertex" if crossings % 2 else "grazes"] += 1
             faces_touched[len(hits)] += 1
         else:
             verdicts["touches nothing"] += 1
