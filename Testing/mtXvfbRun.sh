@@ -2,8 +2,8 @@
 # Runs a command under its own Xvfb (xvfb-run -a), as every rendering test does.
 #
 # xvfb-run -a can hand the command a display it cannot connect to ("bad X server connection"),
-# and then leaves its server behind; it happened about once in six full test runs here, always
-# to a different test. Only that failure is retried, once, on a fresh server: any other result,
+# and then leaves its server behind: seen here when two test runs shared the machine (ctest's
+# RESOURCE_LOCK serializes the displays of one run only) and after a killed run left its Xvfb. Only that failure is retried, once, on a fresh server: any other result,
 # pass or fail, is the command's own. Standard output and error stay apart (test discovery reads
 # standard output).
 out=$(mktemp) || exit 1
