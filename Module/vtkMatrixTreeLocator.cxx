@@ -351,6 +351,31 @@ struct vtkMatrixTreeLocatorInternals
 
   // Calls visit(primitive) for the primitives of every leaf whose box `accept` takes, visiting
   // only nodes whose box it takes (a search from the root cells down).
+  /** The cells of the primitives that `test(q)` accepts in the leaves that `accept(box)` keeps,
+   * each cell once and in increasing id order (a cell's other primitives are skipped once it is
+   * taken). */
+  template <typename Accept, typename Test>
+  void CollectCells(vtkIdType numberOfCells, Accept&& accept, Test&& test, vtkIdList* cells) const
+  {
+    std::vector<char> taken(numberOfCells, 0);
+    this->VisitLeaves(accept,
+      [&](mt_i32 q)
+      {
+        const vtkIdType id = this->PrimitiveCell[q];
+        if (!taken[id] && test(q))
+        {
+          taken[id] = 1;
+        }
+      });
+    for (vtkIdType id = 0; id < numberOfCells; ++id)
+    {
+      if (taken[id])
+      {
+        cells->InsertNextId(id);
+      }
+    }
+  }
+
   template <typename Accept, typename Visit>
   void VisitLeaves(Accept&& accept, Visit&& visit) const
   {
@@ -1048,8 +1073,8 @@ void vtkMatrixTreeLocator::FindCellsWithinBounds(double* bbox, vtkIdList* cells)
   const double glo[3] = { bbox[0], bbox[2], bbox[4] }, ghi[3] = { bbox[1], bbox[3], bbox[5] };
   in.ToLocal(glo, lo);
   in.ToLocal(ghi, hi);
-  std::vector<char> taken(this->DataSet->GetNumberOfCells(), 0);
-  in.VisitLeaves(
+  in.CollectCells(
+    this->DataSet->GetNumberOfCells(),
     [&](const mt::f64::mtBounds& box)
     {
       for (int a = 0; a < 3; ++a)
@@ -1063,11 +1088,6 @@ void vtkMatrixTreeLocator::FindCellsWithinBounds(double* bbox, vtkIdList* cells)
     },
     [&](mt_i32 q)
     {
-      const vtkIdType id = in.PrimitiveCell[q];
-      if (taken[id])
-      {
-        return;
-      }
       for (int a = 0; a < 3; ++a)
       {
         double mn = VTK_DOUBLE_MAX, mx = -VTK_DOUBLE_MAX;
@@ -1078,18 +1098,12 @@ void vtkMatrixTreeLocator::FindCellsWithinBounds(double* bbox, vtkIdList* cells)
         }
         if (mx < glo[a] || mn > ghi[a])
         {
-          return;
+          return false;
         }
       }
-      taken[id] = 1;
-    });
-  for (vtkIdType id = 0; id < static_cast<vtkIdType>(taken.size()); ++id)
-  {
-    if (taken[id])
-    {
-      cells->InsertNextId(id);
-    }
-  }
+      return true;
+    },
+    cells);
 }
 
 void vtkMatrixTreeLocator::FindCellsAlongLine(
@@ -1108,30 +1122,19 @@ void vtkMatrixTreeLocator::FindCellsAlongLine(
   in.ToLocal(p2, b);
   const double dir[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
   const double tol = std::max(0.0, tolerance);
-  std::vector<char> taken(this->DataSet->GetNumberOfCells(), 0);
-  in.VisitLeaves([&](const mt::f64::mtBounds& box)
-    { return SegmentMeetsBox(a, dir, box.Min, box.Max, tol); },
+  const double dg[3] = { p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2] };
+  in.CollectCells(
+    this->DataSet->GetNumberOfCells(),
+    [&](const mt::f64::mtBounds& box) { return SegmentMeetsBox(a, dir, box.Min, box.Max, tol); },
     [&](mt_i32 q)
     {
-      const vtkIdType id = in.PrimitiveCell[q];
-      if (taken[id])
-      {
-        return;
-      }
       double bounds[6];
-      this->DataSet->GetCellBounds(id, bounds);
+      this->DataSet->GetCellBounds(in.PrimitiveCell[q], bounds);
       const double lo[3] = { bounds[0], bounds[2], bounds[4] };
       const double hi[3] = { bounds[1], bounds[3], bounds[5] };
-      const double dg[3] = { p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2] };
-      taken[id] = SegmentMeetsBox(p1, dg, lo, hi, tol);
-    });
-  for (vtkIdType id = 0; id < static_cast<vtkIdType>(taken.size()); ++id)
-  {
-    if (taken[id])
-    {
-      cells->InsertNextId(id);
-    }
-  }
+      return SegmentMeetsBox(p1, dg, lo, hi, tol);
+    },
+    cells);
 }
 
 //------------------------------------------------------------------------------
@@ -1154,8 +1157,8 @@ void vtkMatrixTreeLocator::FindCellsAlongPlane(
   }
   const double normal[3] = { n[0] / length, n[1] / length, n[2] / length };
   const double tol = std::max(0.0, tolerance);
-  std::vector<char> taken(this->DataSet->GetNumberOfCells(), 0);
-  in.VisitLeaves(
+  in.CollectCells(
+    this->DataSet->GetNumberOfCells(),
     [&](const mt::f64::mtBounds& box)
     {
       double center = 0.0, radius = 0.0;
@@ -1177,18 +1180,9 @@ void vtkMatrixTreeLocator::FindCellsAlongPlane(
         lo = std::min(lo, d);
         hi = std::max(hi, d);
       }
-      if (lo <= tol && hi >= -tol)
-      {
-        taken[in.PrimitiveCell[q]] = 1;
-      }
-    });
-  for (vtkIdType id = 0; id < static_cast<vtkIdType>(taken.size()); ++id)
-  {
-    if (taken[id])
-    {
-      cells->InsertNextId(id);
-    }
-  }
+      return lo <= tol && hi >= -tol;
+    },
+    cells);
 }
 
 //------------------------------------------------------------------------------
