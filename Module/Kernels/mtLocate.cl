@@ -4,25 +4,6 @@
  * exactly as the host does; compiled for float and for double (MT_USE_DOUBLE).
  */
 
-#define MT_TREE_ARGUMENTS                                                                          \
-  __global const mtTreeLevel *levels, __global const int *directory, __global const int *tables,   \
-    __global const int *nodes, __global const float *splits, __global const int *leafStart,      \
-    __global const int *leafItems, int numberOfLevels, int kind, int blockBits, int superBits
-
-#define MT_TREE_VIEW                                                                               \
-  mtTreeView tree;                                                                                 \
-  tree.Levels = levels;                                                                            \
-  tree.Directory = directory;                                                                      \
-  tree.Tables = tables;                                                                            \
-  tree.Nodes = nodes;                                                                              \
-  tree.Splits = splits;                                                                            \
-  tree.LeafStart = leafStart;                                                                      \
-  tree.LeafItems = leafItems;                                                                      \
-  tree.NumberOfLevels = numberOfLevels;                                                            \
-  tree.Kind = kind;                                                                                \
-  tree.BlockBits = blockBits;                                                                      \
-  tree.SuperBits = superBits;
-
 /* Adds a work-item's counters to the batch totals (lookups, primitive tests). */
 MT_FN void mtAddCounters(__global int* totals, const mtTraversalCounters* c)
 {

@@ -66,6 +66,28 @@ typedef struct mtTreeView
   mt_i32 SuperBits;
 } mtTreeView;
 
+#if defined(__OPENCL_C_VERSION__)
+/* A tree as kernel arguments, and the mtTreeView over them (every kernel that walks a tree). */
+#define MT_TREE_ARGUMENTS                                                                          \
+  __global const mtTreeLevel *levels, __global const int *directory, __global const int *tables,   \
+    __global const int *nodes, __global const float *splits, __global const int *leafStart,      \
+    __global const int *leafItems, int numberOfLevels, int kind, int blockBits, int superBits
+
+#define MT_TREE_VIEW                                                                               \
+  mtTreeView tree;                                                                                 \
+  tree.Levels = levels;                                                                            \
+  tree.Directory = directory;                                                                      \
+  tree.Tables = tables;                                                                            \
+  tree.Nodes = nodes;                                                                              \
+  tree.Splits = splits;                                                                            \
+  tree.LeafStart = leafStart;                                                                      \
+  tree.LeafItems = leafItems;                                                                      \
+  tree.NumberOfLevels = numberOfLevels;                                                            \
+  tree.Kind = kind;                                                                                \
+  tree.BlockBits = blockBits;                                                                      \
+  tree.SuperBits = superBits;
+#endif
+
 /* mtNodeRef Definition: a node found by a search. */
 typedef struct mtNodeRef
 {

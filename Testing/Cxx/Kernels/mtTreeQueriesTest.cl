@@ -3,25 +3,6 @@
  * host's, bit for bit: leaf finding for points, and the sequence of nodes a ray steps through.
  */
 
-#define MT_TREE_VIEW                                                                               \
-  mtTreeView tree;                                                                                 \
-  tree.Levels = levels;                                                                            \
-  tree.Directory = directory;                                                                      \
-  tree.Tables = tables;                                                                            \
-  tree.Nodes = nodes;                                                                              \
-  tree.Splits = splits;                                                                            \
-  tree.LeafStart = leafStart;                                                                      \
-  tree.LeafItems = leafItems;                                                                      \
-  tree.NumberOfLevels = numberOfLevels;                                                            \
-  tree.Kind = kind;                                                                                \
-  tree.BlockBits = blockBits;                                                                      \
-  tree.SuperBits = superBits;
-
-#define MT_TREE_ARGUMENTS                                                                          \
-  __global const mtTreeLevel *levels, __global const int *directory, __global const int *tables,   \
-    __global const int *nodes, __global const float *splits, __global const int *leafStart,      \
-    __global const int *leafItems, int numberOfLevels, int kind, int blockBits, int superBits
-
 /* Per point: found, level, i, j, k, entry, lookups. */
 __kernel void mtTestFindLeaf(
   MT_TREE_ARGUMENTS, __global const mt_real* points, __global int* out, int n)
