@@ -84,6 +84,24 @@ int ParsePrecision(const std::string& text)
       { "adaptive", vtkMatrixTreeLocator::ADAPTIVE } });
 }
 
+// A command's non-option argument (a file); anything else starting with '-' is unknown.
+const std::string& FileArgument(const std::string& arg)
+{
+  if (!arg.empty() && arg[0] == '-')
+  {
+    throw mtCliError{ 2, "unknown option '" + arg + "'" };
+  }
+  return arg;
+}
+
+void RequireAtMostOneMesh(const std::string& command, const std::vector<std::string>& files)
+{
+  if (files.size() > 1)
+  {
+    throw mtCliError{ 2, command + " takes one mesh (the default scene when none)" };
+  }
+}
+
 vtkUnstructuredGrid* RequireTetrahedra(vtkDataSet* data, const std::string& file)
 {
   auto* grid = vtkUnstructuredGrid::SafeDownCast(data);
@@ -383,13 +401,9 @@ int mtLocateCommand(const std::vector<std::string>& args)
     {
       precision = ParsePrecision(mtOptionValue(args, i));
     }
-    else if (!args[i].empty() && args[i][0] == '-')
-    {
-      throw mtCliError{ 2, "unknown option '" + args[i] + "'" };
-    }
     else
     {
-      files.push_back(args[i]);
+      files.push_back(FileArgument(args[i]));
     }
   }
   if (files.size() != 2)
@@ -470,19 +484,12 @@ int mtProbeCommand(const std::vector<std::string>& args)
     {
       backend = ParseBackend(mtOptionValue(args, i));
     }
-    else if (!args[i].empty() && args[i][0] == '-')
-    {
-      throw mtCliError{ 2, "unknown option '" + args[i] + "'" };
-    }
     else
     {
-      files.push_back(args[i]);
+      files.push_back(FileArgument(args[i]));
     }
   }
-  if (files.size() > 1)
-  {
-    throw mtCliError{ 2, "probe takes one mesh (the default scene when none)" };
-  }
+  RequireAtMostOneMesh("probe", files);
   const int shapes = !line.empty() + !plane.empty() + !pointsFile.empty();
   if (shapes != 1)
   {
@@ -597,19 +604,12 @@ int mtRenderCommand(const std::vector<std::string>& args)
       settings.Height =
         static_cast<int>(mtParseCount(text.substr(x + 1), 16, 8192, "--size height"));
     }
-    else if (!args[i].empty() && args[i][0] == '-')
-    {
-      throw mtCliError{ 2, "unknown option '" + args[i] + "'" };
-    }
     else
     {
-      files.push_back(args[i]);
+      files.push_back(FileArgument(args[i]));
     }
   }
-  if (files.size() > 1)
-  {
-    throw mtCliError{ 2, "render takes one mesh (the default scene when none)" };
-  }
+  RequireAtMostOneMesh("render", files);
   vtkSmartPointer<vtkDataSet> data;
   if (files.empty())
   {
