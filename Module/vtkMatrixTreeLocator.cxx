@@ -743,10 +743,10 @@ bool vtkMatrixTreeLocator::Build()
   settings.FloatQueries = this->Precision != FLOAT64;
   vtkMatrixTreeOpenCLContext* context = vtkMatrixTreeOpenCLContext::GetDefault();
   bool useOpenCL = this->UseOpenCL();
-  if (this->Backend == OPENCL && !context->IsUsable())
+  const std::string problem = GetBackendProblem(this->Backend);
+  if (!problem.empty())
   {
-    vtkErrorMacro(
-      "Backend is OPENCL but no OpenCL device is usable: " << context->GetErrorMessage());
+    vtkErrorMacro(<< problem);
     return false;
   }
   const std::size_t primitives = in.PrimitiveCell.size();
@@ -2069,6 +2069,17 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
 vtkIdType vtkMatrixTreeLocator::GetMemorySize()
 {
   return static_cast<vtkIdType>(this->Internals->Tree.GetMemorySize());
+}
+
+std::string vtkMatrixTreeLocator::GetBackendProblem(int backend)
+{
+  vtkMatrixTreeOpenCLContext* context = vtkMatrixTreeOpenCLContext::GetDefault();
+  if (backend == OPENCL && !context->IsUsable())
+  {
+    return "Backend is OPENCL but no OpenCL device is usable (" + context->GetErrorMessage() +
+      "); use AUTO to fall back to the host.";
+  }
+  return std::string();
 }
 
 vtkIdType vtkMatrixTreeLocator::GetPointerTreeMemorySize()

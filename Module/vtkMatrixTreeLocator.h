@@ -232,6 +232,10 @@ public:
   /** Whether the last build ran in OpenCL. */
   bool GetBuiltWithOpenCL() const;
 
+  /** Why `backend` cannot run here, as an error message; empty when it can (OPENCL needs a
+   * usable OpenCL device; AUTO and HOST always run). The locator and the mappers report it. */
+  static std::string GetBackendProblem(int backend);
+
 protected:
   vtkMatrixTreeLocator();
   ~vtkMatrixTreeLocator() override;

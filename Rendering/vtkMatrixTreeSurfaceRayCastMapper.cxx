@@ -12,7 +12,6 @@
 #include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
 #include "vtkMatrixTreeLocator.h"
-#include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -119,11 +118,10 @@ bool vtkMatrixTreeSurfaceRayCastMapper::UpdateTriangles()
 bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkActor* actor,
   std::vector<float>& rgba, std::vector<float>& depth, int& width, int& height)
 {
-  if (this->Backend == 1 && !vtkMatrixTreeOpenCLContext::GetDefault()->IsUsable())
+  const std::string problem = vtkMatrixTreeLocator::GetBackendProblem(this->Backend);
+  if (!problem.empty())
   {
-    vtkErrorMacro("Backend is OPENCL but no OpenCL device is usable ("
-      << vtkMatrixTreeOpenCLContext::GetDefault()->GetErrorMessage()
-      << "); use AUTO to fall back to the host.");
+    vtkErrorMacro(<< problem); // the mapper's own error: its locator is not built at all
     return false;
   }
   mtCameraRays camera;

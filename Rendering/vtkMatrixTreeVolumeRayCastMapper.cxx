@@ -11,7 +11,6 @@
 #include "vtkDoubleArray.h"
 #include "vtkIdTypeArray.h"
 #include "vtkMatrixTreeLocator.h"
-#include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPoints.h"
@@ -228,11 +227,10 @@ bool vtkMatrixTreeVolumeRayCastMapper::UpdateStructure()
 bool vtkMatrixTreeVolumeRayCastMapper::TraceImage(vtkRenderer* renderer, vtkVolume* volume,
   const std::vector<float>& depth, std::vector<float>& rgba, int& width, int& height)
 {
-  if (this->Backend == 1 && !vtkMatrixTreeOpenCLContext::GetDefault()->IsUsable())
+  const std::string problem = vtkMatrixTreeLocator::GetBackendProblem(this->Backend);
+  if (!problem.empty())
   {
-    vtkErrorMacro("Backend is OPENCL but no OpenCL device is usable ("
-      << vtkMatrixTreeOpenCLContext::GetDefault()->GetErrorMessage()
-      << "); use AUTO to fall back to the host.");
+    vtkErrorMacro(<< problem); // the mapper's own error: its locator is not built at all
     return false;
   }
   mtCameraRays camera;
