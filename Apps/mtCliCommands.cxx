@@ -11,6 +11,7 @@
 #include "vtkDataSetSurfaceFilter.h"
 #include "vtkDoubleArray.h"
 #include "vtkIdTypeArray.h"
+#include "vtkMatrixTreeImageComparison.h"
 #include "vtkMatrixTreeLocator.h"
 #include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkMatrixTreeProbeFilter.h"
@@ -18,7 +19,6 @@
 #include "vtkMatrixTreeTetSceneSource.h"
 #include "vtkMatrixTreeVolumeRayCastMapper.h"
 #include "vtkNew.h"
-#include "vtkPNGWriter.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPlaneSource.h"
 #include "vtkPointData.h"
@@ -33,7 +33,6 @@
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
-#include "vtkWindowToImageFilter.h"
 #include "vtksys/SystemTools.hxx"
 
 #include <algorithm>
@@ -185,16 +184,7 @@ vtkDataArray* ColorArray(vtkDataSet* data, const std::string& name)
 
 void Capture(vtkRenderWindow* window, const std::string& file)
 {
-  vtkNew<vtkWindowToImageFilter> capture;
-  capture->SetInput(window);
-  capture->SetInputBufferTypeToRGB();
-  capture->ReadFrontBufferOff();
-  capture->Update();
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(file.c_str());
-  writer->SetInputConnection(capture->GetOutputPort());
-  writer->Write();
-  if (writer->GetErrorCode() != 0)
+  if (!vtkMatrixTreeImageComparison::WriteWindow(window, file))
   {
     throw mtCliError{ 1, "cannot write " + file };
   }

@@ -43,13 +43,21 @@ bool vtkMatrixTreeImageComparison::CompareWindow(vtkRenderWindow* window)
 }
 
 //------------------------------------------------------------------------------
-void vtkMatrixTreeImageComparison::WriteImage(vtkImageData* image, const std::string& fileName)
+bool vtkMatrixTreeImageComparison::WriteImage(vtkImageData* image, const std::string& fileName)
 {
-  vtksys::SystemTools::MakeDirectory(vtksys::SystemTools::GetFilenamePath(fileName));
   vtkNew<vtkPNGWriter> writer;
   writer->SetFileName(fileName.c_str());
   writer->SetInputData(image);
   writer->Write();
+  return writer->GetErrorCode() == 0;
+}
+
+//------------------------------------------------------------------------------
+bool vtkMatrixTreeImageComparison::WriteWindow(vtkRenderWindow* window, const std::string& fileName)
+{
+  vtkNew<vtkImageData> image;
+  vtkMatrixTreeImageComparison::CaptureWindow(window, image);
+  return vtkMatrixTreeImageComparison::WriteImage(image, fileName);
 }
 
 //------------------------------------------------------------------------------
@@ -87,6 +95,7 @@ bool vtkMatrixTreeImageComparison::CompareImage(vtkImageData* input)
   const std::string name =
     vtksys::SystemTools::GetFilenameWithoutLastExtension(this->BaselineFileName);
   const std::string captured = this->OutputDirectory + "/" + name + ".png";
+  vtksys::SystemTools::MakeDirectory(this->OutputDirectory);
   const char* update = std::getenv("MATRIXTREE_UPDATE_BASELINES");
   if (update && std::string(update) == "1")
   {

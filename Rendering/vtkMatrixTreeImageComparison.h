@@ -57,8 +57,14 @@ public:
   /** Compares an RGB or RGBA image with the baseline. Returns true when it passes. */
   bool CompareImage(vtkImageData* image);
 
-  /** Captures the color buffer of a window that has been rendered (RGB, unsigned char). */
+  /** Captures the color buffer of a window that has been rendered (RGB, unsigned char; the
+   * window is not rendered again). */
   static void CaptureWindow(vtkRenderWindow* window, vtkImageData* image);
+
+  /** Writes an image, or the color buffer of a rendered window, as PNG; false when the file
+   * could not be written. */
+  static bool WriteImage(vtkImageData* image, const std::string& fileName);
+  static bool WriteWindow(vtkRenderWindow* window, const std::string& fileName);
 
   /** The thresholded error of the last comparison (-1 before any, or without a baseline). */
   vtkGetMacro(LastError, double);
@@ -73,8 +79,6 @@ protected:
 private:
   vtkMatrixTreeImageComparison(const vtkMatrixTreeImageComparison&) = delete;
   void operator=(const vtkMatrixTreeImageComparison&) = delete;
-
-  void WriteImage(vtkImageData* image, const std::string& fileName);
 
   std::string BaselineFileName;
   std::string OutputDirectory = ".";

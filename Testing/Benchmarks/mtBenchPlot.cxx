@@ -1,20 +1,21 @@
 #include "mtBenchPlot.h"
 
+#include "vtkMatrixTreeImageComparison.h"
+
 #include "vtkAxis.h"
 #include "vtkChartLegend.h"
 #include "vtkChartXY.h"
 #include "vtkContextScene.h"
 #include "vtkContextView.h"
 #include "vtkDoubleArray.h"
+#include "vtkMatrixTreeImageComparison.h"
 #include "vtkNew.h"
-#include "vtkPNGWriter.h"
 #include "vtkPen.h"
 #include "vtkPlotPoints.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkTable.h"
 #include "vtkTextProperty.h"
-#include "vtkWindowToImageFilter.h"
 
 #include <cstdlib>
 
@@ -68,17 +69,10 @@ bool mtWriteScatterPlot(const std::string& file, const std::string& title,
     plot->SetLabel(s.Name);
     tables.push_back(table);
   }
+  // Two frames: the chart lays out its axes in the first and draws the points in the second.
   view->GetRenderWindow()->Render();
-  vtkNew<vtkWindowToImageFilter> capture;
-  capture->SetInput(view->GetRenderWindow());
-  capture->SetInputBufferTypeToRGB();
-  capture->ReadFrontBufferOff();
-  capture->Update();
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(file.c_str());
-  writer->SetInputConnection(capture->GetOutputPort());
-  writer->Write();
-  if (writer->GetErrorCode() != 0)
+  view->GetRenderWindow()->Render();
+  if (!vtkMatrixTreeImageComparison::WriteWindow(view->GetRenderWindow(), file))
   {
     error = "could not write " + file;
     return false;

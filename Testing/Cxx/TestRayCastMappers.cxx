@@ -27,7 +27,6 @@
 #include "vtkMatrixTreeTetSceneSource.h"
 #include "vtkMatrixTreeVolumeRayCastMapper.h"
 #include "vtkNew.h"
-#include "vtkPNGWriter.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -167,12 +166,7 @@ Agreement Compare(
 // Keeps a picture of the window in the test output directory, for looking at a failure.
 void Save(vtkRenderWindow* window, const std::string& name)
 {
-  vtkNew<vtkImageData> image;
-  vtkMatrixTreeImageComparison::CaptureWindow(window, image);
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName((mt::test::OutputDirectory() + "/" + name).c_str());
-  writer->SetInputData(image);
-  writer->Write();
+  vtkMatrixTreeImageComparison::WriteWindow(window, mt::test::OutputDirectory() + "/" + name);
 }
 
 vtkNew<vtkMatrixTreeImageComparison> Comparison(const std::string& baseline)
