@@ -18,6 +18,11 @@ target_include_directories(mtExactReference PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(mtExactReference PUBLIC MatrixTree::Core VTK::CommonCore
   VTK::CommonDataModel)
 
+# Differences between renderings (coverage, depth, RMSE): the mapper tests and the benchmark.
+add_library(mtImageMeasures STATIC Cxx/mtImageMeasures.cxx)
+target_include_directories(mtImageMeasures PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
+target_link_libraries(mtImageMeasures PUBLIC VTK::RenderingCore)
+
 # The scene generators (Filters) and the test helpers every test links.
 add_library(mtTestSupport STATIC Cxx/mtTestSupport.cxx Cxx/mtReferenceTree.cxx)
 target_include_directories(mtTestSupport PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
@@ -93,7 +98,7 @@ matrixtree_add_gtest(TestRenderingHarness
 
 matrixtree_add_gtest(TestRayCastMappers
   SOURCES Cxx/TestRayCastMappers.cxx
-  LIBRARIES MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume
+  LIBRARIES mtImageMeasures MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume
     VTK::RenderingVolumeOpenGL2 VTK::FiltersGeometry VTK::FiltersCore VTK::FiltersSources VTK::IOImage
   RENDERING TIMEOUT 1200 FILTER "-RayCastMappers.OpenCLBackendWithoutADevice*")
 vtk_module_autoinit(TARGETS TestRayCastMappers MODULES VTK::RenderingVolumeOpenGL2)

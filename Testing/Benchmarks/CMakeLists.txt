@@ -20,7 +20,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS ChartsCore ViewsContext2D RenderingCont
   RenderingContextOpenGL2 FiltersFlowPaths IOImage)
 add_library(mtBenchmark STATIC mtBenchReport.cxx mtBenchPlot.cxx mtBenchRender.cxx)
 target_include_directories(mtBenchmark PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(mtBenchmark PUBLIC mtExactReference MatrixTree::Core MatrixTree::Filters
+target_link_libraries(mtBenchmark PUBLIC mtExactReference mtImageMeasures MatrixTree::Core MatrixTree::Filters
   VTK::CommonCore VTK::CommonDataModel VTK::CommonSystem VTK::FiltersGeneral VTK::FiltersCore
   VTK::FiltersFlowPaths VTK::IOXML VTK::IOLegacy VTK::IOGeometry VTK::IOImage VTK::ChartsCore
   VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2

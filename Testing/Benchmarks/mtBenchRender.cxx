@@ -18,6 +18,8 @@
 =============================================================================*/
 #include "mtBenchRender.h"
 
+#include "mtImageMeasures.h"
+
 #include "mtBenchReport.h"
 
 #include "vtkActor.h"
@@ -131,54 +133,8 @@ void View(vtkRenderer* renderer)
   renderer->ResetCameraClippingRange();
 }
 
-// Linear depth along the view direction of a window depth (for comparing depth images).
-double EyeDepth(vtkCamera* camera, double depth)
-{
-  double range[2];
-  camera->GetClippingRange(range);
-  if (camera->GetParallelProjection())
-  {
-    return range[0] + depth * (range[1] - range[0]);
-  }
-  const double z = 2.0 * depth - 1.0;
-  return 2.0 * range[0] * range[1] / (range[1] + range[0] - z * (range[1] - range[0]));
-}
-
-struct ImageErrors
-{
-  double Silhouette = 0; // share of all pixels where coverage differs
-  double Depth = 0;      // share of covered-by-both pixels whose depths differ > tolerance
-};
-
-ImageErrors CompareDepths(
-  vtkCamera* camera, const std::vector<float>& a, const std::vector<float>& b, double tolerance)
-{
-  long long differ = 0, both = 0, far = 0;
-  for (std::size_t k = 0; k < a.size(); ++k)
-  {
-    const bool ca = a[k] < 1.0f, cb = b[k] < 1.0f;
-    differ += ca != cb;
-    if (ca && cb)
-    {
-      ++both;
-      far += std::abs(EyeDepth(camera, a[k]) - EyeDepth(camera, b[k])) > tolerance;
-    }
-  }
-  ImageErrors e;
-  e.Silhouette = static_cast<double>(differ) / a.size();
-  e.Depth = both ? static_cast<double>(far) / both : 0.0;
-  return e;
-}
-
-double Rmse(const std::vector<float>& a, const std::vector<float>& b)
-{
-  double sum = 0;
-  for (std::size_t k = 0; k < a.size(); ++k)
-  {
-    sum += (a[k] - b[k]) * (a[k] - b[k]);
-  }
-  return std::sqrt(sum / std::max<std::size_t>(1, a.size()));
-}
+using mt::test::CompareDepthImages;
+using mt::test::Rmse;
 
 std::string Percent(double share)
 {
@@ -379,7 +335,8 @@ void SurfaceSection(const mtBenchOptions& options, std::ostream& log, std::ostre
         warm += window.Frame() / 3;
         trace += ours->GetLastTraceSeconds() / 3;
       }
-      const ImageErrors e = CompareDepths(camera, glDepth, window.Depth(), 1e-3 * size);
+      const mt::test::DepthImageDifference e =
+        CompareDepthImages(camera, glDepth, window.Depth(), 1e-3 * size);
       md << "| " << spec.Name << " | " << triangles << " | matrix tree ray cast ("
          << ours->GetLastBackendUsed() << ") | " << Fixed(first, 3) << " | " << Fixed(warm, 3)
          << " | " << Fixed(trace, 3) << " | " << Percent(e.Silhouette) << " | " << Percent(e.Depth)
@@ -431,7 +388,8 @@ void SurfaceSection(const mtBenchOptions& options, std::ostream& log, std::ostre
     }
 #ifdef MATRIXTREE_WITH_EMBREE
     const EmbreeResult embree = EmbreePrimaryRays(surface, window.Renderer, width, height);
-    const ImageErrors e = CompareDepths(camera, glDepth, embree.Depth, 1e-3 * size);
+    const mt::test::DepthImageDifference e =
+      CompareDepthImages(camera, glDepth, embree.Depth, 1e-3 * size);
     md << "| " << spec.Name << " | " << triangles << " | Embree 3 rtcIntersect1 (all cores) | "
        << Fixed(embree.BuildSeconds + embree.TraceSeconds, 3) << " | "
        << Fixed(embree.TraceSeconds, 3) << " | " << Fixed(embree.TraceSeconds, 3) << " | "

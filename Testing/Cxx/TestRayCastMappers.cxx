@@ -4,6 +4,7 @@
 // actors; the exact volume mode against vtkUnstructuredGridVolumeRayCastMapper (Bunyk, with
 // VTK's linear ray integrator) within a stated RMSE and the fixed-step mode converging to it;
 // rebuilds only on change; clear errors; progress and abort.
+#include "mtImageMeasures.h"
 #include "mtTestSupport.h"
 
 #include "vtkActor.h"
@@ -119,47 +120,23 @@ void ObliqueView(vtkRenderer* renderer, bool parallel)
   renderer->ResetCameraClippingRange();
 }
 
-// The window depth [0, 1] of the far plane means "no surface".
-bool Covered(float depth)
-{
-  return depth < 1.0f;
-}
+using mt::test::Covered;
+using mt::test::Rmse;
 
-// Linear eye-space depth of a window depth, for comparing depths between renderings.
-double EyeDepth(vtkCamera* camera, double depth)
-{
-  double range[2];
-  camera->GetClippingRange(range);
-  if (camera->GetParallelProjection())
-  {
-    return range[0] + depth * (range[1] - range[0]);
-  }
-  const double z = 2.0 * depth - 1.0;
-  return 2.0 * range[0] * range[1] / (range[1] + range[0] - z * (range[1] - range[0]));
-}
-
+// Coverage and depth agreement of two depth buffers of one view (1 = every pixel agrees).
 struct Agreement
 {
-  double Silhouette = 0; // share of pixels where both agree on covered / not covered
-  double Depth = 0;      // share of covered-by-both pixels whose eye depths agree
+  double Silhouette = 0;
+  double Depth = 0;
 };
 
 Agreement Compare(
   vtkCamera* camera, const std::vector<float>& a, const std::vector<float>& b, double tolerance)
 {
-  long long same = 0, both = 0, close = 0;
-  for (std::size_t k = 0; k < a.size(); ++k)
-  {
-    same += Covered(a[k]) == Covered(b[k]);
-    if (Covered(a[k]) && Covered(b[k]))
-    {
-      ++both;
-      close += std::abs(EyeDepth(camera, a[k]) - EyeDepth(camera, b[k])) <= tolerance;
-    }
-  }
+  const mt::test::DepthImageDifference d = mt::test::CompareDepthImages(camera, a, b, tolerance);
   Agreement r;
-  r.Silhouette = static_cast<double>(same) / a.size();
-  r.Depth = both ? static_cast<double>(close) / both : 0.0;
+  r.Silhouette = 1.0 - d.Silhouette;
+  r.Depth = d.BothCovered ? 1.0 - d.Depth : 0.0; // nothing covered in both agrees on nothing
   return r;
 }
 
@@ -547,15 +524,6 @@ struct VolumeScene
   }
 };
 
-double Rmse(const std::vector<float>& a, const std::vector<float>& b)
-{
-  double sum = 0;
-  for (std::size_t k = 0; k < a.size(); ++k)
-  {
-    sum += (a[k] - b[k]) * (a[k] - b[k]);
-  }
-  return std::sqrt(sum / a.size());
-}
 } // namespace
 
 // Known quirk of the reference, not of our mapper: in one process, after other rendering tests
