@@ -182,6 +182,23 @@ bool ClassifyScene(const std::string& name, vtkDataSet* data, Scene& scene, std:
 
 //------------------------------------------------------------------------------
 // Queries.
+// The exact reference's cell of every point (-1 outside), over all cores.
+std::vector<vtkIdType> ExactCells(
+  const mt::test::ExactPointReference& reference, const std::vector<double>& points)
+{
+  const long long n = static_cast<long long>(points.size() / 3);
+  std::vector<vtkIdType> cells(n);
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        cells[i] = reference.Locate(&points[3 * i]);
+      }
+    });
+  return cells;
+}
+
 std::vector<double> RandomPoints(vtkDataSet* data, long long n, unsigned seed)
 {
   double b[6];
@@ -880,16 +897,7 @@ struct Report
     }
     for (Workload& w : workloads)
     {
-      const long long n = static_cast<long long>(w.Points.size() / 3);
-      w.Expected.resize(n);
-      vtkSMPTools::For(0, n,
-        [&](vtkIdType b, vtkIdType e)
-        {
-          for (vtkIdType i = b; i < e; ++i)
-          {
-            w.Expected[i] = reference.Locate(&w.Points[3 * i]);
-          }
-        });
+      w.Expected = ExactCells(reference, w.Points);
     }
     // Every setting runs all workloads on one build; FLOAT32 and ADAPTIVE share the build.
     // On the largest scenes FLOAT64 (its own build, without the float margin) runs for the
@@ -1013,15 +1021,7 @@ struct Report
     const std::vector<double> points =
       RandomPoints(s.Volume, this->Scaled(this->Options.Points / 2), 5);
     const long long n = static_cast<long long>(points.size() / 3);
-    std::vector<vtkIdType> expected(n);
-    vtkSMPTools::For(0, n,
-      [&](vtkIdType b, vtkIdType e)
-      {
-        for (vtkIdType i = b; i < e; ++i)
-        {
-          expected[i] = reference.Locate(&points[3 * i]);
-        }
-      });
+    const std::vector<vtkIdType> expected = ExactCells(reference, points);
     this->Sweeps << "### Leaf budget and height (" << s.Name << ", octree, host, " << n
                  << " random points)\n\n| precision | leaf budget | max height | height | build s "
                     "| bytes | Mqueries/s | misclassified | wrong cells | tests/query "
@@ -1159,15 +1159,7 @@ struct Report
       {
         const std::vector<double>& points = kind.second;
         const long long n = static_cast<long long>(points.size() / 3);
-        std::vector<vtkIdType> expected(n);
-        vtkSMPTools::For(0, n,
-          [&](vtkIdType b, vtkIdType e)
-          {
-            for (vtkIdType i = b; i < e; ++i)
-            {
-              expected[i] = reference.Locate(&points[3 * i]);
-            }
-          });
+        const std::vector<vtkIdType> expected = ExactCells(reference, points);
         rows.emplace_back(s.Name + " | " + kind.first + " | " + std::to_string(n),
           std::map<std::string, std::string>());
         auto& cellsOf = rows.back().second;
