@@ -34,8 +34,8 @@ struct mtMatrixTreeSettings
   int BlockBits = 3;                    // blocks of (1 << BlockBits)^3 entries (8^3)
   int SuperBits = 3;                    // directory tables of (1 << SuperBits)^3 slots
   int MaxTopDirectoryEntries = 1 << 15; // a larger top directory becomes sparse in turn
-  double Margin = 0.0;                  // node boxes are enlarged by this many cells (0: automatic)
-  bool FloatQueries = true; // the margin also covers float local coordinates of query points
+  double Margin = 0.0;      // triangles: node boxes are enlarged by this many cells (0: automatic)
+  bool FloatQueries = true; // triangles: the margin also covers float local coordinates of rays
 };
 
 /** Seconds per build step (the poster's breakdown), summed over levels. */

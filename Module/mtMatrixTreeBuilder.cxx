@@ -37,7 +37,7 @@
 #include "mtMatrixTreeBuilder.h"
 
 #include "mtBuildSource.h"
-#include "mtHostSort.h"
+#include "mtHostPrimitives.h"
 #include "mtOpenCL.h"
 #include "mtOpenCLPrimitives.h"
 
@@ -58,14 +58,8 @@
 namespace
 {
 //==============================================================================
-// The passes: the name of the kernel, the host's per-item function, and what the host may
-// prefetch for item i (in range) while it works on an earlier one (by default nothing).
-#define MT_PASS_PREFETCH_NOTHING                                                                   \
-  template <typename... A>                                                                         \
-  static void Prefetch(mt_i64, A...)                                                               \
-  {                                                                                                \
-  }
-#define MT_PASS_WITH(NAME, PREFETCH)                                                               \
+// The passes: the name of the kernel and the host's per-item function.
+#define MT_PASS(NAME)                                                                              \
   struct NAME                                                                                      \
   {                                                                                                \
     static constexpr const char* Kernel = "mt" #NAME "Kernel";                                     \
@@ -74,40 +68,27 @@ namespace
     {                                                                                              \
       mt::f64::mt##NAME(i, a...);                                                                  \
     }                                                                                              \
-    PREFETCH                                                                                       \
   }
-#define MT_PASS(NAME) MT_PASS_WITH(NAME, MT_PASS_PREFETCH_NOTHING)
-// The child-mask pass reads each candidate's primitive from a random place (pairs are sorted by
-// node): on the host that load was most of the pass (perf), so the vertices are fetched ahead.
-#define MT_PASS_PREFETCH_PRIMITIVE                                                                 \
-  template <typename L, typename... Rest>                                                          \
-  static void Prefetch(mt_i64 c, L, L, int, const double* geometry, int n, double, int, int,       \
-    const mt_u32* candidates, const mt_u32*, const mt_u32* values, Rest...)                        \
-  {                                                                                                \
-    const double* g = geometry + static_cast<mt_i64>(3 * n) * values[candidates[c]];               \
-    __builtin_prefetch(g);                                                                         \
-    __builtin_prefetch(g + 3 * n - 1);                                                             \
-  }
-MT_PASS(PassCountRoots);
-MT_PASS(PassEmitRoots);
+MT_PASS(PassCountStart);
+MT_PASS(PassEmitStart);
 MT_PASS(PassSegmentFlags);
 MT_PASS(PassSegmentIndex);
 MT_PASS(PassSegmentStarts);
 MT_PASS(PassNodeCounts);
+MT_PASS(PassKeyNodes);
+MT_PASS(PassAncestorKeys);
+MT_PASS(PassUniqueKeys);
+MT_PASS(PassNodeKeys);
+MT_PASS(PassScatterSlots);
+MT_PASS(PassWriteInner);
 MT_PASS(PassClassify);
 MT_PASS(PassSlots);
 MT_PASS(PassWriteDirectory);
 MT_PASS(PassWriteNodes);
-MT_PASS(PassCandidateFlags);
-MT_PASS(PassRootInfo);
-MT_PASS(PassChildInfo);
 MT_PASS(PassChooseSplit);
-MT_PASS_WITH(PassChildMask, MT_PASS_PREFETCH_PRIMITIVE);
+MT_PASS(PassChildMasks);
 MT_PASS(PassEmitChildren);
 #undef MT_PASS
-#undef MT_PASS_WITH
-#undef MT_PASS_PREFETCH_NOTHING
-#undef MT_PASS_PREFETCH_PRIMITIVE
 
 // The shared types of one precision.
 template <typename Real>
@@ -116,11 +97,13 @@ template <>
 struct Types<double>
 {
   using Level = mt::f64::mtTreeLevel;
+  using Membership = mt::f64::mtMembership;
 };
 template <>
 struct Types<float>
 {
   using Level = mt::f32::mtTreeLevel;
+  using Membership = mt::f32::mtMembership;
 };
 
 template <typename Real>
@@ -145,8 +128,16 @@ typename Types<Real>::Level ConvertLevel(const mtMatrixTree::Level& in)
 
 using Clock = std::chrono::steady_clock;
 
+// The capacity a working array gets when it must grow: room for the same build with a quarter
+// more items (a deforming mesh rebuilt per frame then allocates nothing), and a few thousand for
+// the small arrays, whose sizes jump by whole blocks and tables.
+std::size_t GrownCapacity(std::size_t n)
+{
+  return n + n / 4 + 4096;
+}
+
 //==============================================================================
-// Host executor: std::vector arrays, vtkSMPTools loops, serial scans, a stable radix sort.
+// Host executor: std::vector arrays, vtkSMPTools loops, the host primitives (mtHostPrimitives).
 class HostExecutor
 {
 public:
@@ -160,7 +151,7 @@ public:
     if (slot.capacity() < n)
     {
       ++this->Allocations;
-      slot.reserve(n + n / 4);
+      slot.reserve(GrownCapacity(n));
     }
     slot.resize(n);
     return slot;
@@ -206,13 +197,8 @@ public:
     vtkSMPTools::For(0, static_cast<vtkIdType>(n),
       [&](vtkIdType begin, vtkIdType end)
       {
-        constexpr vtkIdType ahead = 16;
         for (vtkIdType i = begin; i < end; ++i)
         {
-          if (i + ahead < end)
-          {
-            Pass::Prefetch(static_cast<mt_i64>(i + ahead), HostArgument(args)...);
-          }
           Pass::Host(static_cast<mt_i64>(i), HostArgument(args)...);
         }
       });
@@ -220,32 +206,29 @@ public:
 
   mt_u64 Scan(Array<mt_u32>& in, Array<mt_u32>& out, std::size_t n)
   {
-    mt_u64 total = 0;
-    for (std::size_t i = 0; i < n; ++i)
+    const mt_u64 total = mtHostExclusiveScan(in.data(), out.data(), n);
+    if (total > std::numeric_limits<mt_u32>::max())
     {
-      const mt_u32 value = in[i];
-      out[i] = static_cast<mt_u32>(total);
-      total += value;
+      throw std::runtime_error("the matrix tree build counts more than 2^32 - 1 items at once");
     }
     return total;
   }
 
   std::size_t Compact(Array<mt_u32>& flags, Array<mt_u32>& out, std::size_t n)
   {
-    std::size_t count = 0;
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      if (flags[i])
-      {
-        out[count++] = static_cast<mt_u32>(i);
-      }
-    }
-    return count;
+    return mtHostCompact(flags.data(), out.data(), n);
   }
 
   void Sort(Array<mt_u64>& keys, Array<mt_u32>& values, std::size_t n, int bits)
   {
-    mtHostRadixSort(keys.data(), values.data(), n, bits, this->ScratchKeys, this->ScratchValues);
+    if (this->ScratchKeys.size() < n)
+    {
+      ++this->Allocations;
+      this->ScratchKeys.resize(GrownCapacity(n));
+      this->ScratchValues.resize(GrownCapacity(n));
+    }
+    mtHostRadixSort(
+      keys.data(), values.data(), this->ScratchKeys.data(), this->ScratchValues.data(), n, bits);
   }
 
   void Finish() {}
@@ -262,8 +245,9 @@ private:
     return a.data();
   }
   template <typename T,
-    typename =
-      std::enable_if_t<!std::is_class<T>::value || std::is_same<T, mt::f64::mtTreeLevel>::value>>
+    typename = std::enable_if_t<!std::is_class<T>::value ||
+      std::is_same<std::remove_const_t<T>, mt::f64::mtTreeLevel>::value ||
+      std::is_same<std::remove_const_t<T>, mt::f64::mtMembership>::value>>
   static T HostArgument(T& value)
   {
     return value;
@@ -271,6 +255,7 @@ private:
 
   template <typename T>
   std::map<std::string, std::vector<T>>& Pool();
+  std::map<std::string, std::vector<mt_u8>> PoolU8;
   std::map<std::string, std::vector<mt_u32>> PoolU32;
   std::map<std::string, std::vector<mt_i32>> PoolI32;
   std::map<std::string, std::vector<mt_u64>> PoolU64;
@@ -278,6 +263,11 @@ private:
   std::map<std::string, std::vector<float>> PoolFloat;
 };
 
+template <>
+std::map<std::string, std::vector<mt_u8>>& HostExecutor::Pool<mt_u8>()
+{
+  return this->PoolU8;
+}
 template <>
 std::map<std::string, std::vector<mt_u32>>& HostExecutor::Pool<mt_u32>()
 {
@@ -334,7 +324,7 @@ public:
     if (slot.Capacity < n || slot.Capacity == 0)
     {
       ++this->Allocations;
-      slot.Capacity = std::max<std::size_t>(1, n + n / 4);
+      slot.Capacity = GrownCapacity(n);
       slot.Buffer =
         cl::Buffer(this->Device.Context(), CL_MEM_READ_WRITE, sizeof(T) * slot.Capacity);
     }
@@ -446,6 +436,7 @@ private:
   mtOpenCLPrimitives Primitives;
   cl::Program Program;
   std::map<std::string, cl::Kernel> Kernels;
+  std::map<std::string, DeviceArray<mt_u8>> PoolU8;
   std::map<std::string, DeviceArray<mt_u32>> PoolU32;
   std::map<std::string, DeviceArray<mt_i32>> PoolI32;
   std::map<std::string, DeviceArray<mt_u64>> PoolU64;
@@ -453,6 +444,11 @@ private:
   std::map<std::string, DeviceArray<float>> PoolFloat;
 };
 
+template <>
+std::map<std::string, DeviceArray<mt_u8>>& DeviceExecutor::Pool<mt_u8>()
+{
+  return this->PoolU8;
+}
 template <>
 std::map<std::string, DeviceArray<mt_u32>>& DeviceExecutor::Pool<mt_u32>()
 {
@@ -486,13 +482,16 @@ class Pipeline
 {
 public:
   using Level = typename Types<Real>::Level;
+  using Membership = typename Types<Real>::Membership;
   template <typename T>
   using Array = typename Executor::template Array<T>;
 
-  Pipeline(Executor& executor, mtMatrixTree& tree, const mtMatrixTreeSettings& settings)
+  Pipeline(
+    Executor& executor, mtMatrixTree& tree, const mtMatrixTreeSettings& settings, int startLevel)
     : X(executor)
     , Tree(tree)
     , Settings(settings)
+    , StartLevel(startLevel)
   {
   }
 
@@ -507,6 +506,7 @@ public:
     const int window = this->Tree.Kind == MT_OCTREE ? 1 : 3;
     const mt_u32 budget = static_cast<mt_u32>(this->Tree.LeafBudget);
     const int kind = this->Tree.Kind;
+    const bool floatBuild = std::is_same<Real, float>::value;
 
     auto time = [&](int step, auto&& work)
     {
@@ -523,59 +523,71 @@ public:
       this->Tree.Times.Upload = std::chrono::duration<double>(Clock::now() - t0).count();
     }
 
-    // Level 0: the root cells each primitive meets.
-    Level root;
-    Real margin;
+    // The start level: the cells each primitive meets, as (key, primitive) pairs sorted by key.
+    const int l0 = this->StartLevel;
+    Level startLevel;
+    Membership m;
     time(1,
       [&]
       {
         this->AssignTopOffsets();
-        root = ConvertLevel<Real>(this->Tree.Levels[0]);
-        margin = static_cast<Real>(mtMatrixTreeBuilder::LevelMargin(this->Tree, 0, this->Settings));
+        startLevel = ConvertLevel<Real>(this->Tree.Levels[l0]);
+        m = this->LevelMembership(l0, floatBuild);
       });
     int cur = 0; // the arrays of the current level are "<name>.<cur>", of the next "<name>.<1-cur>"
     Array<mt_u32>& counts = this->X.template Get<mt_u32>("counts", primitives);
     Array<mt_u32>& offsets = this->X.template Get<mt_u32>("offsets", primitives);
     time(
-      2, [&] { this->X.template Run<PassCountRoots>(primitives, root, geo, n, margin, counts); });
+      2, [&] { this->X.template Run<PassCountStart>(primitives, startLevel, geo, n, m, counts); });
     mt_u64 pairs = 0;
     time(3, [&] { pairs = this->X.Scan(counts, offsets, primitives); });
     this->CheckPairs(pairs);
-    Array<mt_u64>* keys = &this->X.template Get<mt_u64>(Name("keys", cur), pairs);
-    Array<mt_u32>* values = &this->X.template Get<mt_u32>(Name("values", cur), pairs);
+    Array<mt_u64>& keys = this->X.template Get<mt_u64>("startKeys", pairs);
+    Array<mt_u32>* values = &this->X.template Get<mt_u32>(Name("pairs", cur), pairs);
     time(6,
       [&]
       {
-        this->X.template Run<PassEmitRoots>(
-          primitives, root, geo, n, margin, b, s, offsets, *keys, *values);
+        this->X.template Run<PassEmitStart>(
+          primitives, startLevel, geo, n, m, b, s, offsets, keys, *values);
       });
-    time(7, [&] { this->X.Sort(*keys, *values, pairs, this->KeyBits(0)); });
-    std::size_t nodes = this->MakeNodes(0, cur, *keys, pairs);
-    this->Allocate(0, cur, nodes);
-    time(1,
-      [&]
-      {
-        Array<mt_u64>& nodeKeys = this->X.template Get<mt_u64>(Name("nodeKeys", cur), nodes);
-        Array<mt_u32>& history = this->X.template Get<mt_u32>(Name("history", cur), 3 * nodes);
-        Array<Real>& boxes = this->X.template Get<Real>(Name("boxes", cur), 6 * nodes);
-        this->X.template Run<PassRootInfo>(nodes, root, nodeKeys, b, s, history, boxes);
-      });
+    time(7, [&] { this->X.Sort(keys, *values, pairs, this->KeyBits(l0)); });
+    std::size_t nodes = this->MakeNodes(cur, keys, pairs);
 
-    for (int l = 0;; ++l)
+    // The levels above the start level: the ancestors of its nodes, all inner nodes.
+    Array<mt_u64>& startNodeKeys = this->X.template Get<mt_u64>("startNodeKeys", nodes);
+    {
+      Array<mt_i32>& index = this->X.template Get<mt_i32>(Name("index", cur), 3 * nodes);
+      Array<mt_u32>& history = this->X.template Get<mt_u32>(Name("history", cur), 3 * nodes);
+      Array<Real>& boxes = this->X.template Get<Real>(Name("boxes", cur), 6 * nodes);
+      time(1,
+        [&]
+        {
+          this->X.template Run<PassKeyNodes>(
+            nodes, startLevel, startNodeKeys, b, s, index, history, boxes);
+        });
+      for (int l = 0; l < l0; ++l)
+      {
+        this->EncodeAncestors(l, l0, index, nodes);
+      }
+      Array<mt_i32>& slots = this->X.template Get<mt_i32>(Name("slots", cur), nodes);
+      this->Allocate(l0, startNodeKeys, nodes, slots);
+    }
+
+    for (int l = l0;; ++l)
     {
       Level level = ConvertLevel<Real>(this->Tree.Levels[l]);
       Array<mt_u32>& nodeCounts = this->X.template Get<mt_u32>(Name("counts", cur), nodes);
       Array<mt_u32>& history = this->X.template Get<mt_u32>(Name("history", cur), 3 * nodes);
       Array<mt_u32>& first = this->X.template Get<mt_u32>(Name("first", cur), nodes);
-      Array<mt_u64>& nodeKeys = this->X.template Get<mt_u64>(Name("nodeKeys", cur), nodes);
+      Array<mt_i32>& index = this->X.template Get<mt_i32>(Name("index", cur), 3 * nodes);
       Array<mt_i32>& slots = this->X.template Get<mt_i32>(Name("slots", cur), nodes);
       Array<Real>& boxes = this->X.template Get<Real>(Name("boxes", cur), 6 * nodes);
-      Array<mt_u32>& split = this->X.template Get<mt_u32>(Name("split", cur), nodes);
+      Array<mt_u32>& split = this->X.template Get<mt_u32>("split", nodes);
       Array<mt_u32>& leafFlags = this->X.template Get<mt_u32>("leafFlags", nodes);
       Array<mt_u32>& leafSizes = this->X.template Get<mt_u32>("leafSizes", nodes);
       Array<mt_u32>& leafScan = this->X.template Get<mt_u32>("leafScan", nodes);
       Array<mt_u32>& itemScan = this->X.template Get<mt_u32>("itemScan", nodes);
-      Array<Real>& nodeSplits = this->X.template Get<Real>(Name("nodeSplits", cur), nodes);
+      Array<Real>& nodeSplits = this->X.template Get<Real>("nodeSplits", nodes);
 
       // Step 9: leaf or split, then the entries.
       mt_u64 leaves = 0, items = 0;
@@ -614,59 +626,52 @@ public:
         break;
       }
 
-      // Step 2: the candidates (the pairs of the nodes being split) and the children they meet.
+      // Step 2: for the pairs of the nodes being split, the children that list their primitive.
       const int nxt = 1 - cur;
       Level child = ConvertLevel<Real>(this->Tree.Levels[l + 1]);
-      const Real childMargin =
-        static_cast<Real>(mtMatrixTreeBuilder::LevelMargin(this->Tree, l + 1, this->Settings));
-      Array<mt_u32>& nodeOf = this->X.template Get<mt_u32>("nodeOf", pairs);
-      Array<mt_u32>& flags = this->X.template Get<mt_u32>("pairFlags", pairs);
-      Array<mt_u32>& candidates = this->X.template Get<mt_u32>("candidates", pairs);
-      std::size_t numCandidates = 0;
-      Array<mt_u32>& masks = this->X.template Get<mt_u32>("masks", pairs);
-      Array<mt_u32>& childCounts = this->X.template Get<mt_u32>("childCounts", pairs);
-      Array<mt_u32>& childOffsets = this->X.template Get<mt_u32>("childOffsets", pairs);
+      const Membership childMembership = this->LevelMembership(l + 1, floatBuild);
+      Array<mt_u8>& masks = this->X.template Get<mt_u8>("masks", pairs);
+      Array<mt_u32>& childPairs = this->X.template Get<mt_u32>("childPairs", nodes);
+      Array<mt_u32>& childNodes = this->X.template Get<mt_u32>("childNodes", nodes);
+      Array<mt_u32>& childPairOffsets = this->X.template Get<mt_u32>("childPairOffsets", nodes);
+      Array<mt_u32>& childNodeOffsets = this->X.template Get<mt_u32>("childNodeOffsets", nodes);
       time(2,
         [&]
         {
-          this->X.template Run<PassCandidateFlags>(pairs, nodeOf, split, flags);
-          numCandidates = this->X.Compact(flags, candidates, pairs);
-          this->X.template Run<PassChildMask>(numCandidates, level, child, kind, geo, n,
-            childMargin, b, s, candidates, nodeOf, *values, nodeKeys, boxes, nodeSplits, masks,
-            childCounts);
+          this->X.template Run<PassChildMasks>(nodes, level, child, kind, geo, n, childMembership,
+            split, index, boxes, nodeSplits, first, nodeCounts, *values, masks, childPairs,
+            childNodes);
         });
-      mt_u64 childPairs = 0;
-      time(3, [&] { childPairs = this->X.Scan(childCounts, childOffsets, numCandidates); });
-      this->CheckPairs(childPairs);
-      Array<mt_u64>* childKeys = &this->X.template Get<mt_u64>(Name("keys", nxt), childPairs);
-      Array<mt_u32>* childValues = &this->X.template Get<mt_u32>(Name("values", nxt), childPairs);
+      mt_u64 nextPairs = 0, nextNodes = 0;
+      time(3,
+        [&]
+        {
+          nextPairs = this->X.Scan(childPairs, childPairOffsets, nodes);
+          nextNodes = this->X.Scan(childNodes, childNodeOffsets, nodes);
+        });
+      this->CheckPairs(nextPairs);
+      // Step 6: the children, with their pairs in order (no sort: see mtSharedBuild.h).
+      const std::size_t childCount = static_cast<std::size_t>(nextNodes);
+      Array<mt_u32>& outPairs = this->X.template Get<mt_u32>(Name("pairs", nxt), nextPairs);
+      Array<mt_i32>& outIndex = this->X.template Get<mt_i32>(Name("index", nxt), 3 * childCount);
+      Array<mt_u32>& outFirst = this->X.template Get<mt_u32>(Name("first", nxt), childCount);
+      Array<mt_u32>& outCounts = this->X.template Get<mt_u32>(Name("counts", nxt), childCount);
+      Array<mt_u32>& outHistory =
+        this->X.template Get<mt_u32>(Name("history", nxt), 3 * childCount);
+      Array<Real>& outBoxes = this->X.template Get<Real>(Name("boxes", nxt), 6 * childCount);
       time(6,
         [&]
         {
-          this->X.template Run<PassEmitChildren>(numCandidates, level, child, b, s, candidates,
-            nodeOf, *values, nodeKeys, masks, childOffsets, *childKeys, *childValues);
+          this->X.template Run<PassEmitChildren>(nodes, level, child, kind, split, index, boxes,
+            nodeSplits, first, nodeCounts, history, *values, masks, childPairOffsets,
+            childNodeOffsets, outIndex, outFirst, outCounts, outHistory, outBoxes, outPairs);
         });
-      time(7, [&] { this->X.Sort(*childKeys, *childValues, childPairs, this->KeyBits(l + 1)); });
-      const std::size_t childNodes = this->MakeNodes(l + 1, nxt, *childKeys, childPairs);
-      this->Allocate(l + 1, nxt, childNodes);
-      time(1,
-        [&]
-        {
-          Array<mt_u64>& childNodeKeys =
-            this->X.template Get<mt_u64>(Name("nodeKeys", nxt), childNodes);
-          Array<mt_u32>& childHistory =
-            this->X.template Get<mt_u32>(Name("history", nxt), 3 * childNodes);
-          Array<Real>& childBoxes = this->X.template Get<Real>(Name("boxes", nxt), 6 * childNodes);
-          const mt_i64 parents = static_cast<mt_i64>(nodes);
-          this->X.template Run<PassChildInfo>(childNodes, level, child, kind, childNodeKeys,
-            nodeKeys, parents, nodeCounts, history, boxes, nodeSplits, b, s, childHistory,
-            childBoxes);
-        });
+      this->EncodeLevel(
+        l + 1, outIndex, childCount, this->X.template Get<mt_i32>(Name("slots", nxt), childCount));
       cur = nxt;
-      keys = childKeys;
-      values = childValues;
-      pairs = childPairs;
-      nodes = childNodes;
+      values = &outPairs;
+      pairs = nextPairs;
+      nodes = childCount;
     }
     this->Tree.Times.Total = std::chrono::duration<double>(Clock::now() - start).count();
   }
@@ -685,6 +690,18 @@ private:
         " (node, primitive) pairs at one level, more than 2^32 - 1; lower MaxHeight or raise "
         "the leaf budget");
     }
+  }
+
+  Membership LevelMembership(int l, bool floatBuild) const
+  {
+    const mtMatrixTreeBuilder::MembershipRule rule =
+      mtMatrixTreeBuilder::LevelMembership(this->Tree, l, this->Settings, floatBuild);
+    Membership m;
+    m.Margin = static_cast<Real>(rule.Margin);
+    m.Pad = static_cast<Real>(rule.Pad);
+    m.Open = rule.Open ? 1 : 0;
+    m.Pad0 = 0;
+    return m;
   }
 
   // Significant bits of the level's keys.
@@ -710,21 +727,17 @@ private:
     }
   }
 
-  // Step 8: the node list of a level from its sorted pairs.
-  std::size_t MakeNodes(int l, int set, Array<mt_u64>& keys, mt_u64 pairs)
+  // Step 8: the nodes of the start level from its sorted pairs (keys into "startNodeKeys").
+  std::size_t MakeNodes(int set, Array<mt_u64>& keys, mt_u64 pairs)
   {
-    std::size_t nodes = 0;
     const auto t0 = Clock::now();
     Array<mt_u32>& flags = this->X.template Get<mt_u32>("pairFlags", pairs);
     Array<mt_u32>& scan = this->X.template Get<mt_u32>("pairScan", pairs);
-    Array<mt_u32>& nodeOf = this->X.template Get<mt_u32>("nodeOf", pairs);
-    const int zero = 0;
-    int shift = zero;
+    int shift = 0;
     this->X.template Run<PassSegmentFlags>(pairs, keys, shift, flags);
-    nodes = static_cast<std::size_t>(this->X.Scan(flags, scan, pairs));
-    this->X.template Run<PassSegmentIndex>(pairs, flags, scan, nodeOf);
+    const std::size_t nodes = static_cast<std::size_t>(this->X.Scan(flags, scan, pairs));
     Array<mt_u32>& first = this->X.template Get<mt_u32>(Name("first", set), nodes);
-    Array<mt_u64>& nodeKeys = this->X.template Get<mt_u64>(Name("nodeKeys", set), nodes);
+    Array<mt_u64>& nodeKeys = this->X.template Get<mt_u64>("startNodeKeys", nodes);
     Array<mt_u32>& counts = this->X.template Get<mt_u32>(Name("counts", set), nodes);
     this->X.template Run<PassSegmentStarts>(pairs, flags, scan, keys, first, nodeKeys);
     mt_i64 numNodes = static_cast<mt_i64>(nodes);
@@ -732,18 +745,63 @@ private:
     this->X.template Run<PassNodeCounts>(nodes, first, numNodes, numPairs, counts);
     this->X.Finish();
     this->Tree.Times.Step[7] += std::chrono::duration<double>(Clock::now() - t0).count();
-    (void)l;
     return nodes;
   }
 
-  // Steps 4 and 5: blocks and directory tables of a level, the directory, the nodes' slots.
-  void Allocate(int l, int set, std::size_t nodes)
+  // The encoder: the blocks of level l for its nodes (their indices in any order), and each
+  // node's slot.
+  void EncodeLevel(int l, Array<mt_i32>& index, std::size_t nodes, Array<mt_i32>& slots)
+  {
+    const int b = this->Tree.BlockBits;
+    const int s = this->Tree.SuperBits;
+    Level level = ConvertLevel<Real>(this->Tree.Levels[l]);
+    Array<mt_u64>& keys = this->X.template Get<mt_u64>("encodeKeys", nodes);
+    Array<mt_u32>& order = this->X.template Get<mt_u32>("encodeOrder", nodes);
+    Array<mt_i32>& sortedSlots = this->X.template Get<mt_i32>("encodeSlots", nodes);
+    const auto t0 = Clock::now();
+    this->X.template Run<PassNodeKeys>(nodes, level, index, b, s, keys, order);
+    this->X.Sort(keys, order, nodes, this->KeyBits(l));
+    this->X.Finish();
+    this->Tree.Times.Step[6] += std::chrono::duration<double>(Clock::now() - t0).count();
+    this->Allocate(l, keys, nodes, sortedSlots);
+    this->X.template Run<PassScatterSlots>(nodes, order, sortedSlots, slots);
+  }
+
+  // The encoder for a level above the start level: its nodes are the ancestors of the start
+  // level's nodes (`index`), all inner.
+  void EncodeAncestors(int l, int startLevel, Array<mt_i32>& index, std::size_t startNodes)
+  {
+    const int b = this->Tree.BlockBits;
+    const int s = this->Tree.SuperBits;
+    Level level = ConvertLevel<Real>(this->Tree.Levels[startLevel]);
+    Level ancestor = ConvertLevel<Real>(this->Tree.Levels[l]);
+    Array<mt_u64>& keys = this->X.template Get<mt_u64>("encodeKeys", startNodes);
+    Array<mt_u32>& order = this->X.template Get<mt_u32>("encodeOrder", startNodes);
+    Array<mt_u32>& flags = this->X.template Get<mt_u32>("pairFlags", startNodes);
+    Array<mt_u32>& scan = this->X.template Get<mt_u32>("pairScan", startNodes);
+    this->X.template Run<PassAncestorKeys>(startNodes, level, ancestor, index, b, s, keys, order);
+    this->X.Sort(keys, order, startNodes, this->KeyBits(l));
+    int shift = 0;
+    this->X.template Run<PassSegmentFlags>(startNodes, keys, shift, flags);
+    const std::size_t nodes = static_cast<std::size_t>(this->X.Scan(flags, scan, startNodes));
+    Array<mt_u64>& unique = this->X.template Get<mt_u64>("ancestorKeys", nodes);
+    this->X.template Run<PassUniqueKeys>(startNodes, keys, flags, scan, unique);
+    Array<mt_i32>& slots = this->X.template Get<mt_i32>("ancestorSlots", nodes);
+    this->Allocate(l, unique, nodes, slots);
+    Array<mt_i32>& levelNodes = this->X.template Existing<mt_i32>(Name("out.nodes", l));
+    this->X.template Run<PassWriteInner>(nodes, slots, levelNodes);
+    this->LevelLeaves.push_back(0);
+    this->LevelItems.push_back(0);
+  }
+
+  // Steps 4 and 5: blocks and directory tables of level l for its nodes' sorted keys, the
+  // directory, and the nodes' slots (in the keys' order).
+  void Allocate(int l, Array<mt_u64>& nodeKeys, std::size_t nodes, Array<mt_i32>& slots)
   {
     const int b = this->Tree.BlockBits;
     const int s = this->Tree.SuperBits;
     Level level = ConvertLevel<Real>(this->Tree.Levels[l]);
     const int depthCount = level.DirectoryDepth;
-    Array<mt_u64>& nodeKeys = this->X.template Get<mt_u64>(Name("nodeKeys", set), nodes);
     std::vector<Array<mt_u32>*> flags(depthCount), units(depthCount);
     std::vector<std::size_t> counts(depthCount);
     auto t0 = Clock::now();
@@ -800,7 +858,6 @@ private:
       this->X.template Run<PassWriteDirectory>(nodes, level, nodeKeys, d, *flags[depth],
         *units[depth], parentIndex, unitBase, parentLocalBase, b, s, directory, levelTables);
     }
-    Array<mt_i32>& slots = this->X.template Get<mt_i32>(Name("slots", set), nodes);
     int blockBits = b;
     this->X.template Run<PassSlots>(nodes, nodeKeys, *units[0], blockBits, slots);
     this->X.Finish();
@@ -860,6 +917,7 @@ private:
   Executor& X;
   mtMatrixTree& Tree;
   const mtMatrixTreeSettings& Settings;
+  const int StartLevel;
   std::vector<std::size_t> LevelBlocks, LevelTables, LevelTop, LevelLeaves, LevelItems;
   std::size_t TotalBlocks = 0, TotalTables = 0, TotalLeaves = 0, TotalItems = 0;
 };
@@ -956,17 +1014,89 @@ int mtMatrixTreeBuilder::AutomaticHeight(const double* vertices, std::size_t num
 }
 
 //------------------------------------------------------------------------------
-double mtMatrixTreeBuilder::LevelMargin(
-  const mtMatrixTree& tree, int level, const mtMatrixTreeSettings& settings)
+mtMatrixTreeBuilder::MembershipRule mtMatrixTreeBuilder::LevelMembership(
+  const mtMatrixTree& tree, int level, const mtMatrixTreeSettings& settings, bool floatBuild)
 {
-  const double relative = settings.Margin > 0.0 ? settings.Margin : 1.0 / 1024.0;
-  // The local coordinates of query points round by half an ulp of the domain's extent: 2^-24
-  // in float, 2^-53 in double; the overlap tests (in double) are far below that. Eight ulps.
+  // Local coordinates round by half an ulp of the domain's extent (in double; in float when the
+  // build itself runs in float); the overlap tests, computed near the boxes, far less. Eight ulps.
   const double extent = std::max({ tree.Extent[0], tree.Extent[1], tree.Extent[2] });
-  const double ulp = settings.FloatQueries ? std::ldexp(1.0, -24) : std::ldexp(1.0, -53);
-  const double absolute = 8.0 * ulp * extent;
   const auto& size = tree.Levels[level].Grid.CellSize;
-  return relative + absolute / std::min({ size[0], size[1], size[2] });
+  const double cell = std::min({ size[0], size[1], size[2] });
+  const double doublePad = 8.0 * std::ldexp(1.0, -53) * extent;
+  const double floatPad = 8.0 * std::ldexp(1.0, -24) * extent;
+  MembershipRule rule;
+  if (tree.VerticesPerPrimitive == 4 && !floatBuild)
+  {
+    // Tetrahedra: the open box, exactly on its own axes; float queries are certified instead
+    // (mtLocatePointPlanes), so no margin replicates cells.
+    rule.Pad = doublePad;
+    rule.Open = true;
+    return rule;
+  }
+  if (tree.VerticesPerPrimitive == 4)
+  {
+    // A float build rounds the coordinates itself: the closed box, enlarged by that rounding.
+    rule.Margin = floatPad / cell;
+    return rule;
+  }
+  // Triangles: the closed box, enlarged by a fraction of a cell and the rounding of the rays'
+  // float local coordinates (the float traversal may pass a node's corner on the other side).
+  const double relative = settings.Margin > 0.0 ? settings.Margin : 1.0 / 1024.0;
+  const double absolute = settings.FloatQueries || floatBuild ? floatPad : doublePad;
+  rule.Margin = relative + absolute / cell;
+  return rule;
+}
+
+//------------------------------------------------------------------------------
+int mtMatrixTreeBuilder::ChooseStartLevel(const double* vertices, std::size_t numberOfPrimitives,
+  int verticesPerPrimitive, const mtMatrixTree& tree)
+{
+  // General kd-trees choose every split from the primitives below it: they start at the root.
+  if (tree.Kind == MT_GENERAL_KD_TREE || numberOfPrimitives == 0)
+  {
+    return 0;
+  }
+  // The deepest level whose cells the primitives' bounding boxes meet at most twice per
+  // primitive on average, estimated on a sample: the levels above it would be passes over all
+  // pairs that split nearly every node (each level is one more pass), and deeper the pairs
+  // multiply. Subdivision goes on below it where nodes are still over the budget.
+  const int height = tree.GetHeight();
+  std::vector<double> cells(height + 1, 0.0);
+  const std::size_t stride = std::max<std::size_t>(1, numberOfPrimitives / 16384);
+  std::size_t samples = 0;
+  const int n = verticesPerPrimitive;
+  for (std::size_t p = 0; p < numberOfPrimitives; p += stride, ++samples)
+  {
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = hi[a] = vertices[3 * n * p + a] - tree.Origin[a];
+      for (int k = 1; k < n; ++k)
+      {
+        const double x = vertices[3 * (n * p + k) + a] - tree.Origin[a];
+        lo[a] = std::min(lo[a], x);
+        hi[a] = std::max(hi[a], x);
+      }
+    }
+    for (int l = 0; l <= height; ++l)
+    {
+      const auto& grid = tree.Levels[l].Grid;
+      double count = 1.0;
+      for (int a = 0; a < 3; ++a)
+      {
+        const double first = std::floor(lo[a] * grid.InvCellSize[a]);
+        const double last = std::min(std::floor(hi[a] * grid.InvCellSize[a]), grid.Dims[a] - 1.0);
+        count *= std::max(1.0, last - first + 1.0);
+      }
+      cells[l] += count;
+    }
+  }
+  int start = 0;
+  for (int l = 1; l <= height && cells[l] <= 2.0 * static_cast<double>(samples); ++l)
+  {
+    start = l;
+  }
+  return start;
 }
 
 //------------------------------------------------------------------------------
@@ -1015,7 +1145,9 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
   tree.MaxHeight = height;
   tree.LeafBudget =
     settings.LeafBudget > 0 ? settings.LeafBudget : AutomaticLeafBudget(verticesPerPrimitive);
-  tree.Margin = LevelMargin(tree, 0, settings);
+  tree.Margin = LevelMembership(tree, 0, settings, false).Margin;
+
+  const int start = ChooseStartLevel(vertices, numberOfPrimitives, verticesPerPrimitive, tree);
 
   auto localGeometry = [&](auto zero)
   {
@@ -1043,7 +1175,7 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
     }
     HostExecutor& executor = *this->Impl->Host;
     executor.Allocations = 0;
-    Pipeline<HostExecutor, double>(executor, tree, settings).Run(localGeometry(0.0));
+    Pipeline<HostExecutor, double>(executor, tree, settings, start).Run(localGeometry(0.0));
     this->Impl->Allocations = executor.Allocations;
     return;
   }
@@ -1064,11 +1196,11 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
   {
     if (useFloat64)
     {
-      Pipeline<DeviceExecutor, double>(executor, tree, settings).Run(localGeometry(0.0));
+      Pipeline<DeviceExecutor, double>(executor, tree, settings, start).Run(localGeometry(0.0));
     }
     else
     {
-      Pipeline<DeviceExecutor, float>(executor, tree, settings).Run(localGeometry(0.0f));
+      Pipeline<DeviceExecutor, float>(executor, tree, settings, start).Run(localGeometry(0.0f));
     }
   }
   catch (const cl::Error& e)

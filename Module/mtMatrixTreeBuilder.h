@@ -63,10 +63,26 @@ public:
   static int AutomaticHeight(const double* vertices, std::size_t numberOfPrimitives,
     int verticesPerPrimitive, int kind, const double bounds[6]);
 
-  /** The margin (in cells of each level) that node boxes are enlarged by: the relative margin
-   * plus an absolute one that covers the rounding of local coordinates (float when float
-   * queries are on, double otherwise) and of the overlap tests. */
-  static double LevelMargin(const mtMatrixTree& tree, int level, const mtMatrixTreeSettings& s);
+  /** Which nodes of a level list a primitive (mtMembership in mtSharedBuild.h): tetrahedra
+   * those whose open box they reach into, the box's own axes compared exactly and the others
+   * with a pad of a few ulps of the domain for the rounding of the tests (a float build instead
+   * enlarges the closed box by its own rounding); triangles those whose closed box, enlarged by
+   * Margin cells (settings.Margin, default 1/1024, plus the rounding of float rays when
+   * settings.FloatQueries is on), they meet. */
+  struct MembershipRule
+  {
+    double Margin = 0.0; // cells of the level every box is enlarged by
+    double Pad = 0.0;    // absolute, on the axes other than the box's own
+    bool Open = false;
+  };
+  static MembershipRule LevelMembership(
+    const mtMatrixTree& tree, int level, const mtMatrixTreeSettings& s, bool floatBuild);
+
+  /** The level the build starts from (the levels above it are the ancestors of its nodes): the
+   * deepest whose cells the primitives' bounding boxes meet at most twice per primitive on
+   * average, estimated on a sample; 0 for general kd-trees. `tree` holds the layout. */
+  static int ChooseStartLevel(const double* vertices, std::size_t numberOfPrimitives,
+    int verticesPerPrimitive, const mtMatrixTree& tree);
 
 private:
   struct Internals;

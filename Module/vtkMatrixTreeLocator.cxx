@@ -18,7 +18,7 @@
 #include "vtkMatrixTreeLocator.h"
 
 #include "mtExactPredicates.h"
-#include "mtHostSort.h"
+#include "mtHostPrimitives.h"
 #include "mtLocateSource.h"
 #include "mtMatrixTree.h"
 #include "mtMatrixTreeBuilder.h"
@@ -216,29 +216,34 @@ struct vtkMatrixTreeLocatorInternals
       mtOrient3d(v[0], v[1], x, v[3]) <= 0.0 && mtOrient3d(v[0], v[1], v[2], x) <= 0.0;
   }
 
-  // Exact point location: the leaf of x, its cells in increasing order, exact predicates.
+  // Exact point location: the leaves around x (mtTreeLeavesAround), exact predicates; the cell
+  // of smallest id that holds x.
   vtkIdType ExactLocate(const double x[3]) const
   {
     double p[3];
     this->ToLocal(x, p);
     const mt::f64::mtTreeView view = this->Tree.View();
-    const double zero[3] = { 0, 0, 0 };
-    mt::f64::mtNodeRef node;
-    mt::f64::mtBounds box;
     mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
-    if (mt::f64::mtTreeFindLeaf(&view, p, zero, &node, &box, &c) != MT_FOUND_LEAF)
+    mt_i32 leaves[8];
+    const int count = mt::f64::mtTreeLeavesAround(&view, p, leaves, &c);
+    vtkIdType best = -1;
+    for (int l = 0; l < count; ++l)
     {
-      return -1;
-    }
-    for (mt_i32 k = this->Tree.LeafStart[node.Entry]; k < this->Tree.LeafStart[node.Entry + 1]; ++k)
-    {
-      const mt_i32 t = this->Tree.LeafItems[k];
-      if (this->ExactTetContains(t, x))
+      for (mt_i32 k = this->Tree.LeafStart[leaves[l]]; k < this->Tree.LeafStart[leaves[l] + 1]; ++k)
       {
-        return t;
+        const mt_i32 t = this->Tree.LeafItems[k];
+        if (best >= 0 && t >= best)
+        {
+          break; // leaves list their cells in increasing order
+        }
+        if (this->ExactTetContains(t, x))
+        {
+          best = t;
+          break;
+        }
       }
     }
-    return -1;
+    return best;
   }
 
   // Certified point location on the host: the float plane test, then double, then exact
@@ -251,8 +256,8 @@ struct vtkMatrixTreeLocatorInternals
     const float pf[3] = { static_cast<float>(p[0]), static_cast<float>(p[1]),
       static_cast<float>(p[2]) };
     mt::f32::mtTraversalCounters cf = { 0, 0, 0, 0 };
-    mt_i32 found = mt::f32::mtLocatePointPlanes(
-      &floatView, this->Planes.data(), pf, static_cast<float>(this->PlaneBound), &cf);
+    mt_i32 found = mt::f32::mtLocatePointPlanes(&floatView, this->Planes.data(), pf,
+      static_cast<float>(this->PlaneBound), static_cast<float>(this->InputErrorFloat), &cf);
     c.Lookups += cf.Lookups;
     c.PrimitiveTests += cf.PrimitiveTests;
     path = 0;
@@ -439,7 +444,7 @@ struct vtkMatrixTreeLocatorInternals
       m.Level = n.Level + 1;
       m.Distance2 = 0;
       mt::f64::mtChildBounds(
-        &level, &child, this->Tree.Kind, n.Index, &n.Box, split, c, 0.0, m.Index, &m.Box);
+        &level, &child, this->Tree.Kind, n.Index, &n.Box, split, c, m.Index, &m.Box);
       (void)view;
       out.push_back(m);
     }
@@ -1484,10 +1489,10 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
           index[i] = static_cast<std::uint32_t>(i);
         }
       });
-    std::vector<std::uint64_t> scratchKeys;
-    std::vector<std::uint32_t> scratchValues;
-    mtHostRadixSort(
-      codes.data(), index.data(), static_cast<std::size_t>(n), 30, scratchKeys, scratchValues);
+    std::vector<std::uint64_t> scratchKeys(n);
+    std::vector<std::uint32_t> scratchValues(n);
+    mtHostRadixSort(codes.data(), index.data(), scratchKeys.data(), scratchValues.data(),
+      static_cast<std::size_t>(n), 30);
     std::copy(index.begin(), index.end(), order.begin());
   }
   // The points in that order, global and local (in double; the float ones are rounded from
@@ -1590,6 +1595,7 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
       kernel.setArg(arg++, d.Planes);
       kernel.setArg(arg++, pointsBuffer);
       kernel.setArg(arg++, certify ? static_cast<float>(in.PlaneBound) : 0.0f);
+      kernel.setArg(arg++, static_cast<float>(in.InputErrorFloat));
       kernel.setArg(arg++, resultBuffer);
       kernel.setArg(arg++, totals);
       kernel.setArg(arg++, static_cast<cl_long>(count));
@@ -1633,6 +1639,7 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
     const mt::f64::mtTreeView view = in.Tree.View();
     const mt::f32::mtTreeView floatView = in.Tree.ViewFloat();
     const float bound = certify ? static_cast<float>(in.PlaneBound) : 0.0f;
+    const float queryError = static_cast<float>(in.InputErrorFloat);
     vtkSMPThreadLocal<std::array<vtkIdType, 3>> counters; // lookups, tests, certified in float
     vtkSMPTools::For(0, n,
       [&](vtkIdType b, vtkIdType e)
@@ -1652,7 +1659,8 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
           const float pf[3] = { static_cast<float>(p[0]), static_cast<float>(p[1]),
             static_cast<float>(p[2]) };
           mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
-          result[i] = mt::f32::mtLocatePointPlanes(&floatView, in.Planes.data(), pf, bound, &c);
+          result[i] =
+            mt::f32::mtLocatePointPlanes(&floatView, in.Planes.data(), pf, bound, queryError, &c);
           local3[0] += c.Lookups;
           local3[1] += c.PrimitiveTests;
           local3[2] += result[i] != MT_LOCATE_UNCERTAIN;

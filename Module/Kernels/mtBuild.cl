@@ -11,19 +11,19 @@
     return;                                                                                        \
   }
 
-__kernel void mtPassCountRootsKernel(mtTreeLevel root, __global const mt_real* geometry,
-  int vertices, mt_real margin, __global uint* counts, long n)
+__kernel void mtPassCountStartKernel(mtTreeLevel level, __global const mt_real* geometry,
+  int vertices, mtMembership m, __global uint* counts, long n)
 {
   MT_ITEM
-  mtPassCountRoots(i, root, geometry, vertices, margin, counts);
+  mtPassCountStart(i, level, geometry, vertices, m, counts);
 }
 
-__kernel void mtPassEmitRootsKernel(mtTreeLevel root, __global const mt_real* geometry,
-  int vertices, mt_real margin, int blockBits, int superBits, __global const uint* offsets,
+__kernel void mtPassEmitStartKernel(mtTreeLevel level, __global const mt_real* geometry,
+  int vertices, mtMembership m, int blockBits, int superBits, __global const uint* offsets,
   __global ulong* keys, __global uint* values, long n)
 {
   MT_ITEM
-  mtPassEmitRoots(i, root, geometry, vertices, margin, blockBits, superBits, offsets, keys, values);
+  mtPassEmitStart(i, level, geometry, vertices, m, blockBits, superBits, offsets, keys, values);
 }
 
 __kernel void mtPassSegmentFlagsKernel(
@@ -89,31 +89,6 @@ __kernel void mtPassWriteNodesKernel(__global const uint* split, __global const 
     nodes, leafStart, leafItems);
 }
 
-__kernel void mtPassCandidateFlagsKernel(
-  __global const uint* nodeOf, __global const uint* split, __global uint* flags, long n)
-{
-  MT_ITEM
-  mtPassCandidateFlags(i, nodeOf, split, flags);
-}
-
-__kernel void mtPassRootInfoKernel(mtTreeLevel root, __global const ulong* nodeKeys, int blockBits,
-  int superBits, __global uint* history, __global mt_real* boxes, long n)
-{
-  MT_ITEM
-  mtPassRootInfo(i, root, nodeKeys, blockBits, superBits, history, boxes);
-}
-
-__kernel void mtPassChildInfoKernel(mtTreeLevel level, mtTreeLevel child, int kind,
-  __global const ulong* childKeys, __global const ulong* parentKeys, long parents,
-  __global const uint* parentCounts, __global const uint* parentHistory,
-  __global const mt_real* parentBoxes, __global const mt_real* parentSplits, int blockBits,
-  int superBits, __global uint* history, __global mt_real* boxes, long n)
-{
-  MT_ITEM
-  mtPassChildInfo(i, level, child, kind, childKeys, parentKeys, parents, parentCounts,
-    parentHistory, parentBoxes, parentSplits, blockBits, superBits, history, boxes);
-}
-
 __kernel void mtPassChooseSplitKernel(mtTreeLevel level, __global const mt_real* geometry,
   int vertices, __global const uint* split, __global const uint* first, __global const uint* counts,
   __global const uint* values, __global const mt_real* boxes, __global const int* slots,
@@ -124,23 +99,70 @@ __kernel void mtPassChooseSplitKernel(mtTreeLevel level, __global const mt_real*
     i, level, geometry, vertices, split, first, counts, values, boxes, slots, nodeSplits, splits);
 }
 
-__kernel void mtPassChildMaskKernel(mtTreeLevel level, mtTreeLevel child, int kind,
-  __global const mt_real* geometry, int vertices, mt_real margin, int blockBits, int superBits,
-  __global const uint* candidates, __global const uint* nodeOf, __global const uint* values,
-  __global const ulong* nodeKeys, __global const mt_real* boxes, __global const mt_real* nodeSplits,
-  __global uint* masks, __global uint* counts, long n)
+__kernel void mtPassKeyNodesKernel(mtTreeLevel level, __global const ulong* nodeKeys,
+  int blockBits, int superBits, __global int* index, __global uint* history,
+  __global mt_real* boxes, long n)
 {
   MT_ITEM
-  mtPassChildMask(i, level, child, kind, geometry, vertices, margin, blockBits, superBits,
-    candidates, nodeOf, values, nodeKeys, boxes, nodeSplits, masks, counts);
+  mtPassKeyNodes(i, level, nodeKeys, blockBits, superBits, index, history, boxes);
 }
 
-__kernel void mtPassEmitChildrenKernel(mtTreeLevel level, mtTreeLevel child, int blockBits,
-  int superBits, __global const uint* candidates, __global const uint* nodeOf,
-  __global const uint* values, __global const ulong* nodeKeys, __global const uint* masks,
-  __global const uint* offsets, __global ulong* keys, __global uint* outValues, long n)
+__kernel void mtPassAncestorKeysKernel(mtTreeLevel level, mtTreeLevel ancestor,
+  __global const int* index, int blockBits, int superBits, __global ulong* keys,
+  __global uint* values, long n)
 {
   MT_ITEM
-  mtPassEmitChildren(i, level, child, blockBits, superBits, candidates, nodeOf, values, nodeKeys,
-    masks, offsets, keys, outValues);
+  mtPassAncestorKeys(i, level, ancestor, index, blockBits, superBits, keys, values);
+}
+
+__kernel void mtPassUniqueKeysKernel(__global const ulong* keys, __global const uint* flags,
+  __global const uint* scan, __global ulong* unique, long n)
+{
+  MT_ITEM
+  mtPassUniqueKeys(i, keys, flags, scan, unique);
+}
+
+__kernel void mtPassNodeKeysKernel(mtTreeLevel level, __global const int* index, int blockBits,
+  int superBits, __global ulong* keys, __global uint* order, long n)
+{
+  MT_ITEM
+  mtPassNodeKeys(i, level, index, blockBits, superBits, keys, order);
+}
+
+__kernel void mtPassScatterSlotsKernel(
+  __global const uint* order, __global const int* sortedSlots, __global int* slots, long n)
+{
+  MT_ITEM
+  mtPassScatterSlots(i, order, sortedSlots, slots);
+}
+
+__kernel void mtPassWriteInnerKernel(__global const int* slots, __global int* nodes, long n)
+{
+  MT_ITEM
+  mtPassWriteInner(i, slots, nodes);
+}
+
+__kernel void mtPassChildMasksKernel(mtTreeLevel level, mtTreeLevel child, int kind,
+  __global const mt_real* geometry, int vertices, mtMembership m, __global const uint* split,
+  __global const int* index, __global const mt_real* boxes, __global const mt_real* nodeSplits,
+  __global const uint* first, __global const uint* counts, __global const uint* pairs,
+  __global uchar* masks, __global uint* childPairs, __global uint* childNodes, long n)
+{
+  MT_ITEM
+  mtPassChildMasks(i, level, child, kind, geometry, vertices, m, split, index, boxes, nodeSplits,
+    first, counts, pairs, masks, childPairs, childNodes);
+}
+
+__kernel void mtPassEmitChildrenKernel(mtTreeLevel level, mtTreeLevel child, int kind,
+  __global const uint* split, __global const int* index, __global const mt_real* boxes,
+  __global const mt_real* nodeSplits, __global const uint* first, __global const uint* counts,
+  __global const uint* history, __global const uint* pairs, __global const uchar* masks,
+  __global const uint* childPairOffsets, __global const uint* childNodeOffsets,
+  __global int* outIndex, __global uint* outFirst, __global uint* outCounts,
+  __global uint* outHistory, __global mt_real* outBoxes, __global uint* outPairs, long n)
+{
+  MT_ITEM
+  mtPassEmitChildren(i, level, child, kind, split, index, boxes, nodeSplits, first, counts,
+    history, pairs, masks, childPairOffsets, childNodeOffsets, outIndex, outFirst, outCounts,
+    outHistory, outBoxes, outPairs);
 }

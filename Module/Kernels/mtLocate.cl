@@ -31,9 +31,11 @@ __kernel void mtLocatePointsKernel(MT_TREE_ARGUMENTS, __global const mt_real* ge
 }
 
 /* Point location on the fast path: the plane test (`planes`: 16 reals per tetrahedron),
- * certified against `bound` (0: plain signs). Results as mtLocatePointsKernel's. */
+ * certified against `bound` (0: plain signs), the points' coordinates within `queryError` of
+ * the exact ones. Results as mtLocatePointsKernel's. */
 __kernel void mtLocatePointsPlanesKernel(MT_TREE_ARGUMENTS, __global const mt_real* planes,
-  __global const mt_real* points, mt_real bound, __global int* result, __global int* totals, long n)
+  __global const mt_real* points, mt_real bound, mt_real queryError, __global int* result,
+  __global int* totals, long n)
 {
   const long i = (long)get_global_id(0);
   if (i >= n)
@@ -43,7 +45,7 @@ __kernel void mtLocatePointsPlanesKernel(MT_TREE_ARGUMENTS, __global const mt_re
   MT_TREE_VIEW
   const mt_real p[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] };
   mtTraversalCounters c = { 0, 0, 0, 0 };
-  result[i] = mtLocatePointPlanes(&tree, planes, p, bound, &c);
+  result[i] = mtLocatePointPlanes(&tree, planes, p, bound, queryError, &c);
   mtAddCounters(totals, &c);
 }
 

@@ -2,16 +2,30 @@
  * mtSharedBuild.h — the per-item work of the matrix tree build (DESIGN.md section 3, "Build").
  *
  * Precision-dependent shared code (see mtSharedLevel.h for how it is included). Every function
- * here does the work of one item (a primitive, a candidate pair, a node) of one build pass, so
- * that the host executor (a vtkSMPTools loop) and the OpenCL executor (a one-line kernel per
- * pass, Kernels/mtBuild.cl) run the very same code; mtMatrixTreeBuilder.cxx says how the passes
- * fit together.
+ * here does the work of one item (a primitive, a pair, a node) of one build pass, so that the
+ * host executor (a vtkSMPTools loop) and the OpenCL executor (a one-line kernel per pass,
+ * Kernels/mtBuild.cl) run the very same code; mtMatrixTreeBuilder.cxx says how the passes fit
+ * together.
+ *
+ * Membership (mtMembership). A tetrahedron is listed in a node when it reaches into the node's
+ * open box: one that only touches a face, edge or corner of the box is not, since every point it
+ * holds there lies in the closure of a neighbouring node that lists it (point location looks at
+ * those neighbours for a point on a node's face, mtTreeLeavesAround). The box's own axes compare
+ * the input's coordinates exactly; the other separating axes compare against the box enlarged by
+ * a pad that covers rounding. Triangles (ray tracing) are listed in every node whose closed box,
+ * enlarged by a margin of a fraction of a cell, they meet: that margin covers float rays.
+ *
+ * Pairs. A level's (node, primitive) pairs are grouped by node, and within a node the primitives
+ * are in increasing order, so a leaf lists its primitives in increasing id order. The first level
+ * built (the start level, chosen from the density of the input) gets its pairs by a stable sort
+ * of (node key, primitive); every later level gets them from its parents in order, a node's
+ * children one after the other, so no further sort is needed.
  *
  * Node keys. Within a level a node is named by a 64-bit key that lists, from the most to the
  * least significant bits: its entry in the level's top directory, the slot in each directory
  * table below it (3 * SuperBits bits each), and its place in its block (3 * BlockBits bits). So
  * sorting by key groups the nodes by block and every block's directory path is a prefix of its
- * keys: blocks and tables are allocated by scanning where those prefixes change.
+ * keys: blocks and tables are allocated by scanning where those prefixes change (the encoder).
  */
 
 /* The primitive's n (3 or 4) vertices, local coordinates, from a flat array of n*3 per item. */
@@ -25,13 +39,6 @@ MT_FN void mtLoadPrimitive(
     v[k][1] = g[3 * k + 1];
     v[k][2] = g[3 * k + 2];
   }
-}
-
-/* Whether the primitive (a triangle when n is 3, a tetrahedron when n is 4) meets the box. */
-MT_FN int mtPrimitiveOverlapsBox(const mt_real v[4][3], int n, const mtBounds* box)
-{
-  return n == 3 ? mtBoxTriangleOverlap(box, v[0], v[1], v[2])
-                : mtBoxTetrahedronOverlap(box, v[0], v[1], v[2], v[3]);
 }
 
 MT_FN void mtPrimitiveBounds(const mt_real v[4][3], int n, mtBounds* box)
@@ -48,23 +55,46 @@ MT_FN void mtPrimitiveBounds(const mt_real v[4][3], int n, mtBounds* box)
   }
 }
 
-/* The range [lo, hi] of root cells whose conservative boxes (enlarged by `margin` cells) may
- * meet the box `b`. */
-MT_FN void mtRootCellRange(
-  const mtLevel* root, const mtBounds* b, mt_real margin, mt_i32 lo[3], mt_i32 hi[3])
+/* mtMembership Definition: which nodes list a primitive (see the top of the file). */
+typedef struct mtMembership
+{
+  mt_real Margin; /* cells of the level every box is enlarged by (triangles) */
+  mt_real Pad;    /* absolute enlargement on the axes that are not the box's own */
+  mt_i32 Open;    /* tetrahedra: a primitive must reach into the open box */
+  mt_i32 Pad0;
+} mtMembership;
+
+/* Whether the primitive whose axes are `s` is listed in the node of `grid` whose exact box is
+ * `exact`. */
+MT_FN int mtSeparatingAxesMeetNode(
+  mtSeparatingAxes* s, const mtLevel* grid, const mtBounds* exact, const mtMembership* m)
+{
+  mtBounds box;
+  for (int a = 0; a < 3; ++a)
+  {
+    const mt_real grow = m->Margin * grid->CellSize[a];
+    box.Min[a] = exact->Min[a] - grow;
+    box.Max[a] = exact->Max[a] + grow;
+  }
+  return mtSeparatingAxesOverlap(s, &box, m->Pad, m->Open);
+}
+
+/* The range [lo, hi] of cells of `grid` that may list a primitive of bounds `b` (a superset). */
+MT_FN void mtLevelCellRange(
+  const mtLevel* grid, const mtBounds* b, const mtMembership* m, mt_i32 lo[3], mt_i32 hi[3])
 {
   for (int a = 0; a < 3; ++a)
   {
-    const mt_real pad = margin * root->CellSize[a];
-    mtLevelAxisIndex(root, a, b->Min[a] - pad, 0, &lo[a]);
-    mtLevelAxisIndex(root, a, b->Max[a] + pad, 0, &hi[a]);
+    const mt_real grow = m->Margin * grid->CellSize[a] + m->Pad;
+    mtLevelAxisIndex(grid, a, b->Min[a] - grow, 0, &lo[a]);
+    mtLevelAxisIndex(grid, a, b->Max[a] + grow, 0, &hi[a]);
   }
 }
 
-/* The conservative box of the child `which` of a node whose box is `parent` (the level's
- * regular box for octrees and kd-trees; derived from the splits for general kd-trees). */
+/* The exact box of the child `which` of a node whose box is `parent` (the level's regular box
+ * for octrees and kd-trees; derived from the split for general kd-trees). */
 MT_FN void mtChildBounds(const mtTreeLevel* level, const mtTreeLevel* child, int kind,
-  const mt_i32 parentIndex[3], const mtBounds* parent, mt_real split, int which, mt_real margin,
+  const mt_i32 parentIndex[3], const mtBounds* parent, mt_real split, int which,
   mt_i32 childIndex[3], mtBounds* box)
 {
   mtLevelChildIndex(&level->Grid, &child->Grid, parentIndex, which, childIndex);
@@ -80,16 +110,10 @@ MT_FN void mtChildBounds(const mtTreeLevel* level, const mtTreeLevel* child, int
     {
       box->Max[a] = split;
     }
-    for (int k = 0; k < 3; ++k)
-    {
-      const mt_real pad = margin * child->Grid.CellSize[k];
-      box->Min[k] -= pad;
-      box->Max[k] += pad;
-    }
   }
   else
   {
-    mtLevelNodeBoundsConservative(&child->Grid, childIndex, margin, box);
+    mtLevelNodeBounds(&child->Grid, childIndex, box);
   }
 }
 
@@ -168,13 +192,13 @@ MT_FN mt_i32 mtNodeKeyDigit(mt_u64 key, int depth, int blockBits, int superBits)
     (((mt_u64)1 << (3 * superBits)) - 1));
 }
 
-/* mtBuild Per-Item Functions */
-
 /* Subdivision rule: whether a node of `count` primitives at level `level` is split. It is while
  * it holds more than the budget, the tree may grow, and splitting still reduces the count: the
  * node holds fewer primitives than its ancestor `window` levels up (one level for octrees, which
  * halve every axis per level; three for kd-trees, one split per axis), so that a point shared
- * by many primitives (a vertex of valence 60) does not drive the tree to its maximum height. */
+ * by many primitives (a vertex of valence 60) does not drive the tree to its maximum height. The
+ * nodes of the start level have no history (MT_NO_HISTORY). */
+#define MT_NO_HISTORY 0xffffffffu
 MT_FN int mtShouldSplit(
   mt_u32 count, const mt_u32 history[3], int level, int window, mt_u32 budget, int maxLevel)
 {
@@ -185,74 +209,6 @@ MT_FN int mtShouldSplit(
   return level < window || count < history[window - 1];
 }
 
-/* Level 0, per primitive: visits the root cells it meets (conservatively): counts them, or,
- * when `keys` is not null, writes their (key, primitive) pairs from `offset` on. */
-MT_FN mt_u32 mtVisitRootCells(const mtTreeLevel* root, MT_GLOBAL const mt_real* geometry, int n,
-  mt_i64 primitive, mt_real margin, int blockBits, int superBits, mt_u64 offset,
-  MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
-{
-  mt_real v[4][3];
-  mtLoadPrimitive(geometry, n, primitive, v);
-  mtBounds b;
-  mtPrimitiveBounds(v, n, &b);
-  mt_i32 lo[3], hi[3];
-  mtRootCellRange(&root->Grid, &b, margin, lo, hi);
-  mt_real origin[3];
-  mtBoundsCenter(&b, origin);
-  mtSeparatingAxes axes;
-  mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
-  mt_u32 count = 0;
-  mt_i32 ijk[3];
-  for (ijk[2] = lo[2]; ijk[2] <= hi[2]; ++ijk[2])
-  {
-    for (ijk[1] = lo[1]; ijk[1] <= hi[1]; ++ijk[1])
-    {
-      for (ijk[0] = lo[0]; ijk[0] <= hi[0]; ++ijk[0])
-      {
-        mtBounds cell;
-        mtLevelNodeBoundsConservative(&root->Grid, ijk, margin, &cell);
-        if (mtSeparatingAxesOverlap(&axes, &cell))
-        {
-          if (keys)
-          {
-            keys[offset + count] = mtNodeKey(root, ijk, blockBits, superBits);
-            values[offset + count] = (mt_u32)primitive;
-          }
-          ++count;
-        }
-      }
-    }
-  }
-  return count;
-}
-
-/* Step 2, per candidate pair (a primitive of a node being split): which children it meets, as a
- * bit mask (bit c: child c). `parentBox` is the parent's exact box. */
-MT_FN mt_u32 mtChildOverlapMask(const mtTreeLevel* level, const mtTreeLevel* child, int kind,
-  MT_GLOBAL const mt_real* geometry, int n, mt_i64 primitive, const mt_i32 parentIndex[3],
-  const mtBounds* parentBox, mt_real split, mt_real margin)
-{
-  mt_real v[4][3];
-  mtLoadPrimitive(geometry, n, primitive, v);
-  mt_real origin[3];
-  mtBoundsCenter(parentBox, origin);
-  mtSeparatingAxes axes;
-  mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
-  const int children = mtLevelNumberOfChildren(&level->Grid, &child->Grid);
-  mt_u32 mask = 0;
-  for (int c = 0; c < children; ++c)
-  {
-    mt_i32 childIndex[3];
-    mtBounds box;
-    mtChildBounds(level, child, kind, parentIndex, parentBox, split, c, margin, childIndex, &box);
-    if (mtSeparatingAxesOverlap(&axes, &box))
-    {
-      mask |= (mt_u32)1 << c;
-    }
-  }
-  return mask;
-}
-
 MT_FN mt_u32 mtPopCount8(mt_u32 mask)
 {
   mt_u32 count = 0;
@@ -261,24 +217,6 @@ MT_FN mt_u32 mtPopCount8(mt_u32 mask)
     count += (mask >> c) & 1u;
   }
   return count;
-}
-
-/* Step 6, per candidate pair: writes its (child key, primitive) pairs from `offset` on. */
-MT_FN void mtEmitChildren(const mtTreeLevel* level, const mtTreeLevel* child,
-  const mt_i32 parentIndex[3], mt_u32 mask, mt_u32 primitive, int blockBits, int superBits,
-  mt_u64 offset, MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
-{
-  for (int c = 0; c < 8; ++c)
-  {
-    if ((mask >> c) & 1u)
-    {
-      mt_i32 childIndex[3];
-      mtLevelChildIndex(&level->Grid, &child->Grid, parentIndex, c, childIndex);
-      keys[offset] = mtNodeKey(child, childIndex, blockBits, superBits);
-      values[offset] = primitive;
-      ++offset;
-    }
-  }
 }
 
 /* General kd-trees: the split position of a node on the level's split axis, from its
@@ -362,22 +300,90 @@ MT_FN mt_real mtChooseSplit(MT_GLOBAL const mt_real* geometry, int n,
   return (mt_real)(float)(lo + width * (mt_real)best / (mt_real)MT_SPLIT_BINS);
 }
 
-/* mtPass Functions: item i of each build pass (mtMatrixTreeBuilder.cxx runs them in order).
- * Arrays are per level unless said otherwise; "nodes" are the unique sorted keys of a level. */
-
-/* Root level, per primitive: how many root cells it meets. */
-MT_FN void mtPassCountRoots(mt_i64 i, mtTreeLevel root, MT_GLOBAL const mt_real* geometry, int n,
-  mt_real margin, MT_GLOBAL mt_u32* counts)
-{
-  counts[i] = mtVisitRootCells(&root, geometry, n, i, margin, 0, 0, 0, 0, 0);
-}
-
-/* Root level, per primitive: its (root key, primitive) pairs at offsets[i]. */
-MT_FN void mtPassEmitRoots(mt_i64 i, mtTreeLevel root, MT_GLOBAL const mt_real* geometry, int n,
-  mt_real margin, int blockBits, int superBits, MT_GLOBAL const mt_u32* offsets,
+/* The start level, per primitive: visits the cells of `level` that list it: counts them, or,
+ * when `keys` is not null, writes their (key, primitive) pairs from `offset` on. */
+MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real* geometry, int n,
+  mt_i64 primitive, mtMembership m, int blockBits, int superBits, mt_u64 offset,
   MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
 {
-  mtVisitRootCells(&root, geometry, n, i, margin, blockBits, superBits, offsets[i], keys, values);
+  mt_real v[4][3];
+  mtLoadPrimitive(geometry, n, primitive, v);
+  mtBounds b;
+  mtPrimitiveBounds(v, n, &b);
+  mt_i32 lo[3], hi[3];
+  mtLevelCellRange(&level->Grid, &b, &m, lo, hi);
+  mt_real origin[3];
+  mtBoundsCenter(&b, origin);
+  mtSeparatingAxes axes;
+  mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
+  mt_u32 count = 0;
+  mt_i32 ijk[3];
+  for (ijk[2] = lo[2]; ijk[2] <= hi[2]; ++ijk[2])
+  {
+    for (ijk[1] = lo[1]; ijk[1] <= hi[1]; ++ijk[1])
+    {
+      for (ijk[0] = lo[0]; ijk[0] <= hi[0]; ++ijk[0])
+      {
+        mtBounds cell;
+        mtLevelNodeBounds(&level->Grid, ijk, &cell);
+        if (mtSeparatingAxesMeetNode(&axes, &level->Grid, &cell, &m))
+        {
+          if (keys)
+          {
+            keys[offset + count] = mtNodeKey(level, ijk, blockBits, superBits);
+            values[offset + count] = (mt_u32)primitive;
+          }
+          ++count;
+        }
+      }
+    }
+  }
+  return count;
+}
+
+/* Per pair of a node being split: which children list its primitive, as a bit mask (bit c:
+ * child c). `parentBox` is the parent's exact box. */
+MT_FN mt_u32 mtChildOverlapMask(const mtTreeLevel* level, const mtTreeLevel* child, int kind,
+  MT_GLOBAL const mt_real* geometry, int n, mt_i64 primitive, const mt_i32 parentIndex[3],
+  const mtBounds* parentBox, mt_real split, const mtMembership* m)
+{
+  mt_real v[4][3];
+  mtLoadPrimitive(geometry, n, primitive, v);
+  mt_real origin[3];
+  mtBoundsCenter(parentBox, origin);
+  mtSeparatingAxes axes;
+  mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
+  const int children = mtLevelNumberOfChildren(&level->Grid, &child->Grid);
+  mt_u32 mask = 0;
+  for (int c = 0; c < children; ++c)
+  {
+    mt_i32 childIndex[3];
+    mtBounds box;
+    mtChildBounds(level, child, kind, parentIndex, parentBox, split, c, childIndex, &box);
+    if (mtSeparatingAxesMeetNode(&axes, &child->Grid, &box, m))
+    {
+      mask |= (mt_u32)1 << c;
+    }
+  }
+  return mask;
+}
+
+/* mtPass Functions: item i of each build pass (mtMatrixTreeBuilder.cxx runs them in order).
+ * Arrays are per level unless said otherwise; a node's index is 3 ints (ijk), its box 6 reals. */
+
+/* Start level, per primitive: how many of its cells list it. */
+MT_FN void mtPassCountStart(mt_i64 i, mtTreeLevel level, MT_GLOBAL const mt_real* geometry, int n,
+  mtMembership m, MT_GLOBAL mt_u32* counts)
+{
+  counts[i] = mtVisitStartCells(&level, geometry, n, i, m, 0, 0, 0, 0, 0);
+}
+
+/* Start level, per primitive: its (key, primitive) pairs at offsets[i]. */
+MT_FN void mtPassEmitStart(mt_i64 i, mtTreeLevel level, MT_GLOBAL const mt_real* geometry, int n,
+  mtMembership m, int blockBits, int superBits, MT_GLOBAL const mt_u32* offsets,
+  MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
+{
+  mtVisitStartCells(&level, geometry, n, i, m, blockBits, superBits, offsets[i], keys, values);
 }
 
 /* Sorted keys: 1 where key >> shift differs from the previous key's (the start of a node when
@@ -484,88 +490,68 @@ MT_FN void mtPassWriteNodes(mt_i64 j, MT_GLOBAL const mt_u32* split,
   }
 }
 
-/* Per pair: 1 when its node is being split (the pair is a candidate for the next level). */
-MT_FN void mtPassCandidateFlags(
-  mt_i64 i, MT_GLOBAL const mt_u32* nodeOf, MT_GLOBAL const mt_u32* split, MT_GLOBAL mt_u32* flags)
+/* Per node of a level whose nodes are named by sorted keys (the start level and the levels
+ * above it): its index, no history, and its box. */
+MT_FN void mtPassKeyNodes(mt_i64 j, mtTreeLevel level, MT_GLOBAL const mt_u64* nodeKeys,
+  int blockBits, int superBits, MT_GLOBAL mt_i32* index, MT_GLOBAL mt_u32* history,
+  MT_GLOBAL mt_real* boxes)
 {
-  flags[i] = split[nodeOf[i]];
-}
-
-/* Per node of the root level: no history; general kd-trees: the root cell's box. */
-MT_FN void mtPassRootInfo(mt_i64 j, mtTreeLevel root, MT_GLOBAL const mt_u64* nodeKeys,
-  int blockBits, int superBits, MT_GLOBAL mt_u32* history, MT_GLOBAL mt_real* boxes)
-{
-  history[3 * j] = 0;
-  history[3 * j + 1] = 0;
-  history[3 * j + 2] = 0;
   mt_i32 ijk[3];
-  mtNodeKeyIndex(&root, nodeKeys[j], blockBits, superBits, ijk);
+  mtNodeKeyIndex(&level, nodeKeys[j], blockBits, superBits, ijk);
   mtBounds box;
-  mtLevelNodeBounds(&root.Grid, ijk, &box);
+  mtLevelNodeBounds(&level.Grid, ijk, &box);
   for (int a = 0; a < 3; ++a)
   {
+    index[3 * j + a] = ijk[a];
+    history[3 * j + a] = MT_NO_HISTORY;
     boxes[6 * j + a] = box.Min[a];
     boxes[6 * j + 3 + a] = box.Max[a];
   }
 }
 
-/* Per node of a new level: its parent (binary search among the sorted parent keys), the counts
- * of its ancestors (for mtShouldSplit) and, for general kd-trees, its exact box. */
-MT_FN void mtPassChildInfo(mt_i64 j, mtTreeLevel level, mtTreeLevel child, int kind,
-  MT_GLOBAL const mt_u64* childKeys, MT_GLOBAL const mt_u64* parentKeys, mt_i64 parents,
-  MT_GLOBAL const mt_u32* parentCounts, MT_GLOBAL const mt_u32* parentHistory,
-  MT_GLOBAL const mt_real* parentBoxes, MT_GLOBAL const mt_real* parentSplits, int blockBits,
-  int superBits, MT_GLOBAL mt_u32* history, MT_GLOBAL mt_real* boxes)
+/* Per node of a deeper level (the start level): the key of its ancestor at level `ancestor`. */
+MT_FN void mtPassAncestorKeys(mt_i64 j, mtTreeLevel level, mtTreeLevel ancestor,
+  MT_GLOBAL const mt_i32* index, int blockBits, int superBits, MT_GLOBAL mt_u64* keys,
+  MT_GLOBAL mt_u32* values)
 {
-  mt_i32 ijk[3];
-  mtNodeKeyIndex(&child, childKeys[j], blockBits, superBits, ijk);
+  const mt_i32 ijk[3] = { index[3 * j], index[3 * j + 1], index[3 * j + 2] };
   mt_i32 up[3];
-  mtLevelAncestorIndex(&child.Grid, &level.Grid, ijk, up);
-  const mt_u64 key = mtNodeKey(&level, up, blockBits, superBits);
-  mt_i64 lo = 0;
-  mt_i64 hi = parents - 1;
-  while (lo < hi)
+  mtLevelAncestorIndex(&level.Grid, &ancestor.Grid, ijk, up);
+  keys[j] = mtNodeKey(&ancestor, up, blockBits, superBits);
+  values[j] = (mt_u32)j;
+}
+
+/* Per sorted key: the key itself where a run of equal keys starts (the unique keys, compacted
+ * by the flags' scan). */
+MT_FN void mtPassUniqueKeys(mt_i64 i, MT_GLOBAL const mt_u64* keys, MT_GLOBAL const mt_u32* flags,
+  MT_GLOBAL const mt_u32* scan, MT_GLOBAL mt_u64* unique)
+{
+  if (flags[i])
   {
-    const mt_i64 mid = (lo + hi) >> 1;
-    if (parentKeys[mid] < key)
-    {
-      lo = mid + 1;
-    }
-    else
-    {
-      hi = mid;
-    }
+    unique[scan[i]] = keys[i];
   }
-  history[3 * j] = parentCounts[lo];
-  history[3 * j + 1] = parentHistory[3 * lo];
-  history[3 * j + 2] = parentHistory[3 * lo + 1];
-  if (kind == MT_GENERAL_KD_TREE)
-  {
-    for (int a = 0; a < 3; ++a)
-    {
-      boxes[6 * j + a] = parentBoxes[6 * lo + a];
-      boxes[6 * j + 3 + a] = parentBoxes[6 * lo + 3 + a];
-    }
-    const int a = level.SplitAxis;
-    if (ijk[a] & 1)
-    {
-      boxes[6 * j + a] = parentSplits[lo];
-    }
-    else
-    {
-      boxes[6 * j + 3 + a] = parentSplits[lo];
-    }
-  }
-  else
-  {
-    mtBounds box;
-    mtLevelNodeBounds(&child.Grid, ijk, &box);
-    for (int a = 0; a < 3; ++a)
-    {
-      boxes[6 * j + a] = box.Min[a];
-      boxes[6 * j + 3 + a] = box.Max[a];
-    }
-  }
+}
+
+/* Per node (the encoder): its key, and its own index to follow it through the sort. */
+MT_FN void mtPassNodeKeys(mt_i64 j, mtTreeLevel level, MT_GLOBAL const mt_i32* index, int blockBits,
+  int superBits, MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* order)
+{
+  const mt_i32 ijk[3] = { index[3 * j], index[3 * j + 1], index[3 * j + 2] };
+  keys[j] = mtNodeKey(&level, ijk, blockBits, superBits);
+  order[j] = (mt_u32)j;
+}
+
+/* Per sorted node (the encoder): its slot, back to the node's own place. */
+MT_FN void mtPassScatterSlots(mt_i64 k, MT_GLOBAL const mt_u32* order,
+  MT_GLOBAL const mt_i32* sortedSlots, MT_GLOBAL mt_i32* slots)
+{
+  slots[order[k]] = sortedSlots[k];
+}
+
+/* Per node of a level above the start level: an inner node. */
+MT_FN void mtPassWriteInner(mt_i64 j, MT_GLOBAL const mt_i32* slots, MT_GLOBAL mt_i32* nodes)
+{
+  nodes[slots[j]] = MT_NODE_INNER;
 }
 
 /* General kd-trees, per node being split: its split position, kept for the children's boxes and
@@ -591,39 +577,109 @@ MT_FN void mtPassChooseSplit(mt_i64 j, mtTreeLevel level, MT_GLOBAL const mt_rea
   splits[slots[j]] = (float)s; /* exact: mtChooseSplit returns floats */
 }
 
-/* Step 2, per candidate pair: the children of its node that its primitive meets, and how many. */
-MT_FN void mtPassChildMask(mt_i64 c, mtTreeLevel level, mtTreeLevel child, int kind,
-  MT_GLOBAL const mt_real* geometry, int n, mt_real margin, int blockBits, int superBits,
-  MT_GLOBAL const mt_u32* candidates, MT_GLOBAL const mt_u32* nodeOf,
-  MT_GLOBAL const mt_u32* values, MT_GLOBAL const mt_u64* nodeKeys, MT_GLOBAL const mt_real* boxes,
-  MT_GLOBAL const mt_real* nodeSplits, MT_GLOBAL mt_u32* masks, MT_GLOBAL mt_u32* counts)
+/* Per node being split: the children that list each of its pairs' primitive (masks, per pair),
+ * and how many child pairs and child nodes that makes. Other nodes: none. */
+MT_FN void mtPassChildMasks(mt_i64 j, mtTreeLevel level, mtTreeLevel child, int kind,
+  MT_GLOBAL const mt_real* geometry, int n, mtMembership m, MT_GLOBAL const mt_u32* split,
+  MT_GLOBAL const mt_i32* index, MT_GLOBAL const mt_real* boxes,
+  MT_GLOBAL const mt_real* nodeSplits, MT_GLOBAL const mt_u32* first,
+  MT_GLOBAL const mt_u32* counts, MT_GLOBAL const mt_u32* pairs, MT_GLOBAL mt_u8* masks,
+  MT_GLOBAL mt_u32* childPairs, MT_GLOBAL mt_u32* childNodes)
 {
-  const mt_u32 pair = candidates[c];
-  const mt_u32 node = nodeOf[pair];
-  mt_i32 ijk[3];
-  mtNodeKeyIndex(&level, nodeKeys[node], blockBits, superBits, ijk);
+  if (!split[j])
+  {
+    childPairs[j] = 0;
+    childNodes[j] = 0;
+    return;
+  }
+  const mt_i32 ijk[3] = { index[3 * j], index[3 * j + 1], index[3 * j + 2] };
   mtBounds box;
   for (int a = 0; a < 3; ++a)
   {
-    box.Min[a] = boxes[6 * node + a];
-    box.Max[a] = boxes[6 * node + 3 + a];
+    box.Min[a] = boxes[6 * j + a];
+    box.Max[a] = boxes[6 * j + 3 + a];
   }
-  const mt_real split = kind == MT_GENERAL_KD_TREE ? nodeSplits[node] : (mt_real)0;
-  const mt_u32 mask =
-    mtChildOverlapMask(&level, &child, kind, geometry, n, values[pair], ijk, &box, split, margin);
-  masks[c] = mask;
-  counts[c] = mtPopCount8(mask);
+  const mt_real s = kind == MT_GENERAL_KD_TREE ? nodeSplits[j] : (mt_real)0;
+  mt_u32 any = 0, total = 0;
+  const mt_u32 begin = first[j], end = first[j] + counts[j];
+  for (mt_u32 k = begin; k < end; ++k)
+  {
+    if (k + 8 < end)
+    {
+      MT_PREFETCH(geometry + (mt_i64)(3 * n) * pairs[k + 8]);
+    }
+    const mt_u32 mask =
+      mtChildOverlapMask(&level, &child, kind, geometry, n, pairs[k], ijk, &box, s, &m);
+    masks[k] = (mt_u8)mask;
+    any |= mask;
+    total += mtPopCount8(mask);
+  }
+  childPairs[j] = total;
+  childNodes[j] = mtPopCount8(any);
 }
 
-/* Step 6, per candidate pair: its (child key, primitive) pairs at offsets[c]. */
-MT_FN void mtPassEmitChildren(mt_i64 c, mtTreeLevel level, mtTreeLevel child, int blockBits,
-  int superBits, MT_GLOBAL const mt_u32* candidates, MT_GLOBAL const mt_u32* nodeOf,
-  MT_GLOBAL const mt_u32* values, MT_GLOBAL const mt_u64* nodeKeys, MT_GLOBAL const mt_u32* masks,
-  MT_GLOBAL const mt_u32* offsets, MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* outValues)
+/* Per node being split: its children, as the nodes of the next level from childNodeOffsets[j]
+ * on (index, first pair, count, history, box), and their pairs from childPairOffsets[j] on,
+ * child after child, each child's primitives in the parent's (increasing) order. */
+MT_FN void mtPassEmitChildren(mt_i64 j, mtTreeLevel level, mtTreeLevel child, int kind,
+  MT_GLOBAL const mt_u32* split, MT_GLOBAL const mt_i32* index, MT_GLOBAL const mt_real* boxes,
+  MT_GLOBAL const mt_real* nodeSplits, MT_GLOBAL const mt_u32* first,
+  MT_GLOBAL const mt_u32* counts, MT_GLOBAL const mt_u32* history, MT_GLOBAL const mt_u32* pairs,
+  MT_GLOBAL const mt_u8* masks, MT_GLOBAL const mt_u32* childPairOffsets,
+  MT_GLOBAL const mt_u32* childNodeOffsets, MT_GLOBAL mt_i32* outIndex, MT_GLOBAL mt_u32* outFirst,
+  MT_GLOBAL mt_u32* outCounts, MT_GLOBAL mt_u32* outHistory, MT_GLOBAL mt_real* outBoxes,
+  MT_GLOBAL mt_u32* outPairs)
 {
-  const mt_u32 pair = candidates[c];
-  mt_i32 ijk[3];
-  mtNodeKeyIndex(&level, nodeKeys[nodeOf[pair]], blockBits, superBits, ijk);
-  mtEmitChildren(
-    &level, &child, ijk, masks[c], values[pair], blockBits, superBits, offsets[c], keys, outValues);
+  if (!split[j])
+  {
+    return;
+  }
+  const mt_u32 begin = first[j], end = first[j] + counts[j];
+  mt_u32 perChild[8] = { 0, 0, 0, 0, 0, 0, 0, 0 };
+  for (mt_u32 k = begin; k < end; ++k)
+  {
+    for (int c = 0; c < 8; ++c)
+    {
+      perChild[c] += ((mt_u32)masks[k] >> c) & 1u;
+    }
+  }
+  const mt_i32 ijk[3] = { index[3 * j], index[3 * j + 1], index[3 * j + 2] };
+  mtBounds box;
+  for (int a = 0; a < 3; ++a)
+  {
+    box.Min[a] = boxes[6 * j + a];
+    box.Max[a] = boxes[6 * j + 3 + a];
+  }
+  const mt_real s = kind == MT_GENERAL_KD_TREE ? nodeSplits[j] : (mt_real)0;
+  mt_u32 at = childPairOffsets[j];
+  mt_u32 node = childNodeOffsets[j];
+  for (int c = 0; c < 8; ++c)
+  {
+    if (perChild[c] == 0)
+    {
+      continue;
+    }
+    mt_i32 childIndex[3];
+    mtBounds childBox;
+    mtChildBounds(&level, &child, kind, ijk, &box, s, c, childIndex, &childBox);
+    for (int a = 0; a < 3; ++a)
+    {
+      outIndex[3 * node + a] = childIndex[a];
+      outBoxes[6 * node + a] = childBox.Min[a];
+      outBoxes[6 * node + 3 + a] = childBox.Max[a];
+    }
+    outFirst[node] = at;
+    outCounts[node] = perChild[c];
+    outHistory[3 * node] = counts[j];
+    outHistory[3 * node + 1] = history[3 * j];
+    outHistory[3 * node + 2] = history[3 * j + 1];
+    for (mt_u32 k = begin; k < end; ++k)
+    {
+      if (((mt_u32)masks[k] >> c) & 1u)
+      {
+        outPairs[at++] = pairs[k];
+      }
+    }
+    ++node;
+  }
 }

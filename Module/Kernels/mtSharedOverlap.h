@@ -7,16 +7,16 @@
  * triangle (Akenine-Moeller 2001) the candidates are the 3 box normals, the triangle's normal
  * and the 9 cross products of box and triangle edges; for a box and a tetrahedron, the 3 box
  * normals, the 4 face normals and the 18 cross products of box and tetrahedron edges. The box is
- * closed: touching counts as overlap. Degenerate primitives (zero area or volume) are handled:
- * a zero axis never separates.
+ * closed (touching counts as overlap) or open (only what reaches inside counts). Degenerate
+ * primitives (zero area or volume) are handled: a zero axis never separates.
  *
  * The axes and the primitive's projections on them depend on the primitive only, so they are
  * computed once (mtSeparatingAxesInit) and then tested against many boxes — the 2 or 8 children
  * of a node in the build — at the cost of one dot product per axis and box
  * (mtSeparatingAxesOverlap). Coordinates are taken relative to an origin near the boxes (the
- * parent's center), which keeps the numbers small; the rounding that is left is covered by the
- * caller, who enlarges the boxes (mtLevelNodeBoundsConservative), so the test as used by the
- * build never misses an overlap.
+ * parent's center), which keeps the numbers small; the rounding that is left is covered by a pad
+ * on the axes that are not the box's own (the box's own axes compare exact coordinates), so the
+ * test as used by the build never misses an overlap.
  */
 
 /* mtSeparatingAxes Definition: a primitive's candidate axes and its projections on them. The
@@ -169,29 +169,36 @@ MT_FN int mtAxisClass(
   return s->Min[k] <= center - r && center + r <= s->Max[k] ? 2 : 1;
 }
 
-/* Whether the closed box meets the primitive whose axes are `s`. The face normals go first:
- * they separate most often, and when the box lies inside all four faces' slabs of a
+/* Whether the primitive whose axes are `s` meets the box. On the box's own axes the primitive's
+ * bounds are compared with the box exactly: with `open` set, touching the box's boundary does not
+ * count (the primitive must reach into the open box), otherwise the box is closed. On the other
+ * axes the box is enlarged by `pad` on every side, which covers the rounding of those axes (and of
+ * the coordinates a query point gets), so the test never separates what meets. The face normals
+ * go first: they separate most often, and when the box lies inside all four faces' slabs of a
  * tetrahedron it lies inside the tetrahedron, and the 18 edge axes need not be looked at (the
  * common case deep in a tetrahedral mesh, where cells are smaller than the tetrahedra). */
-MT_FN int mtSeparatingAxesOverlap(mtSeparatingAxes* s, const mtBounds* box)
+MT_FN int mtSeparatingAxesOverlap(mtSeparatingAxes* s, const mtBounds* box, mt_real pad, int open)
 {
   mt_real c[3];
   mt_real h[3];
   int contained = 1;
   for (int a = 0; a < 3; ++a)
   {
-    if (s->Lo[a] > box->Max[a] || s->Hi[a] < box->Min[a]) /* the box normals, exactly */
+    /* The box normals, exactly. */
+    if (open ? (s->Lo[a] >= box->Max[a] || s->Hi[a] <= box->Min[a])
+             : (s->Lo[a] > box->Max[a] || s->Hi[a] < box->Min[a]))
     {
       return 0;
     }
     contained &= box->Min[a] <= s->Lo[a] && s->Hi[a] <= box->Max[a];
-    const mt_real lo = box->Min[a] - s->Origin[a];
-    const mt_real hi = box->Max[a] - s->Origin[a];
+    const mt_real lo = box->Min[a] - pad - s->Origin[a];
+    const mt_real hi = box->Max[a] + pad - s->Origin[a];
     c[a] = (lo + hi) * (mt_real)0.5;
     h[a] = (hi - lo) * (mt_real)0.5;
   }
-  /* A primitive whose bounds lie in the box meets it (exact comparisons): the common case high
-   * in the tree, where nodes are larger than the primitives. */
+  /* A primitive whose bounds lie in the closed box meets it (exact comparisons), and the open
+   * box too when it has volume (a tetrahedron; open boxes are used for tetrahedra only): the
+   * common case high in the tree, where nodes are larger than the primitives. */
   if (contained)
   {
     return 1;
@@ -255,7 +262,7 @@ MT_FN int mtBoxTriangleOverlap(
   mtBoundsCenter(box, origin);
   mtSeparatingAxes s;
   mtSeparatingAxesInit((const mt_real(*)[3])v, 3, origin, &s);
-  return mtSeparatingAxesOverlap(&s, box);
+  return mtSeparatingAxesOverlap(&s, box, (mt_real)0, 0);
 }
 
 /* Whether the closed box and the tetrahedron (v0, v1, v2, v3) intersect. */
@@ -274,5 +281,5 @@ MT_FN int mtBoxTetrahedronOverlap(const mtBounds* box, const mt_real v0[3], cons
   mtBoundsCenter(box, origin);
   mtSeparatingAxes s;
   mtSeparatingAxesInit((const mt_real(*)[3])v, 4, origin, &s);
-  return mtSeparatingAxesOverlap(&s, box);
+  return mtSeparatingAxesOverlap(&s, box, (mt_real)0, 0);
 }

@@ -126,42 +126,6 @@ MT_FN int mtTetrahedronContainsPlain(const mt_real v[4][3], const mt_real p[3])
   return value > (mt_real)0 ? MT_OUTSIDE_CELL : MT_INSIDE;
 }
 
-/* Point location in a tree of tetrahedra: the cell holding local point p (ties: smallest id),
- * MT_LOCATE_NONE, or MT_LOCATE_UNCERTAIN. `geometry` holds 12 reals per tetrahedron (positively
- * oriented, local coordinates). With certify 0 the plain signs decide and nothing is uncertain. */
-MT_FN mt_i32 mtLocatePoint(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
-  const mt_real p[3], mt_real inputError, int certify, mtTraversalCounters* c)
-{
-  const mt_real zero[3] = { (mt_real)0, (mt_real)0, (mt_real)0 };
-  mtNodeRef node;
-  mtBounds box;
-  if (mtTreeFindLeaf(tree, p, zero, &node, &box, c) != MT_FOUND_LEAF)
-  {
-    return MT_LOCATE_NONE; /* outside the domain or in empty space: outside every cell */
-  }
-  const mt_i32 begin = tree->LeafStart[node.Entry];
-  const mt_i32 end = tree->LeafStart[node.Entry + 1];
-  for (mt_i32 k = begin; k < end; ++k)
-  {
-    const mt_i32 cell = tree->LeafItems[k];
-    mt_real v[4][3];
-    mtLoadPrimitive(geometry, 4, cell, v);
-    c->PrimitiveTests += 1;
-    const int inside = certify
-      ? mtTetrahedronContainsCertified((const mt_real(*)[3])v, p, inputError)
-      : mtTetrahedronContainsPlain((const mt_real(*)[3])v, p);
-    if (inside == MT_INSIDE)
-    {
-      return cell;
-    }
-    if (inside == MT_UNCERTAIN)
-    {
-      return MT_LOCATE_UNCERTAIN; /* a smaller id may hold the point: decide again */
-    }
-  }
-  return MT_LOCATE_NONE;
-}
-
 /* The fast path of point location: a tetrahedron as its four face planes (unit outward
  * normal n, offset d: n.x + d <= 0 inside), 16 reals per tetrahedron, computed once on the host
  * in double. One plane test is a dot product; `bound` bounds its error over the whole domain
@@ -185,34 +149,121 @@ MT_FN int mtTetrahedronContainsPlanes(
   return strictlyInside ? MT_INSIDE : MT_UNCERTAIN;
 }
 
-/* Point location with the plane test (see mtTetrahedronContainsPlanes and mtLocatePoint). */
-MT_FN mt_i32 mtLocatePointPlanes(const mtTreeView* tree, MT_GLOBAL const mt_real* planes,
-  const mt_real p[3], mt_real bound, mtTraversalCounters* c)
+/* Whether tetrahedron `cell` holds local point p: from its vertices (`data`: 12 reals per
+ * tetrahedron, positively oriented), certified against `error` (the input's rounding) or with
+ * the plain signs; or from its face planes (`usePlanes`; `data`: 16 reals per tetrahedron),
+ * certified against the bound `error` (0: plain signs). */
+MT_FN int mtTetrahedronHolds(MT_GLOBAL const mt_real* data, int usePlanes, mt_i32 cell,
+  const mt_real p[3], mt_real error, int certify)
 {
-  const mt_real zero[3] = { (mt_real)0, (mt_real)0, (mt_real)0 };
-  mtNodeRef node;
-  mtBounds box;
-  if (mtTreeFindLeaf(tree, p, zero, &node, &box, c) != MT_FOUND_LEAF)
+  if (usePlanes)
   {
-    return MT_LOCATE_NONE;
+    return mtTetrahedronContainsPlanes(data + (mt_i64)16 * cell, p, certify ? error : (mt_real)0);
   }
-  const mt_i32 begin = tree->LeafStart[node.Entry];
-  const mt_i32 end = tree->LeafStart[node.Entry + 1];
-  for (mt_i32 k = begin; k < end; ++k)
+  mt_real v[4][3];
+  mtLoadPrimitive(data, 4, cell, v);
+  return certify ? mtTetrahedronContainsCertified((const mt_real(*)[3])v, p, error)
+                 : mtTetrahedronContainsPlain((const mt_real(*)[3])v, p);
+}
+
+/* The cell of smallest id that holds p among the cells of `count` leaves (each lists its cells
+ * in increasing id order), MT_LOCATE_NONE, or MT_LOCATE_UNCERTAIN when an undecided cell comes
+ * before every cell that holds p. */
+MT_FN mt_i32 mtLocateInLeaves(const mtTreeView* tree, const mt_i32* leaves, int count,
+  MT_GLOBAL const mt_real* data, int usePlanes, const mt_real p[3], mt_real error, int certify,
+  mtTraversalCounters* c)
+{
+  mt_i32 best = -1;      /* the smallest cell found that holds p */
+  mt_i32 undecided = -1; /* the smallest cell that could not be decided */
+  for (int l = 0; l < count; ++l)
   {
-    const mt_i32 cell = tree->LeafItems[k];
-    c->PrimitiveTests += 1;
-    const int inside = mtTetrahedronContainsPlanes(planes + (mt_i64)16 * cell, p, bound);
-    if (inside == MT_INSIDE)
+    const mt_i32 begin = tree->LeafStart[leaves[l]];
+    const mt_i32 end = tree->LeafStart[leaves[l] + 1];
+    for (mt_i32 k = begin; k < end; ++k)
     {
-      return cell;
+      const mt_i32 cell = tree->LeafItems[k];
+      if ((best >= 0 && cell >= best) || (undecided >= 0 && cell >= undecided))
+      {
+        break; /* the rest of this leaf cannot change the answer */
+      }
+      c->PrimitiveTests += 1;
+      const int holds = mtTetrahedronHolds(data, usePlanes, cell, p, error, certify);
+      if (holds == MT_INSIDE)
+      {
+        best = cell;
+        break;
+      }
+      if (holds == MT_UNCERTAIN)
+      {
+        undecided = cell;
+        break;
+      }
     }
-    if (inside == MT_UNCERTAIN)
+  }
+  if (undecided >= 0 && (best < 0 || undecided < best))
+  {
+    return MT_LOCATE_UNCERTAIN; /* a smaller id may hold the point: decide again */
+  }
+  return best >= 0 ? best : MT_LOCATE_NONE;
+}
+
+/* Point location in a tree of tetrahedra: the cell holding local point p (ties: smallest id),
+ * MT_LOCATE_NONE, or MT_LOCATE_UNCERTAIN. `geometry` holds 12 reals per tetrahedron (positively
+ * oriented, local coordinates). The leaf of p and, where p lies on faces of it, the leaves beyond
+ * are searched (mtTreeLeavesAround). With certify 0 the plain signs decide and nothing is
+ * uncertain. */
+MT_FN mt_i32 mtLocatePoint(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
+  const mt_real p[3], mt_real inputError, int certify, mtTraversalCounters* c)
+{
+  mt_i32 leaves[8];
+  const int count = mtTreeLeavesAround(tree, p, leaves, c);
+  if (count <= 0)
+  {
+    return MT_LOCATE_NONE; /* outside the domain or in empty space: outside every cell */
+  }
+  return mtLocateInLeaves(tree, leaves, count, geometry, 0, p, inputError, certify, c);
+}
+
+/* Point location with the plane test (see mtTetrahedronContainsPlanes and mtLocatePoint).
+ * Certified (bound > 0), p is a float query whose coordinates are within `queryError` of the
+ * exact ones: only p's own leaf is searched, and p must lie farther than that from its faces (or
+ * the answer is uncertain: the exact point may lie in a neighbour). Plain (bound 0), p's
+ * neighbours are searched where it lies on a face, as mtLocatePoint does. */
+MT_FN mt_i32 mtLocatePointPlanes(const mtTreeView* tree, MT_GLOBAL const mt_real* planes,
+  const mt_real p[3], mt_real bound, mt_real queryError, mtTraversalCounters* c)
+{
+  mt_i32 leaves[8];
+  int count;
+  if (bound > (mt_real)0)
+  {
+    const mt_real zero[3] = { (mt_real)0, (mt_real)0, (mt_real)0 };
+    mtNodeRef node;
+    mtBounds box;
+    const int found = mtTreeFindLeaf(tree, p, zero, &node, &box, c);
+    if (found == MT_FOUND_OUTSIDE)
+    {
+      return MT_LOCATE_NONE;
+    }
+    if (mtTreeNearNodeFace(tree, &box, p, queryError))
     {
       return MT_LOCATE_UNCERTAIN;
     }
+    if (found != MT_FOUND_LEAF)
+    {
+      return MT_LOCATE_NONE;
+    }
+    leaves[0] = node.Entry;
+    count = 1;
   }
-  return MT_LOCATE_NONE;
+  else
+  {
+    count = mtTreeLeavesAround(tree, p, leaves, c);
+  }
+  if (count <= 0)
+  {
+    return MT_LOCATE_NONE;
+  }
+  return mtLocateInLeaves(tree, leaves, count, planes, 1, p, bound, bound > (mt_real)0, c);
 }
 
 /* mtWatertightRay Definition: the per-ray setup of the watertight ray/triangle test (Woop,

@@ -70,7 +70,7 @@ typedef struct mtTreeView
 /* A tree as kernel arguments, and the mtTreeView over them (every kernel that walks a tree). */
 #define MT_TREE_ARGUMENTS                                                                          \
   __global const mtTreeLevel *levels, __global const int *directory, __global const int *tables,   \
-    __global const int *nodes, __global const float *splits, __global const int *leafStart,      \
+    __global const int *nodes, __global const float *splits, __global const int *leafStart,        \
     __global const int *leafItems, int numberOfLevels, int kind, int blockBits, int superBits
 
 #define MT_TREE_VIEW                                                                               \
@@ -285,6 +285,83 @@ MT_FN int mtTreeFindLeaf(const mtTreeView* tree, const mt_real p[3], const mt_re
   const int found = mtTreeLocateCell(tree, deepest, ijk, node, c);
   mtTreeNodeBounds(tree, node, box);
   return found;
+}
+
+/* The leaves whose closed boxes hold local point p: the leaf of p (node boxes are half-open),
+ * and where p lies on faces of it, the leaves beyond them, one per orthant around p (at most 8).
+ * Their entries go to leaves[0 .. count); empty nodes count for nothing. A tetrahedron that holds
+ * p reaches into the open box of one of them (it is the closure of its interior), so it is listed
+ * there (see mtMembership). Returns the count, or -1 when p is outside the domain. */
+MT_FN int mtTreeLeavesAround(
+  const mtTreeView* tree, const mt_real p[3], mt_i32 leaves[8], mtTraversalCounters* c)
+{
+  mtLevel root = tree->Levels[0].Grid;
+  int count = 0;
+  int axes = 0;    /* axes on which p lies on a face of a node found so far */
+  int visited = 0; /* orthants looked at: bit s for the directions -(s & 1), -(s & 2), ... */
+  int grown = 1;
+  while (grown)
+  {
+    grown = 0;
+    for (int s = 0; s < 8; ++s)
+    {
+      if ((s & ~axes) != 0 || ((visited >> s) & 1))
+      {
+        continue;
+      }
+      visited |= 1 << s;
+      const mt_real dir[3] = { (s & 1) ? (mt_real)-1 : (mt_real)0,
+        (s & 2) ? (mt_real)-1 : (mt_real)0, (s & 4) ? (mt_real)-1 : (mt_real)0 };
+      mtNodeRef node;
+      mtBounds box;
+      const int found = mtTreeFindLeaf(tree, p, dir, &node, &box, c);
+      if (found == MT_FOUND_OUTSIDE)
+      {
+        return -1;
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        const mt_real extent = (mt_real)root.Dims[a] * root.CellSize[a];
+        const int onFace = (p[a] == box.Min[a] && box.Min[a] > (mt_real)0) ||
+          (p[a] == box.Max[a] && box.Max[a] < extent);
+        if (onFace && !((axes >> a) & 1))
+        {
+          axes |= 1 << a;
+          grown = 1;
+        }
+      }
+      if (found == MT_FOUND_LEAF)
+      {
+        int seen = 0;
+        for (int k = 0; k < count; ++k)
+        {
+          seen |= leaves[k] == node.Entry;
+        }
+        if (!seen)
+        {
+          leaves[count++] = node.Entry;
+        }
+      }
+    }
+  }
+  return count;
+}
+
+/* Whether local point p lies within `error` of a face of `box` that is not on the domain's
+ * boundary: a point moved by up to `error` (the rounding of a float query) may then belong to
+ * another node. */
+MT_FN int mtTreeNearNodeFace(
+  const mtTreeView* tree, const mtBounds* box, const mt_real p[3], mt_real error)
+{
+  mtLevel root = tree->Levels[0].Grid;
+  int near = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const mt_real extent = (mt_real)root.Dims[a] * root.CellSize[a];
+    near |= (box->Min[a] > (mt_real)0 && p[a] - box->Min[a] <= error) ||
+      (box->Max[a] < extent && box->Max[a] - p[a] <= error);
+  }
+  return near;
 }
 
 /* Regular trees: the node covering neighbor `offset` (each component -1, 0 or 1) of node ijk of

@@ -3,8 +3,9 @@
 //
 //  - both builds produce the reference tree (same nodes, same primitives in every leaf), and the
 //    same bytes;
-//  - a primitive is listed in every leaf whose closed box it touches (exact predicates) and in
-//    no leaf it misses by more than the margin;
+//  - a triangle is listed in every leaf whose closed box it touches, a tetrahedron in every leaf
+//    whose open box it reaches into (exact predicates), and neither in a leaf it misses by more
+//    than the margin and pad;
 //  - every ancestor of an existing node exists, leaves have no children, inner nodes have some;
 //  - leaf finding equals a brute-force descent for 10^5 points, on the host and in OpenCL;
 //  - neighbor finding equals brute force;
@@ -298,7 +299,7 @@ TEST_P(MatrixTreeScenes, LeavesListExactlyThePrimitivesTheyTouch)
   std::size_t missing = 0, extra = 0, leaves = 0, listed = 0;
   for (int level = 0; level < tree.GetNumberOfLevels(); ++level)
   {
-    const double margin = mtMatrixTreeBuilder::LevelMargin(tree, level, settings);
+    const auto rule = mtMatrixTreeBuilder::LevelMembership(tree, level, settings, false);
     tree.VisitNodes(level,
       [&](int l, const mt_i32 ijk[3], mt_i32 entry, mt_i32)
       {
@@ -311,7 +312,8 @@ TEST_P(MatrixTreeScenes, LeavesListExactlyThePrimitivesTheyTouch)
         std::set<mt_i32> items(tree.LeafItems.begin() + tree.LeafStart[entry],
           tree.LeafItems.begin() + tree.LeafStart[entry + 1]);
         listed += items.size();
-        // Every primitive that touches the closed box is listed.
+        // Every primitive the node must list is listed: triangles that touch the closed box,
+        // tetrahedra that reach into the open box.
         int b0[3], b1[3];
         binRange(box.Min, box.Max, b0, b1);
         std::set<mt_i32> seen;
@@ -326,19 +328,22 @@ TEST_P(MatrixTreeScenes, LeavesListExactlyThePrimitivesTheyTouch)
                   ++missing;
                 }
               }
-        // Every listed primitive touches the box enlarged by the margin (plus a hair for the
-        // rounding of the enlarged box itself).
+        // Every listed primitive touches the closed box enlarged by the margin and the pad
+        // (plus a hair for the rounding of the enlarged box itself).
         double lo[3], hi[3];
         const auto& size = tree.Levels[l].Grid.CellSize;
         for (int a = 0; a < 3; ++a)
         {
-          const double pad = margin * size[a] * (1.0 + 1e-9) + 1e-15 * tree.Extent[a];
+          const double pad =
+            (rule.Margin * size[a] + rule.Pad) * (1.0 + 1e-9) + 1e-15 * tree.Extent[a];
           lo[a] = box.Min[a] - pad;
           hi[a] = box.Max[a] + pad;
         }
         for (mt_i32 p : items)
         {
-          extra += !mt::test::ExactBoxPrimitiveOverlap(lo, hi, &local[3 * n * p], n);
+          const double* v = &local[3 * n * p];
+          extra += n == 3 ? !mt::test::ExactBoxTriangleOverlap(lo, hi, v, v + 3, v + 6)
+                          : !mt::test::ExactBoxTetrahedronOverlap(lo, hi, v, v + 3, v + 6, v + 9);
         }
       });
   }
@@ -865,11 +870,21 @@ TEST(MatrixTree, RebuildWithMovedPointsReusesEveryAllocation)
     mtMatrixTree tree;
     builder.Build(scene.Vertices.data(), scene.Count(), 4, settings, backend, tree);
     EXPECT_GT(builder.GetNumberOfAllocations(), 0);
-    // The same topology with every point moved a little (a deforming mesh).
+    // The same topology with every point moved a little (a deforming mesh in a fixed domain:
+    // the motion along each axis vanishes on the bounding box, which stays as it is).
     Scene moved = scene;
+    double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+    for (std::size_t i = 0; i < scene.Vertices.size(); ++i)
+    {
+      lo[i % 3] = std::min(lo[i % 3], scene.Vertices[i]);
+      hi[i % 3] = std::max(hi[i % 3], scene.Vertices[i]);
+    }
     for (std::size_t i = 0; i < moved.Vertices.size(); ++i)
     {
-      moved.Vertices[i] += 1e-3 * std::sin(0.37 * moved.Vertices[(i / 3) * 3] + i % 3);
+      const int a = static_cast<int>(i % 3);
+      const double t = (scene.Vertices[i] - lo[a]) / (hi[a] - lo[a]);
+      moved.Vertices[i] += 1e-3 * (hi[a] - lo[a]) * std::sin(3.14159265358979 * t) *
+        std::sin(0.37 * scene.Vertices[(i / 3) * 3] + a);
     }
     mtMatrixTree again;
     builder.Build(moved.Vertices.data(), moved.Count(), 4, settings, backend, again);

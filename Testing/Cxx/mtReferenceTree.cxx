@@ -22,14 +22,15 @@ void Corners(const double lo[3], const double hi[3], double corners[8][3])
   }
 }
 
-// Whether all corners are strictly on the side `side` (+1 or -1) of the plane (a, b, c).
-bool CornersStrictly(
-  const double* a, const double* b, const double* c, double corners[8][3], int side)
+// Whether all corners are strictly on the side `side` (+1 or -1) of the plane (a, b, c), or,
+// with `weakly`, on that side or on the plane.
+bool CornersOnSide(
+  const double* a, const double* b, const double* c, double corners[8][3], int side, bool weakly)
 {
   for (int k = 0; k < 8; ++k)
   {
     const double o = mtOrient3d(a, b, c, corners[k]);
-    if (!(side > 0 ? o > 0.0 : o < 0.0))
+    if (!(side > 0 ? (o > 0.0 || (weakly && o == 0.0)) : (o < 0.0 || (weakly && o == 0.0))))
     {
       return false;
     }
@@ -47,7 +48,7 @@ void Project(const double* p, int axis, double out[2])
 // Supporting line of projected edge (a, b) along `axis`: separates when the other vertices are
 // on one side (or on the line) and all four corners of the projected box strictly on the other.
 bool EdgeLineSeparates(const double* a, const double* b, const double* const* others, int count,
-  int axis, double corners[8][3])
+  int axis, double corners[8][3], bool weakly)
 {
   double pa[2], pb[2];
   Project(a, axis, pa);
@@ -71,13 +72,14 @@ bool EdgeLineSeparates(const double* a, const double* b, const double* const* ot
     double p[2];
     Project(corners[k], axis, p);
     const double o = mtOrient2d(pa, pb, p);
-    allPositive &= o > 0.0;
-    allNegative &= o < 0.0;
+    allPositive &= o > 0.0 || (weakly && o == 0.0);
+    allNegative &= o < 0.0 || (weakly && o == 0.0);
   }
   return (!anyPositive && allPositive) || (!anyNegative && allNegative);
 }
 
-bool BoxAxesSeparate(const double lo[3], const double hi[3], const double* const* v, int n)
+bool BoxAxesSeparate(
+  const double lo[3], const double hi[3], const double* const* v, int n, bool weakly)
 {
   for (int a = 0; a < 3; ++a)
   {
@@ -87,7 +89,7 @@ bool BoxAxesSeparate(const double lo[3], const double hi[3], const double* const
       mn = std::min(mn, v[k][a]);
       mx = std::max(mx, v[k][a]);
     }
-    if (mx < lo[a] || mn > hi[a])
+    if (mx < lo[a] || mn > hi[a] || (weakly && (mx == lo[a] || mn == hi[a])))
     {
       return true;
     }
@@ -101,13 +103,13 @@ bool ExactBoxTriangleOverlap(
   const double lo[3], const double hi[3], const double* v0, const double* v1, const double* v2)
 {
   const double* v[3] = { v0, v1, v2 };
-  if (BoxAxesSeparate(lo, hi, v, 3))
+  if (BoxAxesSeparate(lo, hi, v, 3, false))
   {
     return false;
   }
   double corners[8][3];
   Corners(lo, hi, corners);
-  if (CornersStrictly(v0, v1, v2, corners, 1) || CornersStrictly(v0, v1, v2, corners, -1))
+  if (CornersOnSide(v0, v1, v2, corners, 1, false) || CornersOnSide(v0, v1, v2, corners, -1, false))
   {
     return false;
   }
@@ -116,7 +118,7 @@ bool ExactBoxTriangleOverlap(
     const double* other[1] = { v[(e + 2) % 3] };
     for (int axis = 0; axis < 3; ++axis)
     {
-      if (EdgeLineSeparates(v[e], v[(e + 1) % 3], other, 1, axis, corners))
+      if (EdgeLineSeparates(v[e], v[(e + 1) % 3], other, 1, axis, corners, false))
       {
         return false;
       }
@@ -127,10 +129,10 @@ bool ExactBoxTriangleOverlap(
 
 //------------------------------------------------------------------------------
 bool ExactBoxTetrahedronOverlap(const double lo[3], const double hi[3], const double* v0,
-  const double* v1, const double* v2, const double* v3)
+  const double* v1, const double* v2, const double* v3, bool open)
 {
   const double* v[4] = { v0, v1, v2, v3 };
-  if (BoxAxesSeparate(lo, hi, v, 4))
+  if (BoxAxesSeparate(lo, hi, v, 4, open))
   {
     return false;
   }
@@ -141,8 +143,8 @@ bool ExactBoxTetrahedronOverlap(const double lo[3], const double hi[3], const do
   {
     // The box strictly on the side of the face away from the fourth vertex.
     const double side = mtOrient3d(v[f[0]], v[f[1]], v[f[2]], v[f[3]]);
-    if ((side >= 0.0 && CornersStrictly(v[f[0]], v[f[1]], v[f[2]], corners, -1)) ||
-      (side <= 0.0 && CornersStrictly(v[f[0]], v[f[1]], v[f[2]], corners, 1)))
+    if ((side >= 0.0 && CornersOnSide(v[f[0]], v[f[1]], v[f[2]], corners, -1, open)) ||
+      (side <= 0.0 && CornersOnSide(v[f[0]], v[f[1]], v[f[2]], corners, 1, open)))
     {
       return false;
     }
@@ -154,7 +156,7 @@ bool ExactBoxTetrahedronOverlap(const double lo[3], const double hi[3], const do
     const double* other[2] = { v[e[2]], v[e[3]] };
     for (int axis = 0; axis < 3; ++axis)
     {
-      if (EdgeLineSeparates(v[e[0]], v[e[1]], other, 2, axis, corners))
+      if (EdgeLineSeparates(v[e[0]], v[e[1]], other, 2, axis, corners, open))
       {
         return false;
       }
@@ -168,7 +170,7 @@ bool ExactBoxPrimitiveOverlap(
 {
   return verticesPerPrimitive == 3
     ? ExactBoxTriangleOverlap(lo, hi, vertices, vertices + 3, vertices + 6)
-    : ExactBoxTetrahedronOverlap(lo, hi, vertices, vertices + 3, vertices + 6, vertices + 9);
+    : ExactBoxTetrahedronOverlap(lo, hi, vertices, vertices + 3, vertices + 6, vertices + 9, true);
 }
 
 //------------------------------------------------------------------------------
@@ -206,39 +208,33 @@ struct Recursion
         this->Local.data(), this->N, ids.data(), count, &box, parent.SplitAxis);
       node.Split = split;
     }
-    const double margin = mtMatrixTreeBuilder::LevelMargin(this->Tree, level + 1, this->Settings);
+    const auto rule =
+      mtMatrixTreeBuilder::LevelMembership(this->Tree, level + 1, this->Settings, false);
+    const mt::f64::mtMembership m = { rule.Margin, rule.Pad, rule.Open ? 1 : 0, 0 };
     const mt_u32 next[3] = { count, history[0], history[1] };
     const int children = mt::f64::mtLevelNumberOfChildren(&parent.Grid, &child.Grid);
+    std::vector<mt_u32> masks;
+    for (mt_i32 p : items)
+    {
+      masks.push_back(mt::f64::mtChildOverlapMask(
+        &parent, &child, this->Tree.Kind, this->Local.data(), this->N, p, ijk, &box, split, &m));
+    }
     for (int c = 0; c < children; ++c)
     {
-      mt_i32 childIndex[3];
-      mt::f64::mtBounds childBox;
-      mt::f64::mtChildBounds(
-        &parent, &child, this->Tree.Kind, ijk, &box, split, c, margin, childIndex, &childBox);
       std::vector<mt_i32> inside;
-      for (mt_i32 p : items)
+      for (std::size_t k = 0; k < items.size(); ++k)
       {
-        mt::f64::mt_real v[4][3];
-        mt::f64::mtLoadPrimitive(this->Local.data(), this->N, p, v);
-        if (mt::f64::mtPrimitiveOverlapsBox(v, this->N, &childBox))
+        if ((masks[k] >> c) & 1u)
         {
-          inside.push_back(p);
+          inside.push_back(items[k]);
         }
       }
       if (!inside.empty())
       {
-        // The exact box of the child (general kd-trees: the parent's, split).
+        mt_i32 childIndex[3];
         mt::f64::mtBounds exact;
-        if (this->Tree.Kind == MT_GENERAL_KD_TREE)
-        {
-          exact = box;
-          const int a = parent.SplitAxis;
-          (c & 1 ? exact.Min[a] : exact.Max[a]) = split;
-        }
-        else
-        {
-          mt::f64::mtLevelNodeBounds(&child.Grid, childIndex, &exact);
-        }
+        mt::f64::mtChildBounds(
+          &parent, &child, this->Tree.Kind, ijk, &box, split, c, childIndex, &exact);
         this->Visit(level + 1, childIndex, exact, inside, next);
       }
     }
@@ -255,37 +251,40 @@ ReferenceTree BuildReferenceTree(const std::vector<double>& vertices, int vertic
     local[i] = vertices[i] - built.Origin[i % 3];
   }
   Recursion recursion{ local, verticesPerPrimitive, built, settings, {} };
-  const auto& root = built.Levels[0];
-  const double margin = mtMatrixTreeBuilder::LevelMargin(built, 0, settings);
   const std::size_t primitives = vertices.size() / (3 * verticesPerPrimitive);
-  mt_i32 ijk[3];
-  for (ijk[2] = 0; ijk[2] < root.Grid.Dims[2]; ++ijk[2])
+  // The start level's cells and what they list; their ancestors are inner nodes.
+  const int start =
+    mtMatrixTreeBuilder::ChooseStartLevel(vertices.data(), primitives, verticesPerPrimitive, built);
+  const auto& level = built.Levels[start];
+  const auto rule = mtMatrixTreeBuilder::LevelMembership(built, start, settings, false);
+  const mt::f64::mtMembership m = { rule.Margin, rule.Pad, rule.Open ? 1 : 0, 0 };
+  std::map<std::array<mt_i32, 3>, std::vector<mt_i32>> cells;
+  for (std::size_t p = 0; p < primitives; ++p)
   {
-    for (ijk[1] = 0; ijk[1] < root.Grid.Dims[1]; ++ijk[1])
+    std::vector<mt_u64> keys(mt::f64::mtVisitStartCells(&level, local.data(), verticesPerPrimitive,
+      static_cast<mt_i64>(p), m, 0, 0, 0, nullptr, nullptr));
+    std::vector<mt_u32> values(keys.size());
+    mt::f64::mtVisitStartCells(&level, local.data(), verticesPerPrimitive, static_cast<mt_i64>(p),
+      m, built.BlockBits, built.SuperBits, 0, keys.data(), values.data());
+    for (mt_u64 key : keys)
     {
-      for (ijk[0] = 0; ijk[0] < root.Grid.Dims[0]; ++ijk[0])
-      {
-        mt::f64::mtBounds cell;
-        mt::f64::mtLevelNodeBoundsConservative(&root.Grid, ijk, margin, &cell);
-        std::vector<mt_i32> items;
-        for (std::size_t p = 0; p < primitives; ++p)
-        {
-          mt::f64::mt_real v[4][3];
-          mt::f64::mtLoadPrimitive(local.data(), verticesPerPrimitive, static_cast<mt_i64>(p), v);
-          if (mt::f64::mtPrimitiveOverlapsBox(v, verticesPerPrimitive, &cell))
-          {
-            items.push_back(static_cast<mt_i32>(p));
-          }
-        }
-        if (!items.empty())
-        {
-          mt::f64::mtBounds exact;
-          mt::f64::mtLevelNodeBounds(&root.Grid, ijk, &exact);
-          const mt_u32 history[3] = { 0, 0, 0 };
-          recursion.Visit(0, ijk, exact, items, history);
-        }
-      }
+      std::array<mt_i32, 3> ijk;
+      mt::f64::mtNodeKeyIndex(&level, key, built.BlockBits, built.SuperBits, ijk.data());
+      cells[ijk].push_back(static_cast<mt_i32>(p));
     }
+  }
+  for (const auto& cell : cells)
+  {
+    for (int l = 0; l < start; ++l)
+    {
+      mt_i32 up[3];
+      mt::f64::mtLevelAncestorIndex(&level.Grid, &built.Levels[l].Grid, cell.first.data(), up);
+      recursion.Result[{ l, up[0], up[1], up[2] }].Leaf = false;
+    }
+    mt::f64::mtBounds exact;
+    mt::f64::mtLevelNodeBounds(&level.Grid, cell.first.data(), &exact);
+    const mt_u32 history[3] = { MT_NO_HISTORY, MT_NO_HISTORY, MT_NO_HISTORY };
+    recursion.Visit(start, cell.first.data(), exact, cell.second, history);
   }
   return recursion.Result;
 }

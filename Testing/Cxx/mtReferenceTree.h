@@ -2,11 +2,13 @@
  * @file mtReferenceTree.h
  * @brief The reference matrix tree build for tests: serial, recursive, obviously correct.
  *
- * It builds the same tree as mtMatrixTreeBuilder by plain recursion: a node's primitives are
- * those of its parent whose conservative child box they meet, a node is split by the same rule
+ * It builds the same tree as mtMatrixTreeBuilder by plain recursion: the start level's cells
+ * list the primitives that meet them (mtVisitStartCells; their ancestors are inner nodes), a
+ * node's primitives are those of its parent that its box lists (mtChildOverlapMask, the
+ * membership rule of mtMatrixTreeBuilder::LevelMembership), a node is split by the same rule
  * (mtShouldSplit), general kd-trees choose the same split positions (mtChooseSplit). What it
- * does not share with the builder is everything the builder's passes do to get there: keys,
- * sorting, scans, segments, block and directory allocation, entries. The result is a map from
+ * does not share with the builder is everything the builder's passes do to get there: sorting,
+ * scans, segments, pair order, block and directory allocation, entries. The result is a map from
  * (level, node index) to the node, which tests compare with a built tree's storage.
  *
  * Also here: exact box/triangle and box/tetrahedron overlap by the separating axis theorem
@@ -44,11 +46,14 @@ ReferenceTree BuildReferenceTree(const std::vector<double>& vertices, int vertic
 /** Every existing node of a built tree, read back from its storage. */
 ReferenceTree ReadTree(const mtMatrixTree& tree);
 
-/** Exact: whether the closed box meets the triangle / tetrahedron (no rounding anywhere). */
+/** Exact: whether the closed box meets the triangle / tetrahedron (no rounding anywhere); for
+ * tetrahedra with `open`, whether the tetrahedron reaches into the open box. */
 bool ExactBoxTriangleOverlap(
   const double lo[3], const double hi[3], const double* v0, const double* v1, const double* v2);
 bool ExactBoxTetrahedronOverlap(const double lo[3], const double hi[3], const double* v0,
-  const double* v1, const double* v2, const double* v3);
+  const double* v1, const double* v2, const double* v3, bool open = false);
+/** What a node lists (mtMembership): triangles that meet the closed box, tetrahedra that reach
+ * into the open box. */
 bool ExactBoxPrimitiveOverlap(
   const double lo[3], const double hi[3], const double* vertices, int verticesPerPrimitive);
 } // namespace test
