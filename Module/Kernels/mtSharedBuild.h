@@ -300,8 +300,30 @@ MT_FN mt_real mtChooseSplit(MT_GLOBAL const mt_real* geometry, int n,
   return (mt_real)(float)(lo + width * (mt_real)best / (mt_real)MT_SPLIT_BINS);
 }
 
+/* Whether a primitive of bounds `b` passes the node's own axes (the first test of
+ * mtSeparatingAxesOverlap, on the box as mtSeparatingAxesMeetNode enlarges it): a node it fails
+ * does not list the primitive; the only node it passes among a primitive's candidates lists it
+ * (the primitive lies in that node's closed box, and reaches into its open box when it has
+ * volume), so no other axis need be looked at. */
+MT_FN int mtBoundsMeetNode(
+  const mtBounds* b, const mtLevel* grid, const mtBounds* exact, const mtMembership* m)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    const mt_real grow = m->Margin * grid->CellSize[a];
+    const mt_real lo = exact->Min[a] - grow;
+    const mt_real hi = exact->Max[a] + grow;
+    if (m->Open ? (b->Min[a] >= hi || b->Max[a] <= lo) : (b->Min[a] > hi || b->Max[a] < lo))
+    {
+      return 0;
+    }
+  }
+  return 1;
+}
+
 /* The start level, per primitive: visits the cells of `level` that list it: counts them, or,
- * when `keys` is not null, writes their (key, primitive) pairs from `offset` on. */
+ * when `keys` is not null, writes their (key, primitive) pairs from `offset` on. The separating
+ * axes are set up only when the bounds meet several cells. */
 MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real* geometry, int n,
   mt_i64 primitive, mtMembership m, int blockBits, int superBits, mt_u64 offset,
   MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
@@ -312,12 +334,29 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
   mtPrimitiveBounds(v, n, &b);
   mt_i32 lo[3], hi[3];
   mtLevelCellRange(&level->Grid, &b, &m, lo, hi);
-  mt_real origin[3];
-  mtBoundsCenter(&b, origin);
-  mtSeparatingAxes axes;
-  mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
-  mt_u32 count = 0;
+  int candidates = 0;
   mt_i32 ijk[3];
+  for (ijk[2] = lo[2]; ijk[2] <= hi[2] && candidates < 2; ++ijk[2])
+  {
+    for (ijk[1] = lo[1]; ijk[1] <= hi[1] && candidates < 2; ++ijk[1])
+    {
+      for (ijk[0] = lo[0]; ijk[0] <= hi[0] && candidates < 2; ++ijk[0])
+      {
+        mtBounds cell;
+        mtLevelNodeBounds(&level->Grid, ijk, &cell);
+        candidates += mtBoundsMeetNode(&b, &level->Grid, &cell, &m);
+      }
+    }
+  }
+  const int several = candidates > 1;
+  mtSeparatingAxes axes;
+  if (several)
+  {
+    mt_real origin[3];
+    mtBoundsCenter(&b, origin);
+    mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
+  }
+  mt_u32 count = 0;
   for (ijk[2] = lo[2]; ijk[2] <= hi[2]; ++ijk[2])
   {
     for (ijk[1] = lo[1]; ijk[1] <= hi[1]; ++ijk[1])
@@ -326,7 +365,8 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
       {
         mtBounds cell;
         mtLevelNodeBounds(&level->Grid, ijk, &cell);
-        if (mtSeparatingAxesMeetNode(&axes, &level->Grid, &cell, &m))
+        if (several ? mtSeparatingAxesMeetNode(&axes, &level->Grid, &cell, &m)
+                    : mtBoundsMeetNode(&b, &level->Grid, &cell, &m))
         {
           if (keys)
           {
@@ -342,25 +382,37 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
 }
 
 /* Per pair of a node being split: which children list its primitive, as a bit mask (bit c:
- * child c). `parentBox` is the parent's exact box. */
+ * child c). `parentBox` is the parent's exact box. Bounds first: the separating axes are set up
+ * only for a primitive whose bounds meet several children. */
 MT_FN mt_u32 mtChildOverlapMask(const mtTreeLevel* level, const mtTreeLevel* child, int kind,
   MT_GLOBAL const mt_real* geometry, int n, mt_i64 primitive, const mt_i32 parentIndex[3],
   const mtBounds* parentBox, mt_real split, const mtMembership* m)
 {
   mt_real v[4][3];
   mtLoadPrimitive(geometry, n, primitive, v);
+  mtBounds b;
+  mtPrimitiveBounds(v, n, &b);
+  const int children = mtLevelNumberOfChildren(&level->Grid, &child->Grid);
+  mt_u32 candidates = 0;
+  mtBounds boxes[8];
+  for (int c = 0; c < children; ++c)
+  {
+    mt_i32 childIndex[3];
+    mtChildBounds(level, child, kind, parentIndex, parentBox, split, c, childIndex, &boxes[c]);
+    candidates |= (mt_u32)mtBoundsMeetNode(&b, &child->Grid, &boxes[c], m) << c;
+  }
+  if (mtPopCount8(candidates) <= 1)
+  {
+    return candidates;
+  }
   mt_real origin[3];
   mtBoundsCenter(parentBox, origin);
   mtSeparatingAxes axes;
   mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
-  const int children = mtLevelNumberOfChildren(&level->Grid, &child->Grid);
   mt_u32 mask = 0;
   for (int c = 0; c < children; ++c)
   {
-    mt_i32 childIndex[3];
-    mtBounds box;
-    mtChildBounds(level, child, kind, parentIndex, parentBox, split, c, childIndex, &box);
-    if (mtSeparatingAxesMeetNode(&axes, &child->Grid, &box, m))
+    if (((candidates >> c) & 1u) && mtSeparatingAxesMeetNode(&axes, &child->Grid, &boxes[c], m))
     {
       mask |= (mt_u32)1 << c;
     }
