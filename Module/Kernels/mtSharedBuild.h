@@ -302,9 +302,10 @@ MT_FN mt_real mtChooseSplit(MT_GLOBAL const mt_real* geometry, int n,
 
 /* Whether a primitive of bounds `b` passes the node's own axes (the first test of
  * mtSeparatingAxesOverlap, on the box as mtSeparatingAxesMeetNode enlarges it): a node it fails
- * does not list the primitive; the only node it passes among a primitive's candidates lists it
- * (the primitive lies in that node's closed box, and reaches into its open box when it has
- * volume), so no other axis need be looked at. */
+ * does not list the primitive. When the candidates tile a box that holds the primitive (the
+ * domain's cells, a parent's children), the only one it passes lists it (the primitive lies in
+ * that node's closed box, and reaches into its open box when it has volume), so no other axis
+ * need be looked at. */
 MT_FN int mtBoundsMeetNode(
   const mtBounds* b, const mtLevel* grid, const mtBounds* exact, const mtMembership* m)
 {
@@ -383,7 +384,7 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
 
 /* Per pair of a node being split: which children list its primitive, as a bit mask (bit c:
  * child c). `parentBox` is the parent's exact box. Bounds first: the separating axes are set up
- * only for a primitive whose bounds meet several children. */
+ * only for a primitive whose bounds meet several children or leave the parent's box. */
 MT_FN mt_u32 mtChildOverlapMask(const mtTreeLevel* level, const mtTreeLevel* child, int kind,
   MT_GLOBAL const mt_real* geometry, int n, mt_i64 primitive, const mt_i32 parentIndex[3],
   const mtBounds* parentBox, mt_real split, const mtMembership* m)
@@ -401,7 +402,13 @@ MT_FN mt_u32 mtChildOverlapMask(const mtTreeLevel* level, const mtTreeLevel* chi
     mtChildBounds(level, child, kind, parentIndex, parentBox, split, c, childIndex, &boxes[c]);
     candidates |= (mt_u32)mtBoundsMeetNode(&b, &child->Grid, &boxes[c], m) << c;
   }
-  if (mtPopCount8(candidates) <= 1)
+  /* Bounds in the parent's box that meet one child only: the primitive lies in that child. */
+  int inParent = 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    inParent &= parentBox->Min[a] <= b.Min[a] && b.Max[a] <= parentBox->Max[a];
+  }
+  if (candidates == 0 || (inParent && mtPopCount8(candidates) == 1))
   {
     return candidates;
   }
