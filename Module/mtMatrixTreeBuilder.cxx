@@ -495,7 +495,8 @@ public:
   {
   }
 
-  void Run(const std::vector<Real>& geometry)
+  // `ranks`: each primitive's place in leaf order (empty: its own index).
+  void Run(const std::vector<Real>& geometry, const std::vector<mt_u32>& ranks)
   {
     const auto start = Clock::now();
     const int n = this->Tree.VerticesPerPrimitive;
@@ -517,9 +518,13 @@ public:
     };
 
     Array<Real>& geo = this->X.template Get<Real>("geometry", geometry.size());
+    Array<mt_u32>& leafRanks =
+      this->X.template Get<mt_u32>("ranks", std::max<std::size_t>(1, ranks.size()));
+    int ranked = ranks.empty() ? 0 : 1;
     {
       const auto t0 = Clock::now();
       this->X.Upload(geo, geometry);
+      this->X.Upload(leafRanks, ranks);
       this->Tree.Times.Upload = std::chrono::duration<double>(Clock::now() - t0).count();
     }
 
@@ -537,8 +542,12 @@ public:
     int cur = 0; // the arrays of the current level are "<name>.<cur>", of the next "<name>.<1-cur>"
     Array<mt_u32>& counts = this->X.template Get<mt_u32>("counts", primitives);
     Array<mt_u32>& offsets = this->X.template Get<mt_u32>("offsets", primitives);
-    time(
-      2, [&] { this->X.template Run<PassCountStart>(primitives, startLevel, geo, n, m, counts); });
+    time(2,
+      [&]
+      {
+        this->X.template Run<PassCountStart>(
+          primitives, startLevel, geo, n, m, leafRanks, ranked, counts);
+      });
     mt_u64 pairs = 0;
     time(3, [&] { pairs = this->X.Scan(counts, offsets, primitives); });
     this->CheckPairs(pairs);
@@ -548,7 +557,7 @@ public:
       [&]
       {
         this->X.template Run<PassEmitStart>(
-          primitives, startLevel, geo, n, m, b, s, offsets, keys, *values);
+          primitives, startLevel, geo, n, m, leafRanks, ranked, b, s, offsets, keys, *values);
       });
     time(7, [&] { this->X.Sort(keys, *values, pairs, this->KeyBits(l0)); });
     std::size_t nodes = this->MakeNodes(cur, keys, pairs);
@@ -1102,8 +1111,13 @@ int mtMatrixTreeBuilder::ChooseStartLevel(const double* vertices, std::size_t nu
 //------------------------------------------------------------------------------
 void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrimitives,
   int verticesPerPrimitive, const mtMatrixTreeSettings& settings, Backend backend,
-  mtMatrixTree& tree)
+  mtMatrixTree& tree, const std::vector<mt_u32>& leafRanks)
 {
+  if (!leafRanks.empty() && leafRanks.size() != numberOfPrimitives)
+  {
+    throw std::invalid_argument("the leaf order ranks " + std::to_string(leafRanks.size()) +
+      " primitives, not " + std::to_string(numberOfPrimitives));
+  }
   if (verticesPerPrimitive != 3 && verticesPerPrimitive != 4)
   {
     throw std::invalid_argument("matrix trees hold triangles (3 points) or tetrahedra (4 points), "
@@ -1175,7 +1189,8 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
     }
     HostExecutor& executor = *this->Impl->Host;
     executor.Allocations = 0;
-    Pipeline<HostExecutor, double>(executor, tree, settings, start).Run(localGeometry(0.0));
+    Pipeline<HostExecutor, double>(executor, tree, settings, start)
+      .Run(localGeometry(0.0), leafRanks);
     this->Impl->Allocations = executor.Allocations;
     return;
   }
@@ -1196,11 +1211,13 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
   {
     if (useFloat64)
     {
-      Pipeline<DeviceExecutor, double>(executor, tree, settings, start).Run(localGeometry(0.0));
+      Pipeline<DeviceExecutor, double>(executor, tree, settings, start)
+        .Run(localGeometry(0.0), leafRanks);
     }
     else
     {
-      Pipeline<DeviceExecutor, float>(executor, tree, settings, start).Run(localGeometry(0.0f));
+      Pipeline<DeviceExecutor, float>(executor, tree, settings, start)
+        .Run(localGeometry(0.0f), leafRanks);
     }
   }
   catch (const cl::Error& e)

@@ -21,6 +21,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <vector>
 
 class mtOpenCLDevice;
 
@@ -44,12 +45,16 @@ public:
   /**
    * Builds `tree` over `numberOfPrimitives` primitives of `verticesPerPrimitive` (3 or 4)
    * points each, given as global coordinates (x, y, z per point, primitive after primitive).
-   * Throws std::invalid_argument for bad input (non-finite coordinates: the first offending
-   * primitive is named; no primitives), std::runtime_error for resource limits, and
-   * mtOpenCLError for OpenCL failures.
+   * Leaves list their primitives in increasing index order, or, given `leafRanks` (a
+   * permutation: leafRanks[p] is the place of primitive p in the order leaves list them), in
+   * that order: the geometry can then be stored spatially sorted while leaves keep the tie
+   * order of the input. Throws std::invalid_argument for bad input (non-finite coordinates: the
+   * first offending primitive is named; no primitives; ranks of another size),
+   * std::runtime_error for resource limits, and mtOpenCLError for OpenCL failures.
    */
   void Build(const double* vertices, std::size_t numberOfPrimitives, int verticesPerPrimitive,
-    const mtMatrixTreeSettings& settings, Backend backend, mtMatrixTree& tree);
+    const mtMatrixTreeSettings& settings, Backend backend, mtMatrixTree& tree,
+    const std::vector<mt_u32>& leafRanks = std::vector<mt_u32>());
 
   /** Working arrays (host vectors or device buffers) allocated by the last Build(): zero when
    * a rebuild fits in what earlier builds allocated. */

@@ -36,6 +36,7 @@
 #include "vtkIntArray.h"
 #include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkObjectFactory.h"
+#include "vtkPointSet.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSMPThreadLocal.h"
@@ -161,8 +162,9 @@ struct vtkMatrixTreeLocatorInternals
 {
   int N = 0;                            // points per primitive: 3 triangles, 4 tetrahedra
   std::vector<vtkIdType> PrimitiveCell; // the data set's cell of each primitive
-  std::vector<double> Global;           // primitive points, global, tetrahedra positive
-  std::vector<double> Local;            // the same, local (x - Origin)
+  std::vector<mt_u32> LeafRank; // tetrahedra: each primitive's place in leaf order (its cell)
+  std::vector<double> Global;   // primitive points, global, tetrahedra positive
+  std::vector<double> Local;    // the same, local (x - Origin)
   std::vector<float> LocalFloat;
   std::vector<float> Planes; // tetrahedra: 4 face planes (unit outward normal, offset) each
   double PlaneBound = 0.0;   // bound on the error of a float plane test anywhere in the domain
@@ -232,9 +234,9 @@ struct vtkMatrixTreeLocatorInternals
       for (mt_i32 k = this->Tree.LeafStart[leaves[l]]; k < this->Tree.LeafStart[leaves[l] + 1]; ++k)
       {
         const mt_i32 t = this->Tree.LeafItems[k];
-        if (best >= 0 && t >= best)
+        if (best >= 0 && this->PrimitiveCell[t] >= this->PrimitiveCell[best])
         {
-          break; // leaves list their cells in increasing order
+          break; // leaves list their cells in increasing order of cell id
         }
         if (this->ExactTetContains(t, x))
         {
@@ -311,6 +313,160 @@ struct vtkMatrixTreeLocatorInternals
     const double extent =
       std::max({ this->Tree.Extent[0], this->Tree.Extent[1], this->Tree.Extent[2] });
     this->PlaneBound = 20.0 * std::sqrt(3.0) * UnitFloat * extent + 1e-12 * extent;
+  }
+
+  // Extraction of a tetrahedral mesh, in parallel: every cell checked (a tetrahedron of four
+  // valid point ids, not flat), its points stored positively oriented, the tetrahedra in Morton
+  // order of their centroids (a leaf's tetrahedra then lie close together in memory, and the
+  // build reads them in order) while leaves keep listing them in cell order (LeafRank), which is
+  // the tie order. Returns an empty string, or what is wrong with the first offending cell.
+  std::string ExtractTetrahedra(vtkUnstructuredGrid* grid)
+  {
+    const vtkIdType numCells = grid->GetNumberOfCells();
+    const vtkIdType numPoints = grid->GetNumberOfPoints();
+    vtkCellArray* cells = grid->GetCells();
+    vtkPoints* points = grid->GetPoints();
+    double bounds[6];
+    points->GetBounds(bounds);
+    double scale = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      scale = std::max(scale, bounds[2 * a + 1] - bounds[2 * a]);
+    }
+    scale = scale > 0.0 ? 1023.0 / scale : 0.0;
+    // Per cell: its Morton code, and its orientation (0: rejected).
+    std::vector<std::uint64_t> codes(numCells);
+    std::vector<std::uint32_t> order(numCells);
+    std::vector<signed char> orientation(numCells);
+    vtkSMPThreadLocal<vtkSmartPointer<vtkIdList>> lists;
+    vtkSMPTools::For(0, numCells,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        vtkSmartPointer<vtkIdList>& ids = lists.Local();
+        if (!ids)
+        {
+          ids = vtkSmartPointer<vtkIdList>::New();
+        }
+        for (vtkIdType c = begin; c < end; ++c)
+        {
+          double p[4][3];
+          orientation[c] = 0;
+          codes[c] = 0;
+          order[c] = static_cast<std::uint32_t>(c);
+          if (grid->GetCellType(c) != VTK_TETRA ||
+            !this->TetrahedronPoints(cells, points, numPoints, c, ids, p))
+          {
+            continue;
+          }
+          orientation[c] =
+            static_cast<signed char>(mtTetrahedronOrientation(p[0], p[1], p[2], p[3]));
+          std::uint64_t code = 0;
+          for (int a = 0; a < 3; ++a)
+          {
+            const double centroid = 0.25 * (p[0][a] + p[1][a] + p[2][a] + p[3][a]);
+            const double f = (centroid - bounds[2 * a]) * scale;
+            const std::uint64_t q =
+              f > 0.0 ? std::min<std::uint64_t>(1023, static_cast<std::uint64_t>(f)) : 0;
+            for (int bit = 0; bit < 10; ++bit)
+            {
+              code |= ((q >> bit) & 1u) << (3 * bit + a);
+            }
+          }
+          codes[c] = code;
+        }
+      });
+    const auto bad = std::find(orientation.begin(), orientation.end(), 0);
+    if (bad != orientation.end())
+    {
+      return this->DescribeBadTetrahedron(grid, bad - orientation.begin());
+    }
+    {
+      std::vector<std::uint64_t> scratchKeys(numCells);
+      std::vector<std::uint32_t> scratchValues(numCells);
+      mtHostRadixSort(codes.data(), order.data(), scratchKeys.data(), scratchValues.data(),
+        static_cast<std::size_t>(numCells), 30);
+    }
+    // The tetrahedra in that order, each ranked by its cell in leaf order.
+    this->Global.resize(12 * static_cast<std::size_t>(numCells));
+    this->PrimitiveCell.resize(numCells);
+    this->LeafRank.resize(numCells);
+    vtkSMPTools::For(0, numCells,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        vtkSmartPointer<vtkIdList>& ids = lists.Local();
+        if (!ids)
+        {
+          ids = vtkSmartPointer<vtkIdList>::New();
+        }
+        for (vtkIdType m = begin; m < end; ++m)
+        {
+          const vtkIdType c = order[m];
+          double p[4][3];
+          this->TetrahedronPoints(cells, points, numPoints, c, ids, p);
+          if (orientation[c] < 0)
+          {
+            std::swap(p[0], p[1]); // every tetrahedron positively oriented
+          }
+          std::copy(&p[0][0], &p[0][0] + 12, this->Global.data() + 12 * m);
+          this->PrimitiveCell[m] = c;
+          this->LeafRank[m] = static_cast<mt_u32>(c);
+        }
+      });
+    return std::string();
+  }
+
+  // The four points of cell c when it has four valid point ids.
+  static bool TetrahedronPoints(vtkCellArray* cells, vtkPoints* points, vtkIdType numPoints,
+    vtkIdType c, vtkIdList* ids, double p[4][3])
+  {
+    cells->GetCellAtId(c, ids);
+    if (ids->GetNumberOfIds() != 4)
+    {
+      return false;
+    }
+    for (int k = 0; k < 4; ++k)
+    {
+      const vtkIdType id = ids->GetId(k);
+      if (id < 0 || id >= numPoints)
+      {
+        return false;
+      }
+      points->GetPoint(id, p[k]);
+    }
+    return true;
+  }
+
+  // What is wrong with cell c of a tetrahedral mesh (ExtractTetrahedra rejected it).
+  static std::string DescribeBadTetrahedron(vtkUnstructuredGrid* grid, vtkIdType c)
+  {
+    std::ostringstream os;
+    const int type = grid->GetCellType(c);
+    vtkNew<vtkIdList> ids;
+    grid->GetCells()->GetCellAtId(c, ids);
+    os << "Cell " << c;
+    if (type != VTK_TETRA)
+    {
+      os << " is a " << vtkCellTypes::GetClassNameFromTypeId(type) << " (type " << type
+         << "); a vtkUnstructuredGrid must hold tetrahedra only.";
+      return os.str();
+    }
+    if (ids->GetNumberOfIds() != 4)
+    {
+      os << " is a tetrahedron with " << ids->GetNumberOfIds()
+         << " point ids (4 expected); no search structure was built.";
+      return os.str();
+    }
+    for (int k = 0; k < 4; ++k)
+    {
+      if (ids->GetId(k) < 0 || ids->GetId(k) >= grid->GetNumberOfPoints())
+      {
+        os << " names point " << ids->GetId(k) << ", but the data set has "
+           << grid->GetNumberOfPoints() << " points; no search structure was built.";
+        return os.str();
+      }
+    }
+    os << " is a degenerate tetrahedron (zero volume, exactly); no search structure was built.";
+    return os.str();
   }
 
   // Squared distance from local point p to primitive q, and the closest point (local).
@@ -537,6 +693,7 @@ void vtkMatrixTreeLocator::FreeSearchStructure()
   auto& in = *this->Internals;
   in.Tree.Clear();
   in.PrimitiveCell.clear();
+  in.LeafRank.clear();
   in.Global.clear();
   in.Local.clear();
   in.LocalFloat.clear();
@@ -624,13 +781,35 @@ bool vtkMatrixTreeLocator::Build()
                                             << " points): nothing to locate.");
     return false;
   }
-  for (vtkIdType i = 0; i < numPoints; ++i)
   {
-    double x[3];
-    data->GetPoint(i, x);
-    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+    // The first point with a non-finite coordinate, if any (in parallel: the points of a large
+    // mesh are many).
+    vtkPoints* points = vtkPointSet::SafeDownCast(data)->GetPoints();
+    vtkSMPThreadLocal<vtkIdType> firstBad(numPoints); // numPoints: none
+    vtkSMPTools::For(0, numPoints,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        vtkIdType& first = firstBad.Local();
+        for (vtkIdType i = begin; i < end && i < first; ++i)
+        {
+          double x[3];
+          points->GetPoint(i, x);
+          if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+          {
+            first = i;
+          }
+        }
+      });
+    vtkIdType bad = numPoints;
+    for (vtkIdType first : firstBad)
     {
-      vtkErrorMacro("Point " << i << " has a non-finite coordinate (" << x[0] << ", " << x[1]
+      bad = std::min(bad, first);
+    }
+    if (bad < numPoints)
+    {
+      double x[3];
+      data->GetPoint(bad, x);
+      vtkErrorMacro("Point " << bad << " has a non-finite coordinate (" << x[0] << ", " << x[1]
                              << ", " << x[2] << "); no search structure was built.");
       return false;
     }
@@ -638,47 +817,25 @@ bool vtkMatrixTreeLocator::Build()
 
   // Primitives.
   in.N = surface ? 3 : 4;
-  in.Global.reserve(static_cast<std::size_t>(numCells) * 3 * in.N);
+  if (volume)
+  {
+    const std::string problem = in.ExtractTetrahedra(volume);
+    if (!problem.empty())
+    {
+      vtkErrorMacro(<< problem);
+      return false;
+    }
+  }
   vtkNew<vtkGenericCell> cell;
   vtkNew<vtkIdList> ids;
   vtkNew<vtkPoints> triangles;
-  for (vtkIdType c = 0; c < numCells; ++c)
+  if (surface)
+  {
+    in.Global.reserve(static_cast<std::size_t>(numCells) * 9);
+  }
+  for (vtkIdType c = 0; surface && c < numCells; ++c)
   {
     const int type = data->GetCellType(c);
-    if (volume)
-    {
-      if (type != VTK_TETRA)
-      {
-        vtkErrorMacro("Cell " << c << " is a " << vtkCellTypes::GetClassNameFromTypeId(type)
-                              << " (type " << type
-                              << "); a vtkUnstructuredGrid must hold tetrahedra only.");
-        return false;
-      }
-      data->GetCellPoints(c, ids);
-      double p[4][3];
-      for (int k = 0; k < 4; ++k)
-      {
-        data->GetPoint(ids->GetId(k), p[k]);
-      }
-      const int orientation = mtTetrahedronOrientation(p[0], p[1], p[2], p[3]);
-      if (orientation == 0)
-      {
-        vtkErrorMacro("Cell " << c
-                              << " is a degenerate tetrahedron (zero volume, exactly); no search "
-                                 "structure was built.");
-        return false;
-      }
-      if (orientation < 0)
-      {
-        std::swap(p[0], p[1]); // store every tetrahedron positively oriented
-      }
-      for (int k = 0; k < 4; ++k)
-      {
-        in.Global.insert(in.Global.end(), p[k], p[k] + 3);
-      }
-      in.PrimitiveCell.push_back(c);
-      continue;
-    }
     if (type != VTK_TRIANGLE && type != VTK_POLYGON && type != VTK_QUAD &&
       type != VTK_TRIANGLE_STRIP)
     {
@@ -763,7 +920,7 @@ bool vtkMatrixTreeLocator::Build()
       try
       {
         in.Builder.Build(in.Global.data(), primitives, in.N, settings,
-          mtMatrixTreeBuilder::Backend::OpenCL, in.Tree);
+          mtMatrixTreeBuilder::Backend::OpenCL, in.Tree, in.LeafRank);
       }
       catch (const mtOpenCLError& e)
       {
@@ -781,8 +938,8 @@ bool vtkMatrixTreeLocator::Build()
     }
     if (!useOpenCL)
     {
-      in.Builder.Build(
-        in.Global.data(), primitives, in.N, settings, mtMatrixTreeBuilder::Backend::Host, in.Tree);
+      in.Builder.Build(in.Global.data(), primitives, in.N, settings,
+        mtMatrixTreeBuilder::Backend::Host, in.Tree, in.LeafRank);
     }
   }
   catch (const std::exception& e)

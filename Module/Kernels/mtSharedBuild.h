@@ -16,7 +16,8 @@
  * enlarged by a margin of a fraction of a cell, they meet: that margin covers float rays.
  *
  * Pairs. A level's (node, primitive) pairs are grouped by node, and within a node the primitives
- * are in increasing order, so a leaf lists its primitives in increasing id order. The first level
+ * are in leaf order (increasing id, or the order given to the build when the geometry is stored
+ * in another order), so a leaf lists its primitives in that order. The first level
  * built (the start level, chosen from the density of the input) gets its pairs by a stable sort
  * of (node key, primitive); every later level gets them from its parents in order, a node's
  * children one after the other, so no further sort is needed.
@@ -430,19 +431,24 @@ MT_FN mt_u32 mtChildOverlapMask(const mtTreeLevel* level, const mtTreeLevel* chi
 /* mtPass Functions: item i of each build pass (mtMatrixTreeBuilder.cxx runs them in order).
  * Arrays are per level unless said otherwise; a node's index is 3 ints (ijk), its box 6 reals. */
 
-/* Start level, per primitive: how many of its cells list it. */
+/* Start level, per primitive (of the geometry): how many cells list it, at its place in leaf
+ * order (ranks[i] when `ranked`: the geometry may be stored in another order than the one
+ * leaves list it in, e.g. spatially sorted; reading it in its own order keeps the reads close). */
 MT_FN void mtPassCountStart(mt_i64 i, mtTreeLevel level, MT_GLOBAL const mt_real* geometry, int n,
-  mtMembership m, MT_GLOBAL mt_u32* counts)
+  mtMembership m, MT_GLOBAL const mt_u32* ranks, int ranked, MT_GLOBAL mt_u32* counts)
 {
-  counts[i] = mtVisitStartCells(&level, geometry, n, i, m, 0, 0, 0, 0, 0);
+  counts[ranked ? (mt_i64)ranks[i] : i] =
+    mtVisitStartCells(&level, geometry, n, i, m, 0, 0, 0, 0, 0);
 }
 
-/* Start level, per primitive: its (key, primitive) pairs at offsets[i]. */
+/* Start level, per primitive: its (key, primitive) pairs at the offset of its place in leaf
+ * order. */
 MT_FN void mtPassEmitStart(mt_i64 i, mtTreeLevel level, MT_GLOBAL const mt_real* geometry, int n,
-  mtMembership m, int blockBits, int superBits, MT_GLOBAL const mt_u32* offsets,
-  MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
+  mtMembership m, MT_GLOBAL const mt_u32* ranks, int ranked, int blockBits, int superBits,
+  MT_GLOBAL const mt_u32* offsets, MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
 {
-  mtVisitStartCells(&level, geometry, n, i, m, blockBits, superBits, offsets[i], keys, values);
+  const mt_u32 at = offsets[ranked ? (mt_i64)ranks[i] : i];
+  mtVisitStartCells(&level, geometry, n, i, m, blockBits, superBits, at, keys, values);
 }
 
 /* Sorted keys: 1 where key >> shift differs from the previous key's (the start of a node when

@@ -17,8 +17,8 @@
  * replaced by p is negative or zero.
  *
  * Ties: a point on a face shared by several cells belongs to the one of smallest id. Leaves list
- * their primitives in increasing id order, so the first cell that holds the point, with no
- * undecided cell before it, is the answer.
+ * their primitives in increasing id order (whatever order the geometry is stored in), so the
+ * first cell of a leaf that holds the point, with no undecided cell before it, is the answer.
  */
 
 #define MT_INSIDE 1
@@ -166,15 +166,15 @@ MT_FN int mtTetrahedronHolds(MT_GLOBAL const mt_real* data, int usePlanes, mt_i3
                  : mtTetrahedronContainsPlain((const mt_real(*)[3])v, p);
 }
 
-/* The cell of smallest id that holds p among the cells of `count` leaves (each lists its cells
- * in increasing id order), MT_LOCATE_NONE, or MT_LOCATE_UNCERTAIN when an undecided cell comes
- * before every cell that holds p. */
+/* The cell that holds p among the cells of `count` leaves, each scanned in its own order (the
+ * tie order: increasing cell id) up to the first cell that holds p or cannot be decided.
+ * MT_LOCATE_NONE when none holds it; MT_LOCATE_UNCERTAIN (certified) when a cell cannot be
+ * decided, or when two leaves name different cells (only the caller knows their tie order). */
 MT_FN mt_i32 mtLocateInLeaves(const mtTreeView* tree, const mt_i32* leaves, int count,
   MT_GLOBAL const mt_real* data, int usePlanes, const mt_real p[3], mt_real error, int certify,
   mtTraversalCounters* c)
 {
-  mt_i32 best = -1;      /* the smallest cell found that holds p */
-  mt_i32 undecided = -1; /* the smallest cell that could not be decided */
+  mt_i32 found = MT_LOCATE_NONE;
   for (int l = 0; l < count; ++l)
   {
     const mt_i32 begin = tree->LeafStart[leaves[l]];
@@ -182,29 +182,24 @@ MT_FN mt_i32 mtLocateInLeaves(const mtTreeView* tree, const mt_i32* leaves, int 
     for (mt_i32 k = begin; k < end; ++k)
     {
       const mt_i32 cell = tree->LeafItems[k];
-      if ((best >= 0 && cell >= best) || (undecided >= 0 && cell >= undecided))
-      {
-        break; /* the rest of this leaf cannot change the answer */
-      }
       c->PrimitiveTests += 1;
       const int holds = mtTetrahedronHolds(data, usePlanes, cell, p, error, certify);
-      if (holds == MT_INSIDE)
-      {
-        best = cell;
-        break;
-      }
       if (holds == MT_UNCERTAIN)
       {
-        undecided = cell;
+        return MT_LOCATE_UNCERTAIN; /* a cell before the answer may hold p: decide again */
+      }
+      if (holds == MT_INSIDE)
+      {
+        if (found >= 0 && found != cell && certify)
+        {
+          return MT_LOCATE_UNCERTAIN;
+        }
+        found = found >= 0 ? found : cell;
         break;
       }
     }
   }
-  if (undecided >= 0 && (best < 0 || undecided < best))
-  {
-    return MT_LOCATE_UNCERTAIN; /* a smaller id may hold the point: decide again */
-  }
-  return best >= 0 ? best : MT_LOCATE_NONE;
+  return found;
 }
 
 /* Point location in a tree of tetrahedra: the cell holding local point p (ties: smallest id),
