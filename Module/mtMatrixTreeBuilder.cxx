@@ -128,12 +128,13 @@ typename Types<Real>::Level ConvertLevel(const mtMatrixTree::Level& in)
 
 using Clock = std::chrono::steady_clock;
 
-// The capacity a working array gets when it must grow: room for the same build with a quarter
-// more items (a deforming mesh rebuilt per frame then allocates nothing), and a few thousand for
-// the small arrays, whose sizes jump by whole blocks and tables.
+// The capacity a working array gets when it must grow: room for the same build with half as
+// many items more (a deforming mesh rebuilt per frame then allocates nothing: its levels change
+// size from frame to frame, and a level's arrays alternate between two sets), and a few
+// thousand for the small arrays, whose sizes jump by whole blocks and tables.
 std::size_t GrownCapacity(std::size_t n)
 {
-  return n + n / 4 + 4096;
+  return n + n / 2 + 4096;
 }
 
 //==============================================================================
@@ -173,6 +174,13 @@ public:
   void Upload(Array<T>& a, const std::vector<T>& data)
   {
     std::copy(data.begin(), data.end(), a.begin());
+  }
+
+  // The geometry as the passes read it: the host reads the caller's array itself.
+  template <typename T>
+  Array<T>& Geometry(std::vector<T>& data)
+  {
+    return data;
   }
 
   template <typename T>
@@ -357,6 +365,15 @@ public:
     }
   }
 
+  // The geometry as the passes read it: a device copy.
+  template <typename T>
+  Array<T>& Geometry(std::vector<T>& data)
+  {
+    Array<T>& a = this->Get<T>("geometry", data.size());
+    this->Upload(a, data);
+    return a;
+  }
+
   template <typename T>
   void Download(const Array<T>& a, std::size_t n, std::vector<T>& out)
   {
@@ -495,8 +512,9 @@ public:
   {
   }
 
-  // `ranks`: each primitive's place in leaf order (empty: its own index).
-  void Run(const std::vector<Real>& geometry, const std::vector<mt_u32>& ranks)
+  // `geometry`: local coordinates; `ranks`: each primitive's place in leaf order (empty: its
+  // own index).
+  void Run(std::vector<Real>& geometry, const std::vector<mt_u32>& ranks)
   {
     const auto start = Clock::now();
     const int n = this->Tree.VerticesPerPrimitive;
@@ -517,16 +535,13 @@ public:
       this->Tree.Times.Step[step - 1] += std::chrono::duration<double>(Clock::now() - t0).count();
     };
 
-    Array<Real>& geo = this->X.template Get<Real>("geometry", geometry.size());
     Array<mt_u32>& leafRanks =
       this->X.template Get<mt_u32>("ranks", std::max<std::size_t>(1, ranks.size()));
     int ranked = ranks.empty() ? 0 : 1;
-    {
-      const auto t0 = Clock::now();
-      this->X.Upload(geo, geometry);
-      this->X.Upload(leafRanks, ranks);
-      this->Tree.Times.Upload = std::chrono::duration<double>(Clock::now() - t0).count();
-    }
+    const auto t0 = Clock::now();
+    Array<Real>& geo = this->X.Geometry(geometry);
+    this->X.Upload(leafRanks, ranks);
+    this->Tree.Times.Upload = std::chrono::duration<double>(Clock::now() - t0).count();
 
     // The start level: the cells each primitive meets, as (key, primitive) pairs sorted by key.
     const int l0 = this->StartLevel;
@@ -976,9 +991,12 @@ int mtMatrixTreeBuilder::AutomaticLeafBudget(int verticesPerPrimitive)
 {
   // A cell around a vertex of a tetrahedral mesh meets the vertex's whole star (about 26
   // tetrahedra in a Delaunay mesh); a smaller budget only refines around every vertex until the
-  // count stops falling, multiplying leaves and items. A vertex of a triangle mesh has about 6
-  // triangles. (The benchmark sweeps the budget against query speed.)
-  return verticesPerPrimitive == 4 ? 32 : 8;
+  // count stops falling, multiplying leaves and items. With tetrahedra stored in Morton order a
+  // leaf's cells are close in memory, and 64 measured best on the 1M channel (build 1.6 s,
+  // 36 MiB, 5.1 M random points/s against 2.3 s, 56 MiB, 4.7 M/s for 32, and 1.4 s, 20 MiB,
+  // 3.0 M/s for 128; 2 cores). A vertex of a triangle mesh has about 6 triangles. (The
+  // benchmark sweeps the budget against query speed.)
+  return verticesPerPrimitive == 4 ? 64 : 8;
 }
 
 //------------------------------------------------------------------------------
@@ -1111,7 +1129,7 @@ int mtMatrixTreeBuilder::ChooseStartLevel(const double* vertices, std::size_t nu
 //------------------------------------------------------------------------------
 void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrimitives,
   int verticesPerPrimitive, const mtMatrixTreeSettings& settings, Backend backend,
-  mtMatrixTree& tree, const std::vector<mt_u32>& leafRanks)
+  mtMatrixTree& tree, const std::vector<mt_u32>& leafRanks, std::vector<double>* localOut)
 {
   if (!leafRanks.empty() && leafRanks.size() != numberOfPrimitives)
   {
@@ -1163,23 +1181,22 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
 
   const int start = ChooseStartLevel(vertices, numberOfPrimitives, verticesPerPrimitive, tree);
 
-  auto localGeometry = [&](auto zero)
-  {
-    using Real = decltype(zero);
-    std::vector<Real> local(3 * points);
-    vtkSMPTools::For(0, static_cast<vtkIdType>(points),
-      [&](vtkIdType begin, vtkIdType end)
+  // Local coordinates (in double; a float copy for a device without fp64), kept by the caller
+  // when it asks for them.
+  std::vector<double> ownLocal;
+  std::vector<double>& local = localOut ? *localOut : ownLocal;
+  local.resize(3 * points);
+  vtkSMPTools::For(0, static_cast<vtkIdType>(points),
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType i = begin; i < end; ++i)
       {
-        for (vtkIdType i = begin; i < end; ++i)
+        for (int a = 0; a < 3; ++a)
         {
-          for (int a = 0; a < 3; ++a)
-          {
-            local[3 * i + a] = static_cast<Real>(vertices[3 * i + a] - tree.Origin[a]);
-          }
+          local[3 * i + a] = vertices[3 * i + a] - tree.Origin[a];
         }
-      });
-    return local;
-  };
+      }
+    });
 
   if (backend == Backend::Host)
   {
@@ -1189,8 +1206,7 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
     }
     HostExecutor& executor = *this->Impl->Host;
     executor.Allocations = 0;
-    Pipeline<HostExecutor, double>(executor, tree, settings, start)
-      .Run(localGeometry(0.0), leafRanks);
+    Pipeline<HostExecutor, double>(executor, tree, settings, start).Run(local, leafRanks);
     this->Impl->Allocations = executor.Allocations;
     return;
   }
@@ -1211,13 +1227,12 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
   {
     if (useFloat64)
     {
-      Pipeline<DeviceExecutor, double>(executor, tree, settings, start)
-        .Run(localGeometry(0.0), leafRanks);
+      Pipeline<DeviceExecutor, double>(executor, tree, settings, start).Run(local, leafRanks);
     }
     else
     {
-      Pipeline<DeviceExecutor, float>(executor, tree, settings, start)
-        .Run(localGeometry(0.0f), leafRanks);
+      std::vector<float> localFloat(local.begin(), local.end());
+      Pipeline<DeviceExecutor, float>(executor, tree, settings, start).Run(localFloat, leafRanks);
     }
   }
   catch (const cl::Error& e)

@@ -48,13 +48,16 @@ public:
    * Leaves list their primitives in increasing index order, or, given `leafRanks` (a
    * permutation: leafRanks[p] is the place of primitive p in the order leaves list them), in
    * that order: the geometry can then be stored spatially sorted while leaves keep the tie
-   * order of the input. Throws std::invalid_argument for bad input (non-finite coordinates: the
-   * first offending primitive is named; no primitives; ranks of another size),
+   * order of the input. With `local`, the local coordinates the tree was built from (vertices
+   * minus tree.Origin, in double) are left there for the caller's queries. Throws
+   * std::invalid_argument for bad input (non-finite coordinates: the first offending primitive
+   * is named; no primitives; ranks of another size),
    * std::runtime_error for resource limits, and mtOpenCLError for OpenCL failures.
    */
   void Build(const double* vertices, std::size_t numberOfPrimitives, int verticesPerPrimitive,
     const mtMatrixTreeSettings& settings, Backend backend, mtMatrixTree& tree,
-    const std::vector<mt_u32>& leafRanks = std::vector<mt_u32>());
+    const std::vector<mt_u32>& leafRanks = std::vector<mt_u32>(),
+    std::vector<double>* local = nullptr);
 
   /** Working arrays (host vectors or device buffers) allocated by the last Build(): zero when
    * a rebuild fits in what earlier builds allocated. */

@@ -163,8 +163,30 @@ struct vtkMatrixTreeLocatorInternals
   int N = 0;                            // points per primitive: 3 triangles, 4 tetrahedra
   std::vector<vtkIdType> PrimitiveCell; // the data set's cell of each primitive
   std::vector<mt_u32> LeafRank; // tetrahedra: each primitive's place in leaf order (its cell)
-  std::vector<double> Global;   // primitive points, global, tetrahedra positive
-  std::vector<double> Local;    // the same, local (x - Origin)
+  // Working arrays of the extraction, kept for the next build (a deforming mesh).
+  struct
+  {
+    std::vector<std::uint64_t> Codes, Keys;
+    std::vector<std::uint32_t> Order, Values;
+    std::vector<signed char> Orientation;
+  } Scratch;
+  int Allocations = 0; // arrays (of this object and the builder) that grew in the last build
+
+  // Resizes a kept array, counting the times it must grow (rebuilds of a deforming mesh reuse
+  // every array: see GetLastBuildAllocations).
+  template <typename T>
+  std::vector<T>& Fit(std::vector<T>& v, std::size_t n)
+  {
+    if (v.capacity() < n)
+    {
+      ++this->Allocations;
+      v.reserve(n + n / 4 + 4096);
+    }
+    v.resize(n);
+    return v;
+  }
+  std::vector<double> Global; // primitive points, global, tetrahedra positive
+  std::vector<double> Local;  // the same, local (x - Origin)
   std::vector<float> LocalFloat;
   std::vector<float> Planes; // tetrahedra: 4 face planes (unit outward normal, offset) each
   double PlaneBound = 0.0;   // bound on the error of a float plane test anywhere in the domain
@@ -280,7 +302,7 @@ struct vtkMatrixTreeLocatorInternals
   void ComputePlanes()
   {
     const std::size_t n = this->PrimitiveCell.size();
-    this->Planes.resize(16 * n);
+    this->Fit(this->Planes, 16 * n);
     static const int faces[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
     vtkSMPTools::For(0, static_cast<vtkIdType>(n),
       [&](vtkIdType b, vtkIdType e)
@@ -335,9 +357,9 @@ struct vtkMatrixTreeLocatorInternals
     }
     scale = scale > 0.0 ? 1023.0 / scale : 0.0;
     // Per cell: its Morton code, and its orientation (0: rejected).
-    std::vector<std::uint64_t> codes(numCells);
-    std::vector<std::uint32_t> order(numCells);
-    std::vector<signed char> orientation(numCells);
+    std::vector<std::uint64_t>& codes = this->Fit(this->Scratch.Codes, numCells);
+    std::vector<std::uint32_t>& order = this->Fit(this->Scratch.Order, numCells);
+    std::vector<signed char>& orientation = this->Fit(this->Scratch.Orientation, numCells);
     vtkSMPThreadLocal<vtkSmartPointer<vtkIdList>> lists;
     vtkSMPTools::For(0, numCells,
       [&](vtkIdType begin, vtkIdType end)
@@ -380,16 +402,12 @@ struct vtkMatrixTreeLocatorInternals
     {
       return this->DescribeBadTetrahedron(grid, bad - orientation.begin());
     }
-    {
-      std::vector<std::uint64_t> scratchKeys(numCells);
-      std::vector<std::uint32_t> scratchValues(numCells);
-      mtHostRadixSort(codes.data(), order.data(), scratchKeys.data(), scratchValues.data(),
-        static_cast<std::size_t>(numCells), 30);
-    }
+    mtHostRadixSort(codes.data(), order.data(), this->Fit(this->Scratch.Keys, numCells).data(),
+      this->Fit(this->Scratch.Values, numCells).data(), static_cast<std::size_t>(numCells), 30);
     // The tetrahedra in that order, each ranked by its cell in leaf order.
-    this->Global.resize(12 * static_cast<std::size_t>(numCells));
-    this->PrimitiveCell.resize(numCells);
-    this->LeafRank.resize(numCells);
+    this->Fit(this->Global, 12 * static_cast<std::size_t>(numCells));
+    this->Fit(this->PrimitiveCell, numCells);
+    this->Fit(this->LeafRank, numCells);
     vtkSMPTools::For(0, numCells,
       [&](vtkIdType begin, vtkIdType end)
       {
@@ -757,6 +775,7 @@ bool vtkMatrixTreeLocator::Build()
 {
   auto& in = *this->Internals;
   this->FreeSearchStructure();
+  in.Allocations = 0;
   const auto start = Clock::now();
   vtkDataSet* data = this->DataSet;
   if (!data)
@@ -912,6 +931,7 @@ bool vtkMatrixTreeLocator::Build()
     return false;
   }
   const std::size_t primitives = in.PrimitiveCell.size();
+  in.Fit(in.Local, in.Global.size());
   try
   {
     if (useOpenCL)
@@ -920,7 +940,7 @@ bool vtkMatrixTreeLocator::Build()
       try
       {
         in.Builder.Build(in.Global.data(), primitives, in.N, settings,
-          mtMatrixTreeBuilder::Backend::OpenCL, in.Tree, in.LeafRank);
+          mtMatrixTreeBuilder::Backend::OpenCL, in.Tree, in.LeafRank, &in.Local);
       }
       catch (const mtOpenCLError& e)
       {
@@ -939,7 +959,7 @@ bool vtkMatrixTreeLocator::Build()
     if (!useOpenCL)
     {
       in.Builder.Build(in.Global.data(), primitives, in.N, settings,
-        mtMatrixTreeBuilder::Backend::Host, in.Tree, in.LeafRank);
+        mtMatrixTreeBuilder::Backend::Host, in.Tree, in.LeafRank, &in.Local);
     }
   }
   catch (const std::exception& e)
@@ -950,19 +970,21 @@ bool vtkMatrixTreeLocator::Build()
   }
   in.BuiltWithOpenCL = useOpenCL;
 
-  // Local coordinates, and the bounds on their rounding.
-  in.Local.resize(in.Global.size());
-  in.LocalFloat.resize(in.Global.size());
-  const double* origin = in.Tree.Origin;
-  vtkSMPTools::For(0, static_cast<vtkIdType>(in.Global.size()),
-    [&](vtkIdType b, vtkIdType e)
-    {
-      for (vtkIdType i = b; i < e; ++i)
+  // Local coordinates (the builder left them in Local), in float for float rays, and the bounds
+  // on their rounding.
+  in.Allocations += in.Builder.GetNumberOfAllocations();
+  if (in.N == 3)
+  {
+    in.Fit(in.LocalFloat, in.Local.size());
+    vtkSMPTools::For(0, static_cast<vtkIdType>(in.Local.size()),
+      [&](vtkIdType b, vtkIdType e)
       {
-        in.Local[i] = in.Global[i] - origin[i % 3];
-        in.LocalFloat[i] = static_cast<float>(in.Local[i]);
-      }
-    });
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          in.LocalFloat[i] = static_cast<float>(in.Local[i]);
+        }
+      });
+  }
   const double extent = std::max({ in.Tree.Extent[0], in.Tree.Extent[1], in.Tree.Extent[2] });
   in.InputErrorDouble = 2.0 * UnitDouble * extent;
   in.InputErrorFloat = 2.0 * (UnitFloat + UnitDouble) * extent;
@@ -2262,6 +2284,11 @@ vtkIdType vtkMatrixTreeLocator::GetNumberOfLeaves()
   return static_cast<vtkIdType>(this->Internals->Tree.GetNumberOfLeaves());
 }
 
+vtkIdType vtkMatrixTreeLocator::GetNumberOfLeafItems()
+{
+  return static_cast<vtkIdType>(this->Internals->Tree.LeafItems.size());
+}
+
 int vtkMatrixTreeLocator::GetTreeHeight()
 {
   return this->Internals->Built ? this->Internals->Tree.GetHeight() : -1;
@@ -2277,6 +2304,11 @@ vtkIdType vtkMatrixTreeLocator::GetGeometryMemorySize()
   const auto& in = *this->Internals;
   return static_cast<vtkIdType>(sizeof(double) * (in.Global.size() + in.Local.size()) +
     sizeof(float) * in.LocalFloat.size() + sizeof(vtkIdType) * in.PrimitiveCell.size());
+}
+
+int vtkMatrixTreeLocator::GetLastBuildAllocations() const
+{
+  return this->Internals->Allocations;
 }
 
 vtkIdType vtkMatrixTreeLocator::GetLastCertifiedFloat() const

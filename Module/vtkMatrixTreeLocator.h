@@ -111,7 +111,7 @@ public:
 
   ///@{
   /** A node is split while it holds more cells than this (0, the default: chosen from the
-   * input, 32 for tetrahedra, 8 for triangles). */
+   * input, 64 for tetrahedra, 8 for triangles). */
   vtkSetClampMacro(LeafBudget, int, 0, VTK_INT_MAX);
   vtkGetMacro(LeafBudget, int);
   ///@}
@@ -212,10 +212,18 @@ public:
   vtkIdType GetPointerTreeMemorySize();
   vtkIdType GetNumberOfNodes();
   vtkIdType GetNumberOfLeaves();
+  /** The entries of all leaf lists: a cell listed in k leaves counts k times. */
+  vtkIdType GetNumberOfLeafItems();
   int GetTreeHeight();
   double GetLastBuildTime();
   vtkIdType GetGeometryMemorySize();
   ///@}
+
+  /** How many working and result arrays had to grow during the last build (of this locator and
+   * its tree builder). A rebuild of the same mesh with moved points (a deforming mesh, rebuilt
+   * every frame: change the points, Modified(), BuildLocator) reuses what the previous build
+   * allocated, and this is 0 then unless the tree grew by more than a quarter. */
+  int GetLastBuildAllocations() const;
 
   ///@{
   /** Figures of the last batch: queries certified by the float path, decided again in double,
