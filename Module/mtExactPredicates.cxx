@@ -1,5 +1,6 @@
 #include "mtExactPredicates.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -74,4 +75,30 @@ int mtTetrahedronOrientation(
   // det[p1-p0, p2-p0, p3-p0] = -orient3d(p0, p1, p2, p3).
   const double o = mtOrient3d(p0, p1, p2, p3);
   return o < 0.0 ? 1 : (o > 0.0 ? -1 : 0);
+}
+
+//------------------------------------------------------------------------------
+bool mtTetrahedronContains(const double* const v[4], const double p[3])
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    const double lo = std::min(std::min(v[0][a], v[1][a]), std::min(v[2][a], v[3][a]));
+    const double hi = std::max(std::max(v[0][a], v[1][a]), std::max(v[2][a], v[3][a]));
+    if (p[a] < lo || p[a] > hi)
+    {
+      return false;
+    }
+  }
+  const int sign = mtTetrahedronOrientation(v[0], v[1], v[2], v[3]);
+  for (int k = 0; k < 4; ++k)
+  {
+    const double* w[4] = { v[0], v[1], v[2], v[3] };
+    w[k] = p;
+    const int o = mtTetrahedronOrientation(w[0], w[1], w[2], w[3]);
+    if (o != 0 && o != sign)
+    {
+      return false;
+    }
+  }
+  return true;
 }

@@ -28,4 +28,10 @@ VTKMATRIXTREECORE_EXPORT double mtOrient2d(const double a[2], const double b[2],
 VTKMATRIXTREECORE_EXPORT int mtTetrahedronOrientation(
   const double p0[3], const double p1[3], const double p2[3], const double p3[3]);
 
+/** Whether the closed tetrahedron v (either orientation, not flat) holds p, exactly. A point
+ * outside the tetrahedron's bounding box is outside (compared first: the expansions of orient3d
+ * underflow for a point a denormal away from a vertex's coordinate, and would call it on a
+ * face). */
+VTKMATRIXTREECORE_EXPORT bool mtTetrahedronContains(const double* const v[4], const double p[3]);
+
 #endif

@@ -69,11 +69,17 @@ void mtMatrixTreeLayout(
       continue;
     }
   }
+  // The domain starts at the bounds' low corner: a mesh made from a grid (an image split into
+  // tetrahedra) then has its faces on node planes wherever the grid's spacing and the cell size
+  // are multiples of each other, and a cell that only touches a node's face is not listed there
+  // (the padding goes to the high side, which stays clear of the mesh). An axis of zero extent
+  // (a planar mesh) is centered in its width.
   for (int a = 0; a < 3; ++a)
   {
     tree.Extent[a] = root[a] * cell;
-    const double center = 0.5 * (bounds[2 * a] + bounds[2 * a + 1]);
-    tree.Origin[a] = center - 0.5 * tree.Extent[a];
+    tree.Origin[a] = bounds[2 * a + 1] > bounds[2 * a]
+      ? bounds[2 * a]
+      : 0.5 * (bounds[2 * a] + bounds[2 * a + 1]) - 0.5 * tree.Extent[a];
   }
 
   // Levels.

@@ -138,7 +138,9 @@ private:
 //------------------------------------------------------------------------------
 /**
  * The domain and level table of a tree over `bounds` (global coordinates of the input):
- * the bounds padded by a small relative margin (an axis of zero extent gets a nonzero width),
+ * the bounds padded by a small relative margin on their high side (the domain starts at their
+ * low corner, so that a grid's faces fall on node planes; an axis of zero extent gets a nonzero
+ * width, centered),
  * a root grid of cubic cells whose size is a power of two (at most 8 along the longest axis, so
  * that a long thin domain starts from several root cells), and `height` levels below it: every
  * axis halves per level for octrees, one axis per level (the one whose cells are the largest,

@@ -236,8 +236,7 @@ struct vtkMatrixTreeLocatorInternals
   {
     const double* v[4] = { this->GlobalPoint(t, 0), this->GlobalPoint(t, 1),
       this->GlobalPoint(t, 2), this->GlobalPoint(t, 3) };
-    return mtOrient3d(x, v[1], v[2], v[3]) <= 0.0 && mtOrient3d(v[0], x, v[2], v[3]) <= 0.0 &&
-      mtOrient3d(v[0], v[1], x, v[3]) <= 0.0 && mtOrient3d(v[0], v[1], v[2], x) <= 0.0;
+    return mtTetrahedronContains(v, x);
   }
 
   // Exact point location: the leaves around x (mtTreeLeavesAround), exact predicates; the cell

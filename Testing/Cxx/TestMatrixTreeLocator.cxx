@@ -18,6 +18,7 @@
 #include "vtkCleanPolyData.h"
 #include "vtkCubeSource.h"
 #include "vtkCylinderSource.h"
+#include "vtkDataSetTriangleFilter.h"
 #include "vtkDoubleArray.h"
 #include "vtkGenericCell.h"
 #include "vtkIdList.h"
@@ -35,6 +36,7 @@
 #include "vtkSphereSource.h"
 #include "vtkStaticCellLocator.h"
 #include "vtkTransform.h"
+#include "vtkTransformFilter.h"
 #include "vtkTransformPolyDataFilter.h"
 #include "vtkTriangleFilter.h"
 #include "vtkUnstructuredGrid.h"
@@ -996,5 +998,169 @@ TEST(MatrixTreeLocator, Float32RaysGrazingNodeEdgesTerminateAndAgree)
       EXPECT_EQ(expected[0], ids->GetValue(0)) << "kind " << kind << " backend " << backend;
       EXPECT_EQ(0, wrong) << "kind " << kind << " backend " << backend;
     }
+  }
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
+// A structured grid of n^3 voxels split into tetrahedra by vtkDataSetTriangleFilter, as users
+// get it from image data: the image spans [0, n] with spacing 1, so for n = 16 the domain's
+// cells are powers of two on the same integers and the tetrahedra's faces lie on node planes;
+// `shifted` scales it by 1.37 and moves it off them.
+vtkSmartPointer<vtkTransform> GridTransform(bool shifted)
+{
+  vtkNew<vtkTransform> transform;
+  if (shifted)
+  {
+    transform->Translate(0.123, 0.456, 0.789);
+    transform->Scale(1.37, 1.37, 1.37);
+  }
+  return transform;
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> TetrahedralizedGrid(int n, bool shifted)
+{
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(n + 1, n + 1, n + 1);
+  vtkNew<vtkTransformFilter> move;
+  move->SetTransform(GridTransform(shifted));
+  move->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
+  move->SetInputData(image);
+  vtkNew<vtkDataSetTriangleFilter> tetrahedralize;
+  tetrahedralize->SetInputConnection(move->GetOutputPort());
+  tetrahedralize->Update();
+  return tetrahedralize->GetOutput();
+}
+
+// The grid's vertices, edge midpoints, face centers and voxel centers (the points a probe of the
+// same grid asks for: on node planes when the grid is aligned), and random points.
+std::vector<double> GridPoints(int n, bool shifted, int randomCount)
+{
+  vtkSmartPointer<vtkTransform> transform = GridTransform(shifted);
+  std::vector<double> points;
+  for (int z = 0; z <= 2 * n; ++z)
+  {
+    for (int y = 0; y <= 2 * n; ++y)
+    {
+      for (int x = 0; x <= 2 * n; ++x)
+      {
+        if ((x + 3 * y + 7 * z) % 5 == 0) // a fifth of them, every kind
+        {
+          double p[3] = { 0.5 * x, 0.5 * y, 0.5 * z };
+          transform->TransformPoint(p, p);
+          points.insert(points.end(), p, p + 3);
+        }
+      }
+    }
+  }
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-0.05, 1.05);
+  for (int i = 0; i < randomCount; ++i)
+  {
+    double p[3] = { n * unit(rng), n * unit(rng), n * unit(rng) };
+    transform->TransformPoint(p, p);
+    points.insert(points.end(), p, p + 3);
+  }
+  return points;
+}
+} // namespace
+
+TEST(MatrixTreeLocator, TetrahedralizedGridsOnAndOffNodePlanesAreExactAndLean)
+{
+  const int n = 16;
+  double itemsPerCell[2] = { 0.0, 0.0 };
+  for (bool shifted : { false, true })
+  {
+    auto mesh = TetrahedralizedGrid(n, shifted);
+    ASSERT_EQ(5 * n * n * n, mesh->GetNumberOfCells());
+    const ExactReference reference(mesh);
+    const std::vector<double> points = GridPoints(n, shifted, 5000);
+    const vtkIdType count = static_cast<vtkIdType>(points.size() / 3);
+    std::vector<vtkIdType> expected(count);
+    for (vtkIdType i = 0; i < count; ++i)
+    {
+      expected[i] = reference.Locate(&points[3 * i]);
+    }
+    auto array = AsArray(points);
+    for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
+    {
+      vtkNew<mt::test::ErrorRecorder> errors;
+      vtkNew<vtkMatrixTreeLocator> locator;
+      errors->Watch(locator);
+      locator->SetDataSet(mesh);
+      locator->SetBackend(backend);
+      locator->BuildLocator();
+      ASSERT_EQ(0, errors->GetNumberOfErrors()) << errors->GetLastError();
+      vtkNew<vtkIdTypeArray> ids;
+      locator->FindCellsForPoints(array, ids);
+      vtkIdType wrong = 0;
+      for (vtkIdType i = 0; i < count; ++i)
+      {
+        wrong += ids->GetValue(i) != expected[i];
+      }
+      EXPECT_EQ(0, wrong) << (shifted ? "shifted " : "aligned ") << locator->GetLastBackendUsed();
+      vtkNew<vtkGenericCell> cell;
+      vtkIdType singleWrong = 0;
+      for (vtkIdType i = 0; i < count; i += 7)
+      {
+        double x[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] }, pc[3], w[4];
+        singleWrong += locator->FindCell(x, 0.0, cell, pc, w) != expected[i];
+      }
+      EXPECT_EQ(0, singleWrong) << (shifted ? "shifted" : "aligned");
+      itemsPerCell[shifted] = static_cast<double>(locator->GetNumberOfLeafItems()) /
+        static_cast<double>(mesh->GetNumberOfCells());
+    }
+  }
+  std::printf(
+    "leaf items per cell: aligned %.2f, shifted %.2f\n", itemsPerCell[0], itemsPerCell[1]);
+  // A tetrahedron that only touches a node's face is not listed there: the aligned grid, whose
+  // faces all lie on node planes, is listed no more often than the shifted one (with a margin
+  // around every box it was listed four times as often).
+  EXPECT_LT(itemsPerCell[0], 1.5 * itemsPerCell[1]);
+}
+
+TEST(MatrixTreeLocator, ADeformingMeshRebuildsInTheSameArraysAndStaysExact)
+{
+  auto mesh = TetScene(vtkMatrixTreeTetSceneSource::CHANNEL, 20000);
+  vtkNew<vtkPoints> rest;
+  rest->DeepCopy(mesh->GetPoints());
+  double bounds[6];
+  mesh->GetBounds(bounds);
+  vtkNew<vtkMatrixTreeLocator> locator;
+  locator->SetDataSet(mesh);
+  locator->SetBackendToHost();
+  locator->BuildLocator();
+  EXPECT_GT(locator->GetLastBuildAllocations(), 0);
+  for (int frame = 1; frame <= 3; ++frame)
+  {
+    // Every point moves, the bounding box stays (the motion along an axis vanishes on it).
+    for (vtkIdType i = 0; i < rest->GetNumberOfPoints(); ++i)
+    {
+      double p[3];
+      rest->GetPoint(i, p);
+      double q[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        const double size = bounds[2 * a + 1] - bounds[2 * a];
+        const double t = (p[a] - bounds[2 * a]) / size;
+        q[a] = p[a] + 1e-3 * size * std::sin(3.14159265358979 * t) * std::sin(0.7 * frame + a);
+      }
+      mesh->GetPoints()->SetPoint(i, q);
+    }
+    mesh->GetPoints()->Modified();
+    locator->BuildLocator();
+    EXPECT_EQ(0, locator->GetLastBuildAllocations()) << "frame " << frame;
+    const ExactReference reference(mesh);
+    const std::vector<double> points = HardPoints(mesh, 2000, 30 + frame);
+    const vtkIdType count = static_cast<vtkIdType>(points.size() / 3);
+    vtkNew<vtkIdTypeArray> ids;
+    locator->FindCellsForPoints(AsArray(points), ids);
+    vtkIdType wrong = 0;
+    for (vtkIdType i = 0; i < count; ++i)
+    {
+      wrong += ids->GetValue(i) != reference.Locate(&points[3 * i]);
+    }
+    EXPECT_EQ(0, wrong) << "frame " << frame;
   }
 }

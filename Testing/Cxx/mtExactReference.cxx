@@ -46,7 +46,6 @@ ExactPointReference::ExactPointReference(vtkUnstructuredGrid* mesh)
       }
     }
     this->Tets.push_back(t);
-    this->Sign.push_back(mtTetrahedronOrientation(t[0].data(), t[1].data(), t[2].data(), t[3].data()));
     int b0[3], b1[3];
     this->Range(lo, b0);
     this->Range(hi, b1);
@@ -69,19 +68,8 @@ void ExactPointReference::Range(const double p[3], int b[3]) const
 bool ExactPointReference::Contains(vtkIdType c, const double p[3]) const
 {
   const auto& t = this->Tets[c];
-  const int s = this->Sign[c];
   const double* v[4] = { t[0].data(), t[1].data(), t[2].data(), t[3].data() };
-  for (int k = 0; k < 4; ++k)
-  {
-    const double* w[4] = { v[0], v[1], v[2], v[3] };
-    w[k] = p;
-    const int o = mtTetrahedronOrientation(w[0], w[1], w[2], w[3]);
-    if (o != 0 && o != s)
-    {
-      return false;
-    }
-  }
-  return true;
+  return mtTetrahedronContains(v, p);
 }
 
 vtkIdType ExactPointReference::Locate(const double p[3]) const
@@ -99,7 +87,8 @@ vtkIdType ExactPointReference::Locate(const double p[3]) const
         {
           continue;
         }
-        for (vtkIdType c : this->Bins[(static_cast<std::size_t>(z) * this->Grid + y) * this->Grid + x])
+        for (vtkIdType c :
+          this->Bins[(static_cast<std::size_t>(z) * this->Grid + y) * this->Grid + x])
         {
           if ((best < 0 || c < best) && this->Contains(c, p))
           {
@@ -137,7 +126,8 @@ RayReference::RayReference(vtkPolyData* surface)
   double extent[3], volume = 1.0;
   for (int a = 0; a < 3; ++a)
   {
-    extent[a] = std::max(bounds[2 * a + 1] - bounds[2 * a], 1e-9 * (bounds[1] - bounds[0] + bounds[3] - bounds[2] + bounds[5] - bounds[4]));
+    extent[a] = std::max(bounds[2 * a + 1] - bounds[2 * a],
+      1e-9 * (bounds[1] - bounds[0] + bounds[3] - bounds[2] + bounds[5] - bounds[4]));
     volume *= extent[a];
   }
   const double h = std::cbrt(volume / cells);
@@ -154,18 +144,25 @@ RayReference::RayReference(vtkPolyData* surface)
     for (int a = 0; a < 3; ++a)
     {
       const double* v = this->Triangles[t].data();
-      const double mn = std::min({ v[a], v[3 + a], v[6 + a] }), mx = std::max({ v[a], v[3 + a], v[6 + a] });
-      b0[a] = std::max(0, std::min(this->Dims[a] - 1, static_cast<int>(std::floor((mn - this->Lo[a]) / this->Size[a]))));
-      b1[a] = std::max(0, std::min(this->Dims[a] - 1, static_cast<int>(std::floor((mx - this->Lo[a]) / this->Size[a]))));
+      const double mn = std::min({ v[a], v[3 + a], v[6 + a] }),
+                   mx = std::max({ v[a], v[3 + a], v[6 + a] });
+      b0[a] = std::max(0,
+        std::min(
+          this->Dims[a] - 1, static_cast<int>(std::floor((mn - this->Lo[a]) / this->Size[a]))));
+      b1[a] = std::max(0,
+        std::min(
+          this->Dims[a] - 1, static_cast<int>(std::floor((mx - this->Lo[a]) / this->Size[a]))));
     }
     for (int z = b0[2]; z <= b1[2]; ++z)
       for (int y = b0[1]; y <= b1[1]; ++y)
         for (int x = b0[0]; x <= b1[0]; ++x)
-          this->Bins[(static_cast<std::size_t>(z) * this->Dims[1] + y) * this->Dims[0] + x].push_back(static_cast<int>(t));
+          this->Bins[(static_cast<std::size_t>(z) * this->Dims[1] + y) * this->Dims[0] + x]
+            .push_back(static_cast<int>(t));
   }
 }
 
-vtkIdType RayReference::FirstHit(const double org[3], const double dir[3], double tMax, double& t) const
+vtkIdType RayReference::FirstHit(
+  const double org[3], const double dir[3], double tMax, double& t) const
 {
   // Clip to the grid's box, then walk its cells in order of t.
   double t0 = 0.0, t1 = tMax;
@@ -199,7 +196,8 @@ vtkIdType RayReference::FirstHit(const double org[3], const double dir[3], doubl
   for (int a = 0; a < 3; ++a)
   {
     const double x = org[a] + t0 * dir[a];
-    cell[a] = std::max(0, std::min(this->Dims[a] - 1, static_cast<int>(std::floor((x - this->Lo[a]) / this->Size[a]))));
+    cell[a] = std::max(0,
+      std::min(this->Dims[a] - 1, static_cast<int>(std::floor((x - this->Lo[a]) / this->Size[a]))));
     step[a] = dir[a] > 0 ? 1 : (dir[a] < 0 ? -1 : 0);
     if (step[a] == 0)
     {
@@ -216,7 +214,8 @@ vtkIdType RayReference::FirstHit(const double org[3], const double dir[3], doubl
   std::size_t bestTriangle = 0;
   for (;;)
   {
-    const std::size_t bin = (static_cast<std::size_t>(cell[2]) * this->Dims[1] + cell[1]) * this->Dims[0] + cell[0];
+    const std::size_t bin =
+      (static_cast<std::size_t>(cell[2]) * this->Dims[1] + cell[1]) * this->Dims[0] + cell[0];
     for (int tri : this->Bins[bin])
     {
       const double* v = this->Triangles[tri].data();

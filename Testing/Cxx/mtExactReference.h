@@ -33,7 +33,6 @@ public:
 private:
   void Range(const double p[3], int b[3]) const;
   std::vector<std::array<std::array<double, 3>, 4>> Tets;
-  std::vector<int> Sign;
   int Grid = 1;
   double Lo[3], Size[3];
   std::vector<std::vector<vtkIdType>> Bins;

@@ -21,7 +21,6 @@ std::string OutputDirectory();
 /** The committed image baselines (source tree: Testing/Baselines). */
 std::string BaselineDirectory();
 
-
 /**
  * Records the error and warning events of the VTK objects it watches, so tests can assert that
  * bad input gave an error (and what it said) instead of a crash or silence.
