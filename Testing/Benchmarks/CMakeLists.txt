@@ -17,15 +17,18 @@ matrixtree_add_benchmark(BenchMatrixTree SOURCES BenchMatrixTree.cxx
 # The speed-against-error report (docs/benchmarks.md): a library the `matrixtree bench`
 # subcommand runs. VTK's charts draw its plots; vtkModifiedBSPTree is one of the peers.
 find_package(VTK 9.1 REQUIRED COMPONENTS ChartsCore ViewsContext2D RenderingContext2D
-  RenderingContextOpenGL2 FiltersFlowPaths IOImage)
-add_library(mtBenchmark STATIC mtBenchReport.cxx mtBenchPlot.cxx mtBenchRender.cxx)
+  RenderingContextOpenGL2 FiltersFlowPaths IOImage ImagingCore)
+add_library(mtBenchmark STATIC mtBenchReport.cxx mtBenchPlot.cxx mtBenchRender.cxx
+  mtBenchEmbree.cxx mtBenchBuild.cxx)
 target_include_directories(mtBenchmark PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+# The one-shot probe's wheel peer runs a script of this directory (pip_vtk_probe.py).
+target_compile_definitions(mtBenchmark PRIVATE MATRIXTREE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(mtBenchmark PUBLIC mtExactReference mtImageMeasures MatrixTree::Core MatrixTree::Filters
   VTK::CommonCore VTK::CommonDataModel VTK::CommonSystem VTK::FiltersGeneral VTK::FiltersCore
   VTK::FiltersFlowPaths VTK::IOXML VTK::IOLegacy VTK::IOGeometry VTK::IOImage VTK::ChartsCore
   VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2
   VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::RenderingVolume VTK::RenderingVolumeOpenGL2
-  MatrixTree::Rendering VTK::FiltersCore)
+  MatrixTree::Rendering VTK::FiltersCore VTK::ImagingCore)
 # Embree 3 (libembree-dev) is the ray-tracing peer of the rendering section when present.
 find_package(embree 3 QUIET)
 if (embree_FOUND)

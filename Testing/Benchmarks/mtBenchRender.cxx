@@ -17,6 +17,8 @@
    Errors: RMSE of the RGB image (0..1) against our exact segments.
 =============================================================================*/
 #include "mtBenchRender.h"
+#include "mtBenchEmbree.h"
+#include "mtBenchFormat.h"
 
 #include "mtImageMeasures.h"
 
@@ -52,10 +54,6 @@
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
-#ifdef MATRIXTREE_WITH_EMBREE
-#include <embree3/rtcore.h>
-#endif
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -66,18 +64,9 @@
 
 namespace
 {
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point start)
-{
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-std::string Fixed(double value, int digits)
-{
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, value);
-  return buffer;
-}
+using mt::bench::Clock;
+using mt::bench::Fixed;
+using mt::bench::Since;
 
 struct Window
 {
@@ -141,7 +130,6 @@ std::string Percent(double share)
   return Fixed(100.0 * share, 3) + "%";
 }
 
-#ifdef MATRIXTREE_WITH_EMBREE
 // Embree 3 primary rays for the renderer's camera: window depth per pixel (1 where no hit).
 struct EmbreeResult
 {
@@ -152,39 +140,8 @@ struct EmbreeResult
 EmbreeResult EmbreePrimaryRays(vtkPolyData* triangles, vtkRenderer* renderer, int width, int height)
 {
   EmbreeResult result;
-  RTCDevice device = rtcNewDevice(nullptr);
-  const auto start = Clock::now();
-  RTCScene scene = rtcNewScene(device);
-  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  const vtkIdType np = triangles->GetNumberOfPoints();
-  const vtkIdType nt = triangles->GetNumberOfCells();
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-    geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), np));
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-    geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), nt));
-  for (vtkIdType p = 0; p < np; ++p)
-  {
-    double x[3];
-    triangles->GetPoint(p, x);
-    for (int a = 0; a < 3; ++a)
-    {
-      vertices[3 * p + a] = static_cast<float>(x[a]);
-    }
-  }
-  vtkNew<vtkIdList> ids;
-  for (vtkIdType c = 0; c < nt; ++c)
-  {
-    triangles->GetCellPoints(c, ids);
-    for (int k = 0; k < 3; ++k)
-    {
-      indices[3 * c + k] = static_cast<unsigned>(ids->GetId(k));
-    }
-  }
-  rtcCommitGeometry(geometry);
-  rtcAttachGeometry(scene, geometry);
-  rtcReleaseGeometry(geometry);
-  rtcCommitScene(scene);
-  result.BuildSeconds = Since(start);
+  mtEmbreeScene embree;
+  result.BuildSeconds = embree.Build(triangles);
 
   // The same rays as the mappers: near plane to far plane of the composite projection.
   vtkCamera* camera = renderer->GetActiveCamera();
@@ -205,57 +162,43 @@ EmbreeResult EmbreePrimaryRays(vtkPolyData* triangles, vtkRenderer* renderer, in
       out[a] = h[a] / h[3];
     }
   };
-  result.Depth.assign(static_cast<std::size_t>(width) * height, 1.0f);
-  const auto traceStart = Clock::now();
-  vtkSMPTools::For(0, height,
-    [&](vtkIdType j0, vtkIdType j1)
+  const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  std::vector<double> org(3 * pixels), dir(3 * pixels);
+  for (int j = 0; j < height; ++j)
+  {
+    for (int i = 0; i < width; ++i)
     {
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      for (vtkIdType j = j0; j < j1; ++j)
+      const double x = 2.0 * (i + 0.5) / width - 1.0, y = 2.0 * (j + 0.5) / height - 1.0;
+      const std::size_t k = static_cast<std::size_t>(j) * width + i;
+      double e[3];
+      unproject(x, y, -1.0, &org[3 * k]);
+      unproject(x, y, 1.0, e);
+      for (int a = 0; a < 3; ++a)
       {
-        for (int i = 0; i < width; ++i)
-        {
-          const double x = 2.0 * (i + 0.5) / width - 1.0, y = 2.0 * (j + 0.5) / height - 1.0;
-          double o[3], e[3];
-          unproject(x, y, -1.0, o);
-          unproject(x, y, 1.0, e);
-          RTCRayHit rh;
-          rh.ray.org_x = static_cast<float>(o[0]);
-          rh.ray.org_y = static_cast<float>(o[1]);
-          rh.ray.org_z = static_cast<float>(o[2]);
-          rh.ray.dir_x = static_cast<float>(e[0] - o[0]);
-          rh.ray.dir_y = static_cast<float>(e[1] - o[1]);
-          rh.ray.dir_z = static_cast<float>(e[2] - o[2]);
-          rh.ray.tnear = 0.0f;
-          rh.ray.tfar = 1.0f;
-          rh.ray.mask = ~0u;
-          rh.ray.flags = 0;
-          rh.ray.time = 0.0f;
-          rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-          rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-          rtcIntersect1(scene, &context, &rh);
-          if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
-          {
-            double p[3];
-            for (int a = 0; a < 3; ++a)
-            {
-              p[a] = o[a] + rh.ray.tfar * (e[a] - o[a]);
-            }
-            const double z = toClip[8] * p[0] + toClip[9] * p[1] + toClip[10] * p[2] + toClip[11];
-            const double w = toClip[12] * p[0] + toClip[13] * p[1] + toClip[14] * p[2] + toClip[15];
-            result.Depth[static_cast<std::size_t>(j) * width + i] =
-              static_cast<float>(0.5 * z / w + 0.5);
-          }
-        }
+        dir[3 * k + a] = e[a] - org[3 * k + a];
       }
-    });
-  result.TraceSeconds = Since(traceStart);
-  rtcReleaseScene(scene);
-  rtcReleaseDevice(device);
+    }
+  }
+  std::vector<long long> cells;
+  std::vector<float> t;
+  result.TraceSeconds = embree.Trace(org.data(), dir.data(), pixels, 1.0, cells, t);
+  result.Depth.assign(pixels, 1.0f);
+  for (std::size_t k = 0; k < pixels; ++k)
+  {
+    if (cells[k] >= 0)
+    {
+      double p[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        p[a] = org[3 * k + a] + t[k] * dir[3 * k + a];
+      }
+      const double z = toClip[8] * p[0] + toClip[9] * p[1] + toClip[10] * p[2] + toClip[11];
+      const double w = toClip[12] * p[0] + toClip[13] * p[1] + toClip[14] * p[2] + toClip[15];
+      result.Depth[k] = static_cast<float>(0.5 * z / w + 0.5);
+    }
+  }
   return result;
 }
-#endif
 
 //------------------------------------------------------------------------------
 void SurfaceSection(const mtBenchOptions& options, std::ostream& log, std::ostream& md)
@@ -386,19 +329,22 @@ void SurfaceSection(const mtBenchOptions& options, std::ostream& log, std::ostre
       }
       actor->SetMapper(gl);
     }
-#ifdef MATRIXTREE_WITH_EMBREE
-    const EmbreeResult embree = EmbreePrimaryRays(surface, window.Renderer, width, height);
-    const mt::test::DepthImageDifference e =
-      CompareDepthImages(camera, glDepth, embree.Depth, 1e-3 * size);
-    md << "| " << spec.Name << " | " << triangles << " | Embree 3 rtcIntersect1 (all cores) | "
-       << Fixed(embree.BuildSeconds + embree.TraceSeconds, 3) << " | "
-       << Fixed(embree.TraceSeconds, 3) << " | " << Fixed(embree.TraceSeconds, 3) << " | "
-       << Percent(e.Silhouette) << " | " << Percent(e.Depth) << " | BVH build "
-       << Fixed(embree.BuildSeconds, 3) << " s; rays only, no shading or drawing |\n";
-#else
-    md << "| " << spec.Name << " | " << triangles
-       << " | Embree 3 | - | - | - | - | - | not built: libembree-dev missing |\n";
-#endif
+    if (mtEmbreeScene::Available())
+    {
+      const EmbreeResult embree = EmbreePrimaryRays(surface, window.Renderer, width, height);
+      const mt::test::DepthImageDifference e =
+        CompareDepthImages(camera, glDepth, embree.Depth, 1e-3 * size);
+      md << "| " << spec.Name << " | " << triangles << " | Embree 3 rtcIntersect1 (all cores) | "
+         << Fixed(embree.BuildSeconds + embree.TraceSeconds, 3) << " | "
+         << Fixed(embree.TraceSeconds, 3) << " | " << Fixed(embree.TraceSeconds, 3) << " | "
+         << Percent(e.Silhouette) << " | " << Percent(e.Depth) << " | BVH build "
+         << Fixed(embree.BuildSeconds, 3) << " s; rays only, no shading or drawing |\n";
+    }
+    else
+    {
+      md << "| " << spec.Name << " | " << triangles
+         << " | Embree 3 | - | - | - | - | - | not built: libembree-dev missing |\n";
+    }
   }
   md << "\n";
 }

@@ -16,6 +16,8 @@
   hard cases, and a memory roofline (dependent random reads per second on this machine).
 =============================================================================*/
 #include "mtBenchReport.h"
+#include "mtBenchBuild.h"
+#include "mtBenchFormat.h"
 
 #include "mtBenchPlot.h"
 #include "mtBenchRender.h"
@@ -58,33 +60,12 @@
 
 namespace
 {
-using Clock = std::chrono::steady_clock;
-
-double Since(Clock::time_point start)
-{
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-std::size_t HeapInUse()
-{
-  return mallinfo2().uordblks;
-}
-
-std::string Fixed(double value, int digits)
-{
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", digits, value);
-  return buffer;
-}
-
-// Millions per second: three decimals, or three significant digits for slow peers.
-std::string MRate(double perSecond)
-{
-  const double m = perSecond / 1e6;
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), m >= 0.1 || m == 0.0 ? "%.3f" : "%.3g", m);
-  return buffer;
-}
+using mt::bench::Bytes;
+using mt::bench::Clock;
+using mt::bench::Fixed;
+using mt::bench::HeapInUse;
+using mt::bench::MRate;
+using mt::bench::Since;
 
 std::string Sci(double value)
 {
@@ -95,11 +76,6 @@ std::string Sci(double value)
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), "%.2e", value);
   return buffer;
-}
-
-std::string Bytes(double b)
-{
-  return b >= 1 << 20 ? Fixed(b / (1 << 20), 1) + " MiB" : Fixed(b / 1024.0, 1) + " KiB";
 }
 
 //------------------------------------------------------------------------------
@@ -1588,6 +1564,15 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
   volumes.push_back(TetScene("channel", vtkMatrixTreeTetSceneSource::CHANNEL, medium));
   volumes.push_back(TetScene("channel", vtkMatrixTreeTetSceneSource::CHANNEL, large));
   volumes.push_back(TetScene("unit cube", vtkMatrixTreeTetSceneSource::UNIT_CUBE, medium));
+  // Tetrahedralized structured grids (vtkDataSetTriangleFilter), faces on node planes and off.
+  for (bool shifted : { false, true })
+  {
+    Scene grid;
+    grid.Volume = mtRTAnalyticTetrahedra(options.Quick, shifted);
+    grid.Name = SizeLabel(shifted ? "RTAnalytic tets moved" : "RTAnalytic tets aligned",
+      grid.Volume->GetNumberOfCells());
+    volumes.push_back(grid);
+  }
   surfaces.push_back(SurfaceScene("sphere", vtkMatrixTreeSurfaceSceneSource::SPHERE, small));
   surfaces.push_back(SurfaceScene("sphere", vtkMatrixTreeSurfaceSceneSource::SPHERE, medium));
   surfaces.push_back(SurfaceScene("sphere", vtkMatrixTreeSurfaceSceneSource::SPHERE, large));
@@ -1644,6 +1629,8 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
     "slivers far (1e6, cells 1e-3)", vtkMatrixTreeTetSceneSource::SLIVERS, medium, true, false));
   report.HardCases(hard);
   report.MemoryRoofline();
+  std::ostringstream build;
+  mtBuildBenchmarks(options, volumes[2].Volume, surfaces[2].Surface, log, build);
 
   //--------------------------------------------------------------------------
   // The report.
@@ -1729,6 +1716,7 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
     md << "\n";
   }
 
+  md << build.str();
   md << "## Point location\n\n";
   report.Tables(md, "points");
   md << "## First hits of rays\n\n"

@@ -1,0 +1,178 @@
+#include "mtBenchEmbree.h"
+
+#include "mtBenchFormat.h"
+
+#include "vtkCellArray.h"
+#include "vtkIdList.h"
+#include "vtkPolyData.h"
+#include "vtkSMPTools.h"
+
+#ifdef MATRIXTREE_WITH_EMBREE
+#include <embree3/rtcore.h>
+#endif
+
+using mt::bench::Clock;
+using mt::bench::Since;
+
+#ifdef MATRIXTREE_WITH_EMBREE
+struct mtEmbreeScene::Internals
+{
+  RTCDevice Device = nullptr;
+  RTCScene Scene = nullptr;
+  RTCGeometry Geometry = nullptr;
+  float* Vertices = nullptr;
+  long long Points = -1, Triangles = -1;
+
+  ~Internals()
+  {
+    if (this->Scene)
+    {
+      rtcReleaseScene(this->Scene);
+    }
+    if (this->Device)
+    {
+      rtcReleaseDevice(this->Device);
+    }
+  }
+};
+
+bool mtEmbreeScene::Available()
+{
+  return true;
+}
+
+double mtEmbreeScene::Build(vtkPolyData* triangles)
+{
+  auto& in = *this->Impl;
+  const auto start = Clock::now();
+  const vtkIdType np = triangles->GetNumberOfPoints();
+  const vtkIdType nt = triangles->GetNumberOfCells();
+  const bool again = in.Scene && np == in.Points && nt == in.Triangles;
+  if (!again)
+  {
+    if (in.Scene)
+    {
+      rtcReleaseScene(in.Scene);
+    }
+    if (!in.Device)
+    {
+      in.Device = rtcNewDevice(nullptr);
+    }
+    in.Scene = rtcNewScene(in.Device);
+    in.Geometry = rtcNewGeometry(in.Device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    in.Vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+      in.Geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), np));
+    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      in.Geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), nt));
+    vtkNew<vtkIdList> ids;
+    for (vtkIdType c = 0; c < nt; ++c)
+    {
+      triangles->GetCellPoints(c, ids);
+      for (int k = 0; k < 3; ++k)
+      {
+        indices[3 * c + k] = static_cast<unsigned>(ids->GetId(k));
+      }
+    }
+    in.Points = np;
+    in.Triangles = nt;
+  }
+  vtkSMPTools::For(0, np,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType p = b; p < e; ++p)
+      {
+        double x[3];
+        triangles->GetPoint(p, x);
+        for (int a = 0; a < 3; ++a)
+        {
+          in.Vertices[3 * p + a] = static_cast<float>(x[a]);
+        }
+      }
+    });
+  if (again)
+  {
+    rtcUpdateGeometryBuffer(in.Geometry, RTC_BUFFER_TYPE_VERTEX, 0);
+    rtcCommitGeometry(in.Geometry);
+  }
+  else
+  {
+    rtcCommitGeometry(in.Geometry);
+    rtcAttachGeometry(in.Scene, in.Geometry);
+    rtcReleaseGeometry(in.Geometry); // the scene holds it
+  }
+  rtcCommitScene(in.Scene);
+  return Since(start);
+}
+
+double mtEmbreeScene::Trace(const double* org, const double* dir, std::size_t n, double tMax,
+  std::vector<long long>& cells, std::vector<float>& t)
+{
+  cells.assign(n, -1);
+  t.assign(n, static_cast<float>(tMax));
+  if (!this->Impl->Scene)
+  {
+    return 0.0;
+  }
+  RTCScene scene = this->Impl->Scene;
+  const auto start = Clock::now();
+  vtkSMPTools::For(0, static_cast<vtkIdType>(n),
+    [&](vtkIdType b, vtkIdType e)
+    {
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        RTCRayHit rh;
+        rh.ray.org_x = static_cast<float>(org[3 * i]);
+        rh.ray.org_y = static_cast<float>(org[3 * i + 1]);
+        rh.ray.org_z = static_cast<float>(org[3 * i + 2]);
+        rh.ray.dir_x = static_cast<float>(dir[3 * i]);
+        rh.ray.dir_y = static_cast<float>(dir[3 * i + 1]);
+        rh.ray.dir_z = static_cast<float>(dir[3 * i + 2]);
+        rh.ray.tnear = 0.0f;
+        rh.ray.tfar = static_cast<float>(tMax);
+        rh.ray.mask = ~0u;
+        rh.ray.flags = 0;
+        rh.ray.time = 0.0f;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(scene, &context, &rh);
+        if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
+        {
+          cells[i] = rh.hit.primID;
+          t[i] = rh.ray.tfar;
+        }
+      }
+    });
+  return Since(start);
+}
+#else
+struct mtEmbreeScene::Internals
+{
+};
+
+bool mtEmbreeScene::Available()
+{
+  return false;
+}
+
+double mtEmbreeScene::Build(vtkPolyData*)
+{
+  return 0.0;
+}
+
+double mtEmbreeScene::Trace(const double*, const double*, std::size_t n, double tMax,
+  std::vector<long long>& cells, std::vector<float>& t)
+{
+  cells.assign(n, -1);
+  t.assign(n, static_cast<float>(tMax));
+  return 0.0;
+}
+#endif
+
+mtEmbreeScene::mtEmbreeScene()
+  : Impl(new Internals)
+{
+}
+
+mtEmbreeScene::~mtEmbreeScene() = default;

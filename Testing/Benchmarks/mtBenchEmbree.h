@@ -1,0 +1,41 @@
+/**
+ * @file mtBenchEmbree.h
+ * @brief Embree 3 over a triangle surface: the ray-tracing peer of the report (when
+ * libembree-dev is present; otherwise Available() is false and nothing is traced).
+ */
+#ifndef mtBenchEmbree_h
+#define mtBenchEmbree_h
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+class vtkPolyData;
+
+class mtEmbreeScene
+{
+public:
+  /** Whether the benchmark was built with Embree. */
+  static bool Available();
+
+  mtEmbreeScene();
+  ~mtEmbreeScene();
+  mtEmbreeScene(const mtEmbreeScene&) = delete;
+  mtEmbreeScene& operator=(const mtEmbreeScene&) = delete;
+
+  /** Builds Embree's BVH over the triangles (float vertices). Called again for the same
+   * triangles with moved points, it writes the points into the existing vertex buffer and
+   * commits the scene again, which is how Embree rebuilds a deforming mesh. Returns seconds. */
+  double Build(vtkPolyData* triangles);
+
+  /** First hits of n rays (org, dir: 3 n doubles each, t in [0, tMax]) over all cores
+   * (rtcIntersect1 per ray, vtkSMPTools): the cell hit or -1, and t. Returns seconds. */
+  double Trace(const double* org, const double* dir, std::size_t n, double tMax,
+    std::vector<long long>& cells, std::vector<float>& t);
+
+private:
+  struct Internals;
+  std::unique_ptr<Internals> Impl;
+};
+
+#endif
