@@ -486,6 +486,83 @@ struct vtkMatrixTreeLocatorInternals
     return os.str();
   }
 
+  // Whether a triangle is flat: its three points collinear, exactly (every projection has zero
+  // area).
+  static bool TriangleIsFlat(const double p[3][3])
+  {
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      const double a[2] = { p[0][(axis + 1) % 3], p[0][(axis + 2) % 3] };
+      const double b[2] = { p[1][(axis + 1) % 3], p[1][(axis + 2) % 3] };
+      const double d[2] = { p[2][(axis + 1) % 3], p[2][(axis + 2) % 3] };
+      if (mtOrient2d(a, b, d) != 0.0)
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // Extraction of a surface made of triangles only (what VTK's sources and filters mostly
+  // give), in parallel and in cell order. Returns false when the surface holds other cells (the
+  // general path triangulates polygons and strips); `problem` names the first cell with a point
+  // id out of range or no area.
+  bool ExtractTriangles(vtkPolyData* surface, std::string& problem)
+  {
+    const vtkIdType numCells = surface->GetNumberOfCells();
+    const vtkIdType numPoints = surface->GetNumberOfPoints();
+    if (surface->GetNumberOfPolys() != numCells || surface->GetPolys()->IsHomogeneous() != 3)
+    {
+      return false;
+    }
+    vtkCellArray* polys = surface->GetPolys();
+    vtkPoints* points = surface->GetPoints();
+    this->Fit(this->Global, 9 * static_cast<std::size_t>(numCells));
+    this->Fit(this->PrimitiveCell, numCells);
+    std::vector<signed char>& bad = this->Fit(this->Scratch.Orientation, numCells);
+    vtkSMPThreadLocal<vtkSmartPointer<vtkIdList>> lists;
+    vtkSMPTools::For(0, numCells,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        vtkSmartPointer<vtkIdList>& ids = lists.Local();
+        if (!ids)
+        {
+          ids = vtkSmartPointer<vtkIdList>::New();
+        }
+        for (vtkIdType c = begin; c < end; ++c)
+        {
+          polys->GetCellAtId(c, ids);
+          double p[3][3] = {};
+          bad[c] = 0;
+          for (int k = 0; k < 3; ++k)
+          {
+            const vtkIdType id = ids->GetId(k);
+            if (id < 0 || id >= numPoints)
+            {
+              bad[c] = 1;
+              break;
+            }
+            points->GetPoint(id, p[k]);
+          }
+          bad[c] = bad[c] ? 1 : (TriangleIsFlat(p) ? 2 : 0);
+          std::copy(&p[0][0], &p[0][0] + 9, this->Global.data() + 9 * c);
+          this->PrimitiveCell[c] = c;
+        }
+      });
+    const auto first = std::find_if(bad.begin(), bad.end(), [](signed char b) { return b != 0; });
+    if (first != bad.end())
+    {
+      std::ostringstream os;
+      const vtkIdType c = first - bad.begin();
+      os << "Cell " << c
+         << (*first == 1 ? " names a point id out of range"
+                         : " is degenerate (zero area, exactly)")
+         << "; no search structure was built.";
+      problem = os.str();
+    }
+    return true;
+  }
+
   // Squared distance from local point p to primitive q, and the closest point (local).
   double PrimitiveDistance2(vtkIdType q, const double p[3], Vec3& closest) const
   {
@@ -847,11 +924,30 @@ bool vtkMatrixTreeLocator::Build()
   vtkNew<vtkGenericCell> cell;
   vtkNew<vtkIdList> ids;
   vtkNew<vtkPoints> triangles;
+  bool triangulate = surface != nullptr;
   if (surface)
   {
-    in.Global.reserve(static_cast<std::size_t>(numCells) * 9);
+    // vtkPolyData builds its cell table lazily on first access, which is not thread safe: build
+    // it here, so that queries on several threads (GetCell of the cells they find) may follow.
+    if (surface->NeedToBuildCells())
+    {
+      surface->BuildCells();
+    }
+    std::string problem;
+    triangulate = !in.ExtractTriangles(surface, problem);
+    if (!problem.empty())
+    {
+      vtkErrorMacro(<< problem);
+      return false;
+    }
+    if (triangulate)
+    {
+      in.Global.clear();
+      in.PrimitiveCell.clear();
+      in.Global.reserve(static_cast<std::size_t>(numCells) * 9);
+    }
   }
-  for (vtkIdType c = 0; surface && c < numCells; ++c)
+  for (vtkIdType c = 0; triangulate && c < numCells; ++c)
   {
     const int type = data->GetCellType(c);
     if (type != VTK_TRIANGLE && type != VTK_POLYGON && type != VTK_QUAD &&
@@ -889,16 +985,7 @@ bool vtkMatrixTreeLocator::Build()
       {
         data->GetPoint(ids->GetId(k + j), p[j]);
       }
-      // Degenerate: the three points collinear, exactly (every projection has zero area).
-      bool collinear = true;
-      for (int axis = 0; axis < 3 && collinear; ++axis)
-      {
-        const double a[2] = { p[0][(axis + 1) % 3], p[0][(axis + 2) % 3] };
-        const double b[2] = { p[1][(axis + 1) % 3], p[1][(axis + 2) % 3] };
-        const double d[2] = { p[2][(axis + 1) % 3], p[2][(axis + 2) % 3] };
-        collinear = mtOrient2d(a, b, d) == 0.0;
-      }
-      if (collinear)
+      if (in.TriangleIsFlat(p))
       {
         vtkErrorMacro("Cell " << c
                               << " is degenerate (zero area, exactly); no search structure was "

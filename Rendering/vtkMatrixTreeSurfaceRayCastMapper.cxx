@@ -179,7 +179,12 @@ bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkAct
     }
   }
 
-  // Hit points, interpolation weights and shading normals (facing the viewer).
+  // Hit points, interpolation weights and shading normals (facing the viewer). GetCellPoints
+  // builds the cell table on first use, not thread safe: built before the parallel loop.
+  if (triangles->NeedToBuildCells())
+  {
+    triangles->BuildCells();
+  }
   std::vector<mtSurfaceHit> hits(pixels);
   vtkSMPTools::For(0, static_cast<vtkIdType>(pixels),
     [&](vtkIdType begin, vtkIdType end)
