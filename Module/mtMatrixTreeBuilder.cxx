@@ -994,9 +994,10 @@ int mtMatrixTreeBuilder::AutomaticLeafBudget(int verticesPerPrimitive)
   // count stops falling, multiplying leaves and items. With tetrahedra stored in Morton order a
   // leaf's cells are close in memory, and 64 measured best on the 1M channel (build 1.6 s,
   // 36 MiB, 5.1 M random points/s against 2.3 s, 56 MiB, 4.7 M/s for 32, and 1.4 s, 20 MiB,
-  // 3.0 M/s for 128; 2 cores). A vertex of a triangle mesh has about 6 triangles. (The
-  // benchmark sweeps the budget against query speed.)
-  return verticesPerPrimitive == 4 ? 64 : 8;
+  // 3.0 M/s for 128; 2 cores). Triangles: 32 on the 1M-triangle sphere builds in 0.38 s with
+  // 2.8 leaf items per triangle and 21 MiB, against 0.87 s, 6.5 and 116 MiB for 8, at 15% fewer
+  // primary rays per second (1.31 against 1.55 M/s). (The benchmark sweeps the budget.)
+  return verticesPerPrimitive == 4 ? 64 : 32;
 }
 
 //------------------------------------------------------------------------------
