@@ -40,6 +40,7 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSMPThreadLocal.h"
+#include "vtkSMPThreadLocalObject.h"
 #include "vtkSMPTools.h"
 #include "vtkUnstructuredGrid.h"
 
@@ -359,15 +360,11 @@ struct vtkMatrixTreeLocatorInternals
     std::vector<std::uint64_t>& codes = this->Fit(this->Scratch.Codes, numCells);
     std::vector<std::uint32_t>& order = this->Fit(this->Scratch.Order, numCells);
     std::vector<signed char>& orientation = this->Fit(this->Scratch.Orientation, numCells);
-    vtkSMPThreadLocal<vtkSmartPointer<vtkIdList>> lists;
+    vtkSMPThreadLocalObject<vtkIdList> lists;
     vtkSMPTools::For(0, numCells,
       [&](vtkIdType begin, vtkIdType end)
       {
-        vtkSmartPointer<vtkIdList>& ids = lists.Local();
-        if (!ids)
-        {
-          ids = vtkSmartPointer<vtkIdList>::New();
-        }
+        vtkIdList* ids = lists.Local();
         for (vtkIdType c = begin; c < end; ++c)
         {
           double p[4][3];
@@ -410,11 +407,7 @@ struct vtkMatrixTreeLocatorInternals
     vtkSMPTools::For(0, numCells,
       [&](vtkIdType begin, vtkIdType end)
       {
-        vtkSmartPointer<vtkIdList>& ids = lists.Local();
-        if (!ids)
-        {
-          ids = vtkSmartPointer<vtkIdList>::New();
-        }
+        vtkIdList* ids = lists.Local();
         for (vtkIdType m = begin; m < end; ++m)
         {
           const vtkIdType c = order[m];
@@ -520,15 +513,11 @@ struct vtkMatrixTreeLocatorInternals
     this->Fit(this->Global, 9 * static_cast<std::size_t>(numCells));
     this->Fit(this->PrimitiveCell, numCells);
     std::vector<signed char>& bad = this->Fit(this->Scratch.Orientation, numCells);
-    vtkSMPThreadLocal<vtkSmartPointer<vtkIdList>> lists;
+    vtkSMPThreadLocalObject<vtkIdList> lists;
     vtkSMPTools::For(0, numCells,
       [&](vtkIdType begin, vtkIdType end)
       {
-        vtkSmartPointer<vtkIdList>& ids = lists.Local();
-        if (!ids)
-        {
-          ids = vtkSmartPointer<vtkIdList>::New();
-        }
+        vtkIdList* ids = lists.Local();
         for (vtkIdType c = begin; c < end; ++c)
         {
           polys->GetCellAtId(c, ids);
@@ -555,8 +544,7 @@ struct vtkMatrixTreeLocatorInternals
       std::ostringstream os;
       const vtkIdType c = first - bad.begin();
       os << "Cell " << c
-         << (*first == 1 ? " names a point id out of range"
-                         : " is degenerate (zero area, exactly)")
+         << (*first == 1 ? " names a point id out of range" : " is degenerate (zero area, exactly)")
          << "; no search structure was built.";
       problem = os.str();
     }

@@ -642,6 +642,18 @@ MT_FN void mtPassChooseSplit(mt_i64 j, mtTreeLevel level, MT_GLOBAL const mt_rea
   splits[slots[j]] = (float)s; /* exact: mtChooseSplit returns floats */
 }
 
+/* Node j of a level's node arrays: its index (3 ints per node) and box (6 reals per node). */
+MT_FN void mtLoadNode(mt_i64 j, MT_GLOBAL const mt_i32* index, MT_GLOBAL const mt_real* boxes,
+  mt_i32 ijk[3], mtBounds* box)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    ijk[a] = index[3 * j + a];
+    box->Min[a] = boxes[6 * j + a];
+    box->Max[a] = boxes[6 * j + 3 + a];
+  }
+}
+
 /* Per node being split: the children that list each of its pairs' primitive (masks, per pair),
  * and how many child pairs and child nodes that makes. Other nodes: none. */
 MT_FN void mtPassChildMasks(mt_i64 j, mtTreeLevel level, mtTreeLevel child, int kind,
@@ -657,13 +669,9 @@ MT_FN void mtPassChildMasks(mt_i64 j, mtTreeLevel level, mtTreeLevel child, int 
     childNodes[j] = 0;
     return;
   }
-  const mt_i32 ijk[3] = { index[3 * j], index[3 * j + 1], index[3 * j + 2] };
+  mt_i32 ijk[3];
   mtBounds box;
-  for (int a = 0; a < 3; ++a)
-  {
-    box.Min[a] = boxes[6 * j + a];
-    box.Max[a] = boxes[6 * j + 3 + a];
-  }
+  mtLoadNode(j, index, boxes, ijk, &box);
   const mt_real s = kind == MT_GENERAL_KD_TREE ? nodeSplits[j] : (mt_real)0;
   mt_u32 any = 0, total = 0;
   const mt_u32 begin = first[j], end = first[j] + counts[j];
@@ -708,13 +716,9 @@ MT_FN void mtPassEmitChildren(mt_i64 j, mtTreeLevel level, mtTreeLevel child, in
       perChild[c] += ((mt_u32)masks[k] >> c) & 1u;
     }
   }
-  const mt_i32 ijk[3] = { index[3 * j], index[3 * j + 1], index[3 * j + 2] };
+  mt_i32 ijk[3];
   mtBounds box;
-  for (int a = 0; a < 3; ++a)
-  {
-    box.Min[a] = boxes[6 * j + a];
-    box.Max[a] = boxes[6 * j + 3 + a];
-  }
+  mtLoadNode(j, index, boxes, ijk, &box);
   const mt_real s = kind == MT_GENERAL_KD_TREE ? nodeSplits[j] : (mt_real)0;
   mt_u32 at = childPairOffsets[j];
   mt_u32 node = childNodeOffsets[j];
