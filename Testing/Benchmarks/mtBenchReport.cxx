@@ -597,8 +597,9 @@ struct Report
       std::to_string(locator->GetLastRedoneInDouble()) + ", exact " +
       std::to_string(locator->GetLastDecidedExactly()) + "; tests/query " +
       Fixed(double(locator->GetLastPrimitiveTests()) / n, 1) + ", lookups/query " +
-      Fixed(double(locator->GetLastNodeLookups()) / n, 1) + ", height " +
-      std::to_string(locator->GetTreeHeight());
+      Fixed(double(locator->GetLastNodeLookups()) / n, 1) + ", leaf items/cell " +
+      Fixed(double(locator->GetNumberOfLeafItems()) / s.Volume->GetNumberOfCells(), 2) +
+      ", height " + std::to_string(locator->GetTreeHeight());
     return row;
   }
 
@@ -756,8 +757,10 @@ struct Report
     this->RayErrors(rays, expected, expectedT, got, gotT, r, n, row);
     row.Note = "tests/ray " + Fixed(double(locator->GetLastPrimitiveTests()) / n, 1) +
       ", lookups/ray " + Fixed(double(locator->GetLastNodeLookups()) / n, 1) +
-      ", redone in double " + std::to_string(locator->GetLastRedoneInDouble()) + ", height " +
-      std::to_string(locator->GetTreeHeight());
+      ", redone in double " + std::to_string(locator->GetLastRedoneInDouble()) +
+      ", leaf items/cell " +
+      Fixed(double(locator->GetNumberOfLeafItems()) / s.Surface->GetNumberOfCells(), 2) +
+      ", height " + std::to_string(locator->GetTreeHeight());
     // Leaks on rays aimed at vertices and edges.
     auto ao = Array3(aimed.Origins), ad = Array3(aimed.Directions);
     locator->IntersectRays(ao, ad, 2.0, ids, t);
