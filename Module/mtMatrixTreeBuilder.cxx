@@ -1,35 +1,43 @@
 /*=============================================================================
   The matrix tree build
 
-  The poster builds a tree in nine data-parallel steps at a target level. We run that pipeline
-  level by level, each level only over the nodes still being split, which gives adaptive depth.
-  For the transition from level l to l+1 (level 0: from the primitives to the root cells):
+  The poster builds a tree in nine data-parallel steps at a target level. We run them once at a
+  start level chosen from the input's density (ChooseStartLevel), then level by level below it,
+  each level only over the nodes still being split, which gives adaptive depth:
 
-   1. Level properties: the grid of level l+1 (host, mtMatrixTreeLayout) and, per new node, its
-      parent, the counts of its ancestors and its box (mtPassChildInfo).
-   2. Per candidate pair (a primitive of a node being split): which children it meets, by the
-      separating-axis tests on conservative child boxes (mtPassChildMask; level 0: the root
-      cells within the primitive's bounds, mtPassCountRoots).
-   3. Scan the counts: where each candidate writes its pairs.
-   6. Emit the (child key, primitive) pairs (mtPassEmitChildren).
-   7. Sort the pairs by key: a stable radix sort over the significant key bits only, so a leaf
-      lists its primitives in increasing id order.
-   8. Where the key changes a node begins: the node list of level l+1 (keys, first pair, count).
-   4. Blocks and directory tables are marked where the key prefixes that name them change, and
-      the marks scanned: every allocated block or table gets its index. (The poster marks blocks
-      while counting; with directories that are themselves sparse the prefixes of the sorted
-      keys give the same marks without a dense mark array.)
+   1. Level properties: the grids of all levels (host, mtMatrixTreeLayout); per node its index,
+      the counts of its ancestors and its box (mtPassKeyNodes at the start level; the parents
+      write them for their children, mtPassEmitChildren).
+   2. Start level, per primitive: the cells that list it (mtPassCountStart: its bounds' cells,
+      separating axes where they straddle cells; membership: mtMembership). Below it, per node
+      being split: the children that list each of its pairs' primitive (mtPassChildMasks).
+   3. Scan the counts: where each primitive, or each node's children, write their pairs.
+   6. Emit the pairs: start level (key, primitive), mtPassEmitStart; below it each node writes
+      its children's pairs child after child, its primitives in order (mtPassEmitChildren).
+   7. Start level only: sort the pairs by key, a stable radix sort over the significant bits,
+      so a leaf lists its primitives in leaf order. Below it the pairs come out grouped by
+      node already: no sort.
+   8. Start level: where the key changes a node begins (keys, first pair, count); the levels
+      above it are the ancestors of its nodes (mtPassAncestorKeys, sorted and made unique), all
+      inner nodes.
+   4. The encoder, per level: the nodes' keys (mtPassNodeKeys) sorted, blocks and directory
+      tables marked where the key prefixes that name them change and the marks scanned (every
+      allocated block or table gets its index; with directories that are themselves sparse the
+      prefixes of the sorted keys give the poster's marks without a dense mark array).
    5. Write the indirection: each block's and table's index into the directory entry or table
-      slot above it (mtPassWriteDirectory), and each node's slot in its block (mtPassSlots).
-   9. Decide, per node of level l+1, leaf or split (mtShouldSplit: over the budget, below the
-      maximum height, and still reducing the count), and write the entries: a leaf's index and
-      its items, or MT_NODE_INNER ("mark parents as non-null"); general kd-trees choose the
-      split position of every node being split (mtPassChooseSplit).
+      slot above it (mtPassWriteDirectory), each node's slot in its block (mtPassSlots), back to
+      the node's own order (mtPassScatterSlots).
+   9. Decide, per node, leaf or split (mtShouldSplit: over the budget, below the maximum
+      height, and still reducing the count), and write the entries: a leaf's index and its
+      items, or MT_NODE_INNER ("mark parents as non-null"); general kd-trees choose the split
+      position of every node being split (mtPassChooseSplit).
 
-  Steps 4 and 5 run after the sort here; the step numbers in mtBuildTimes are the poster's.
-  Every pass is a per-item function of mtSharedBuild.h run by an executor: HostExecutor runs it
-  in a vtkSMPTools loop, DeviceExecutor as the matching kernel of Kernels/mtBuild.cl. The
-  pipeline below is written once for both.
+  The subdivision (steps 1-3, 6-9) knows nodes by index and never the block-sparse layout; the
+  encoder (steps 4-5) is the only code that does. The step numbers in mtBuildTimes are the
+  poster's. Every pass is a per-item function of mtSharedBuild.h run by an executor:
+  HostExecutor runs it in a vtkSMPTools loop (its scans, compaction and sort are
+  mtHostPrimitives), DeviceExecutor as the matching kernel of Kernels/mtBuild.cl. The pipeline
+  below is written once for both.
 
   Sizes: pairs and primitives are 32-bit (a build of more than 2^32 pairs reports an error);
   keys are 64-bit and sorted over their significant bits only.

@@ -2,11 +2,12 @@
  * @file mtMatrixTreeBuilder.h
  * @brief Builds a matrix tree over triangles or tetrahedra, in OpenCL or on the host.
  *
- * The build is the poster's pipeline (DESIGN.md section 3) run level by level for adaptive
- * depth; see mtMatrixTreeBuilder.cxx for the passes. The same passes run as OpenCL kernels or
- * as vtkSMPTools loops on the host: both call the per-item functions of mtSharedBuild.h, so the
+ * The build is the poster's pipeline (DESIGN.md section 3) run at a start level chosen from
+ * the input's density and then level by level below it for adaptive depth; see
+ * mtMatrixTreeBuilder.cxx for the passes. The same passes run as OpenCL kernels or as
+ * vtkSMPTools loops on the host: both call the per-item functions of mtSharedBuild.h, so the
  * two backends build the same tree. Scans, compaction and the sort are mtOpenCLPrimitives on the
- * device.
+ * device and mtHostPrimitives on the host.
  *
  * A builder keeps its working arrays between builds: rebuilding the same topology with moved
  * points (a deforming mesh) reuses them and allocates nothing new unless the tree grows.
