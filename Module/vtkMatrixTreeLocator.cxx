@@ -2,10 +2,13 @@
   vtkMatrixTreeLocator
 
   BuildLocator turns the data set into primitives (tetrahedra, or triangles from the polygons
-  and strips of a vtkPolyData), checks them (finite points, supported cells, no degenerate
-  ones), stores their points three ways (global double for exact predicates, local double and
-  local float for the tree and the kernels), and builds the matrix tree over them
-  (mtMatrixTreeBuilder, in OpenCL when a device is usable).
+  and strips of a vtkPolyData), checks them (finite points, supported cells with valid point
+  ids, no degenerate ones), stores their points (global double for exact predicates, local
+  double for the tree and the kernels, local float for float rays; tetrahedra also as float face
+  planes), and builds the matrix tree over them (mtMatrixTreeBuilder, in OpenCL when a device is
+  usable). Tetrahedra are stored in Morton order of their centroids and leaves list them in cell
+  order (PrimitiveCell maps a primitive to its cell); triangles stay in cell order. Every array
+  is kept for the next build: a deforming mesh rebuilds in place.
 
   Queries read the tree through the shared host/device functions of Kernels/mtShared*.h, in
   double on the host. Point location certifies every decision (mtLocatePoint); a decision that
