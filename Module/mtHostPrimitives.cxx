@@ -52,6 +52,29 @@ public:
       });
   }
 
+  // Each chunk's sum of term(i) over its elements, scanned: offsets[c] is the sum over the
+  // chunks before c, offsets[Count()] the total.
+  template <typename F>
+  std::vector<std::uint64_t> Offsets(F&& term) const
+  {
+    std::vector<std::uint64_t> offsets(this->NumberOfChunks + 1, 0);
+    this->For(
+      [&](std::size_t c)
+      {
+        std::uint64_t sum = 0;
+        for (std::size_t i = this->Begin(c); i < this->End(c); ++i)
+        {
+          sum += term(i);
+        }
+        offsets[c + 1] = sum;
+      });
+    for (std::size_t c = 0; c < this->NumberOfChunks; ++c)
+    {
+      offsets[c + 1] += offsets[c];
+    }
+    return offsets;
+  }
+
 private:
   std::size_t N;
   std::size_t ChunkSize = 1;
@@ -64,21 +87,8 @@ private:
 std::uint64_t mtHostExclusiveScan(const std::uint32_t* in, std::uint32_t* out, std::size_t n)
 {
   const HostChunks chunks(n);
-  std::vector<std::uint64_t> offsets(chunks.Count() + 1, 0);
-  chunks.For(
-    [&](std::size_t c)
-    {
-      std::uint64_t sum = 0;
-      for (std::size_t i = chunks.Begin(c); i < chunks.End(c); ++i)
-      {
-        sum += in[i];
-      }
-      offsets[c + 1] = sum;
-    });
-  for (std::size_t c = 0; c < chunks.Count(); ++c)
-  {
-    offsets[c + 1] += offsets[c];
-  }
+  const std::vector<std::uint64_t> offsets =
+    chunks.Offsets([in](std::size_t i) { return static_cast<std::uint64_t>(in[i]); });
   const std::uint64_t total = offsets.back();
   if (total > std::numeric_limits<std::uint32_t>::max())
   {
@@ -102,21 +112,8 @@ std::uint64_t mtHostExclusiveScan(const std::uint32_t* in, std::uint32_t* out, s
 std::size_t mtHostCompact(const std::uint32_t* flags, std::uint32_t* outIndices, std::size_t n)
 {
   const HostChunks chunks(n);
-  std::vector<std::size_t> offsets(chunks.Count() + 1, 0);
-  chunks.For(
-    [&](std::size_t c)
-    {
-      std::size_t count = 0;
-      for (std::size_t i = chunks.Begin(c); i < chunks.End(c); ++i)
-      {
-        count += flags[i] != 0;
-      }
-      offsets[c + 1] = count;
-    });
-  for (std::size_t c = 0; c < chunks.Count(); ++c)
-  {
-    offsets[c + 1] += offsets[c];
-  }
+  const std::vector<std::uint64_t> offsets =
+    chunks.Offsets([flags](std::size_t i) { return static_cast<std::uint64_t>(flags[i] != 0); });
   chunks.For(
     [&](std::size_t c)
     {

@@ -136,15 +136,6 @@ typename Types<Real>::Level ConvertLevel(const mtMatrixTree::Level& in)
 
 using Clock = std::chrono::steady_clock;
 
-// The capacity a working array gets when it must grow: room for the same build with half as
-// many items more (a deforming mesh rebuilt per frame then allocates nothing: its levels change
-// size from frame to frame, and a level's arrays alternate between two sets), and a few
-// thousand for the small arrays, whose sizes jump by whole blocks and tables.
-std::size_t GrownCapacity(std::size_t n)
-{
-  return n + n / 2 + 4096;
-}
-
 //==============================================================================
 // Host executor: std::vector arrays, vtkSMPTools loops, the host primitives (mtHostPrimitives).
 class HostExecutor
@@ -160,7 +151,7 @@ public:
     if (slot.capacity() < n)
     {
       ++this->Allocations;
-      slot.reserve(GrownCapacity(n));
+      slot.reserve(mtMatrixTreeBuilder::GrownCapacity(n));
     }
     slot.resize(n);
     return slot;
@@ -240,8 +231,8 @@ public:
     if (this->ScratchKeys.size() < n)
     {
       ++this->Allocations;
-      this->ScratchKeys.resize(GrownCapacity(n));
-      this->ScratchValues.resize(GrownCapacity(n));
+      this->ScratchKeys.resize(mtMatrixTreeBuilder::GrownCapacity(n));
+      this->ScratchValues.resize(mtMatrixTreeBuilder::GrownCapacity(n));
     }
     mtHostRadixSort(
       keys.data(), values.data(), this->ScratchKeys.data(), this->ScratchValues.data(), n, bits);
@@ -340,7 +331,7 @@ public:
     if (slot.Capacity < n || slot.Capacity == 0)
     {
       ++this->Allocations;
-      slot.Capacity = GrownCapacity(n);
+      slot.Capacity = mtMatrixTreeBuilder::GrownCapacity(n);
       slot.Buffer =
         cl::Buffer(this->Device.Context(), CL_MEM_READ_WRITE, sizeof(T) * slot.Capacity);
     }
@@ -1249,4 +1240,13 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
     throw mtOpenCLError(std::string("matrix tree build: ") + e.what() + " failed", e.err());
   }
   this->Impl->Allocations = executor.Allocations;
+}
+
+//------------------------------------------------------------------------------
+std::size_t mtMatrixTreeBuilder::GrownCapacity(std::size_t n)
+{
+  // Room for half as many items more (a deforming mesh rebuilt per frame then allocates nothing:
+  // its levels change size from frame to frame, and a level's arrays alternate between two
+  // sets), and a few thousand for the small arrays, whose sizes jump by whole blocks and tables.
+  return n + n / 2 + 4096;
 }

@@ -64,6 +64,10 @@ public:
    * a rebuild fits in what earlier builds allocated. */
   int GetNumberOfAllocations() const;
 
+  /** The capacity an array kept from build to build gets when it must grow to n items (the
+   * builder's working arrays, and the locator's): rebuilding a deforming mesh then reuses it. */
+  static std::size_t GrownCapacity(std::size_t n);
+
   /** Frees the working arrays. */
   void ReleaseWorkingMemory();
 

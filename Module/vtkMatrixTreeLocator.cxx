@@ -150,6 +150,23 @@ double BoxDistance2(const mt::f64::mtBounds& box, const double p[3])
   return d2;
 }
 
+// The Morton code (10 bits per axis) of a point at fractions f of a box along each axis (clamped
+// to [0, 1]): sorting by it puts points that are close in space close in memory.
+std::uint64_t MortonCode(const double f[3])
+{
+  std::uint64_t code = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const std::uint64_t q = f[a] >= 0.0 && f[a] < 1.0 ? static_cast<std::uint64_t>(f[a] * 1024.0)
+                                                      : (f[a] >= 1.0 ? 1023 : 0);
+    for (int bit = 0; bit < 10; ++bit)
+    {
+      code |= ((q >> bit) & 1u) << (3 * bit + a);
+    }
+  }
+  return code;
+}
+
 // A node of the tree while searching it from the root.
 struct NodeVisit
 {
@@ -172,7 +189,7 @@ struct vtkMatrixTreeLocatorInternals
   {
     std::vector<std::uint64_t> Codes, Keys;
     std::vector<std::uint32_t> Order, Values;
-    std::vector<signed char> Orientation;
+    std::vector<signed char> Flags; // per cell: orientation, or what is wrong with it
   } Scratch;
   int Allocations = 0; // arrays (of this object and the builder) that grew in the last build
 
@@ -184,7 +201,7 @@ struct vtkMatrixTreeLocatorInternals
     if (v.capacity() < n)
     {
       ++this->Allocations;
-      v.reserve(n + n / 4 + 4096);
+      v.reserve(mtMatrixTreeBuilder::GrownCapacity(n));
     }
     v.resize(n);
     return v;
@@ -358,11 +375,11 @@ struct vtkMatrixTreeLocatorInternals
     {
       scale = std::max(scale, bounds[2 * a + 1] - bounds[2 * a]);
     }
-    scale = scale > 0.0 ? 1023.0 / scale : 0.0;
+    scale = scale > 0.0 ? 1.0 / scale : 0.0;
     // Per cell: its Morton code, and its orientation (0: rejected).
     std::vector<std::uint64_t>& codes = this->Fit(this->Scratch.Codes, numCells);
     std::vector<std::uint32_t>& order = this->Fit(this->Scratch.Order, numCells);
-    std::vector<signed char>& orientation = this->Fit(this->Scratch.Orientation, numCells);
+    std::vector<signed char>& orientation = this->Fit(this->Scratch.Flags, numCells);
     vtkSMPThreadLocalObject<vtkIdList> lists;
     vtkSMPTools::For(0, numCells,
       [&](vtkIdType begin, vtkIdType end)
@@ -381,19 +398,12 @@ struct vtkMatrixTreeLocatorInternals
           }
           orientation[c] =
             static_cast<signed char>(mtTetrahedronOrientation(p[0], p[1], p[2], p[3]));
-          std::uint64_t code = 0;
+          double f[3];
           for (int a = 0; a < 3; ++a)
           {
-            const double centroid = 0.25 * (p[0][a] + p[1][a] + p[2][a] + p[3][a]);
-            const double f = (centroid - bounds[2 * a]) * scale;
-            const std::uint64_t q =
-              f > 0.0 ? std::min<std::uint64_t>(1023, static_cast<std::uint64_t>(f)) : 0;
-            for (int bit = 0; bit < 10; ++bit)
-            {
-              code |= ((q >> bit) & 1u) << (3 * bit + a);
-            }
+            f[a] = (0.25 * (p[0][a] + p[1][a] + p[2][a] + p[3][a]) - bounds[2 * a]) * scale;
           }
-          codes[c] = code;
+          codes[c] = MortonCode(f);
         }
       });
     const auto bad = std::find(orientation.begin(), orientation.end(), 0);
@@ -515,7 +525,7 @@ struct vtkMatrixTreeLocatorInternals
     vtkPoints* points = surface->GetPoints();
     this->Fit(this->Global, 9 * static_cast<std::size_t>(numCells));
     this->Fit(this->PrimitiveCell, numCells);
-    std::vector<signed char>& bad = this->Fit(this->Scratch.Orientation, numCells);
+    std::vector<signed char>& bad = this->Fit(this->Scratch.Flags, numCells);
     vtkSMPThreadLocalObject<vtkIdList> lists;
     vtkSMPTools::For(0, numCells,
       [&](vtkIdType begin, vtkIdType end)
@@ -1730,18 +1740,8 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
         {
           double p[3];
           in.ToLocal(&x[3 * i], p);
-          std::uint64_t code = 0;
-          for (int a = 0; a < 3; ++a)
-          {
-            const double f = p[a] / extent[a];
-            const std::uint64_t q =
-              f >= 0.0 && f < 1.0 ? static_cast<std::uint64_t>(f * 1024.0) : (f >= 1.0 ? 1023 : 0);
-            for (int bit = 0; bit < 10; ++bit)
-            {
-              code |= ((q >> bit) & 1u) << (3 * bit + a);
-            }
-          }
-          codes[i] = code;
+          const double f[3] = { p[0] / extent[0], p[1] / extent[1], p[2] / extent[2] };
+          codes[i] = MortonCode(f);
           index[i] = static_cast<std::uint32_t>(i);
         }
       });

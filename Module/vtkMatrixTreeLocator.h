@@ -222,7 +222,7 @@ public:
   /** How many working and result arrays had to grow during the last build (of this locator and
    * its tree builder). A rebuild of the same mesh with moved points (a deforming mesh, rebuilt
    * every frame: change the points, Modified(), BuildLocator) reuses what the previous build
-   * allocated, and this is 0 then unless the tree grew by more than a quarter. */
+   * allocated, and this is 0 then unless the tree grew by more than half. */
   int GetLastBuildAllocations() const;
 
   ///@{

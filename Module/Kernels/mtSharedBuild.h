@@ -65,18 +65,26 @@ typedef struct mtMembership
   mt_i32 Pad0;
 } mtMembership;
 
+/* The box that a node of `grid` whose exact box is `exact` tests primitives against: enlarged
+ * by the margin (the pad applies to the other axes only, inside mtSeparatingAxesOverlap). */
+MT_FN void mtMembershipBox(
+  const mtLevel* grid, const mtBounds* exact, const mtMembership* m, mtBounds* box)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    const mt_real grow = m->Margin * grid->CellSize[a];
+    box->Min[a] = exact->Min[a] - grow;
+    box->Max[a] = exact->Max[a] + grow;
+  }
+}
+
 /* Whether the primitive whose axes are `s` is listed in the node of `grid` whose exact box is
  * `exact`. */
 MT_FN int mtSeparatingAxesMeetNode(
   mtSeparatingAxes* s, const mtLevel* grid, const mtBounds* exact, const mtMembership* m)
 {
   mtBounds box;
-  for (int a = 0; a < 3; ++a)
-  {
-    const mt_real grow = m->Margin * grid->CellSize[a];
-    box.Min[a] = exact->Min[a] - grow;
-    box.Max[a] = exact->Max[a] + grow;
-  }
+  mtMembershipBox(grid, exact, m, &box);
   return mtSeparatingAxesOverlap(s, &box, m->Pad, m->Open);
 }
 
@@ -310,17 +318,9 @@ MT_FN mt_real mtChooseSplit(MT_GLOBAL const mt_real* geometry, int n,
 MT_FN int mtBoundsMeetNode(
   const mtBounds* b, const mtLevel* grid, const mtBounds* exact, const mtMembership* m)
 {
-  for (int a = 0; a < 3; ++a)
-  {
-    const mt_real grow = m->Margin * grid->CellSize[a];
-    const mt_real lo = exact->Min[a] - grow;
-    const mt_real hi = exact->Max[a] + grow;
-    if (m->Open ? (b->Min[a] >= hi || b->Max[a] <= lo) : (b->Min[a] > hi || b->Max[a] < lo))
-    {
-      return 0;
-    }
-  }
-  return 1;
+  mtBounds box;
+  mtMembershipBox(grid, exact, m, &box);
+  return !mtBoxAxesSeparate(b->Min, b->Max, &box, m->Open);
 }
 
 /* The start level, per primitive: visits the cells of `level` that list it: counts them, or,

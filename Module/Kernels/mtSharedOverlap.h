@@ -169,6 +169,20 @@ MT_FN int mtAxisClass(
   return s->Min[k] <= center - r && center + r <= s->Max[k] ? 2 : 1;
 }
 
+/* Whether the box's own axes separate bounds [lo, hi] from the box, compared exactly: with
+ * `open` set touching the box's boundary separates too (only what reaches into the box counts),
+ * otherwise the box is closed. */
+MT_FN int mtBoxAxesSeparate(const mt_real lo[3], const mt_real hi[3], const mtBounds* box, int open)
+{
+  int separate = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    separate |= open ? (lo[a] >= box->Max[a] || hi[a] <= box->Min[a])
+                     : (lo[a] > box->Max[a] || hi[a] < box->Min[a]);
+  }
+  return separate;
+}
+
 /* Whether the primitive whose axes are `s` meets the box. On the box's own axes the primitive's
  * bounds are compared with the box exactly: with `open` set, touching the box's boundary does not
  * count (the primitive must reach into the open box), otherwise the box is closed. On the other
@@ -181,15 +195,13 @@ MT_FN int mtSeparatingAxesOverlap(mtSeparatingAxes* s, const mtBounds* box, mt_r
 {
   mt_real c[3];
   mt_real h[3];
+  if (mtBoxAxesSeparate(s->Lo, s->Hi, box, open)) /* the box normals, exactly */
+  {
+    return 0;
+  }
   int contained = 1;
   for (int a = 0; a < 3; ++a)
   {
-    /* The box normals, exactly. */
-    if (open ? (s->Lo[a] >= box->Max[a] || s->Hi[a] <= box->Min[a])
-             : (s->Lo[a] > box->Max[a] || s->Hi[a] < box->Min[a]))
-    {
-      return 0;
-    }
     contained &= box->Min[a] <= s->Lo[a] && s->Hi[a] <= box->Max[a];
     const mt_real lo = box->Min[a] - pad - s->Origin[a];
     const mt_real hi = box->Max[a] + pad - s->Origin[a];

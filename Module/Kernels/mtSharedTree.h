@@ -287,6 +287,14 @@ MT_FN int mtTreeFindLeaf(const mtTreeView* tree, const mt_real p[3], const mt_re
   return found;
 }
 
+/* Whether a node face at coordinate `face` of axis a lies inside the domain (not on its
+ * boundary): there is a node beyond it. */
+MT_FN int mtTreeInteriorFace(const mtTreeView* tree, int a, mt_real face)
+{
+  MT_GLOBAL const mtTreeLevel* root = tree->Levels;
+  return face > (mt_real)0 && face < (mt_real)root->Grid.Dims[a] * root->Grid.CellSize[a];
+}
+
 /* The leaves whose closed boxes hold local point p: the leaf of p (node boxes are half-open),
  * and where p lies on faces of it, the leaves beyond them, one per orthant around p (at most 8).
  * Their entries go to leaves[0 .. count); empty nodes count for nothing. A tetrahedron that holds
@@ -295,7 +303,6 @@ MT_FN int mtTreeFindLeaf(const mtTreeView* tree, const mt_real p[3], const mt_re
 MT_FN int mtTreeLeavesAround(
   const mtTreeView* tree, const mt_real p[3], mt_i32 leaves[8], mtTraversalCounters* c)
 {
-  mtLevel root = tree->Levels[0].Grid;
   int count = 0;
   int axes = 0;    /* axes on which p lies on a face of a node found so far */
   int visited = 0; /* orthants looked at: bit s for the directions -(s & 1), -(s & 2), ... */
@@ -321,9 +328,8 @@ MT_FN int mtTreeLeavesAround(
       }
       for (int a = 0; a < 3; ++a)
       {
-        const mt_real extent = (mt_real)root.Dims[a] * root.CellSize[a];
-        const int onFace = (p[a] == box.Min[a] && box.Min[a] > (mt_real)0) ||
-          (p[a] == box.Max[a] && box.Max[a] < extent);
+        const int onFace = (p[a] == box.Min[a] && mtTreeInteriorFace(tree, a, box.Min[a])) ||
+          (p[a] == box.Max[a] && mtTreeInteriorFace(tree, a, box.Max[a]));
         if (onFace && !((axes >> a) & 1))
         {
           axes |= 1 << a;
@@ -353,13 +359,11 @@ MT_FN int mtTreeLeavesAround(
 MT_FN int mtTreeNearNodeFace(
   const mtTreeView* tree, const mtBounds* box, const mt_real p[3], mt_real error)
 {
-  mtLevel root = tree->Levels[0].Grid;
   int near = 0;
   for (int a = 0; a < 3; ++a)
   {
-    const mt_real extent = (mt_real)root.Dims[a] * root.CellSize[a];
-    near |= (box->Min[a] > (mt_real)0 && p[a] - box->Min[a] <= error) ||
-      (box->Max[a] < extent && box->Max[a] - p[a] <= error);
+    near |= (mtTreeInteriorFace(tree, a, box->Min[a]) && p[a] - box->Min[a] <= error) ||
+      (mtTreeInteriorFace(tree, a, box->Max[a]) && box->Max[a] - p[a] <= error);
   }
   return near;
 }

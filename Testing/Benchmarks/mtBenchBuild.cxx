@@ -155,6 +155,50 @@ BuildFigures BuildPeer(vtkDataSet* data, int runs)
   return f;
 }
 
+// A deforming mesh, frame after frame: every point of `rest` moved into `points` (Deform), our
+// locator rebuilt and queried (ours()), the peer rebuilt and queried (peer(), returning its
+// rebuild and query seconds); then the two rows of the per-frame table.
+template <typename Ours, typename Peer>
+void PerFrame(const std::string& mesh, const std::string& peerName, int frames,
+  vtkMatrixTreeLocator* locator, vtkPoints* rest, vtkPoints* points, double amplitude, Ours&& ours,
+  Peer&& peer, std::ostream& md)
+{
+  double bounds[6];
+  rest->GetBounds(bounds);
+  double oursBuild = 0, oursQuery = 0, peerBuild = 0, peerQuery = 0;
+  int allocations = 0;
+  for (int f = 1; f <= frames; ++f)
+  {
+    Deform(rest, points, bounds, amplitude, f);
+    auto start = Clock::now();
+    locator->BuildLocator();
+    oursBuild += Since(start);
+    allocations += locator->GetLastBuildAllocations();
+    start = Clock::now();
+    ours();
+    oursQuery += Since(start);
+    const std::pair<double, double> theirs = peer();
+    peerBuild += theirs.first;
+    peerQuery += theirs.second;
+  }
+  const double oursFrame = (oursBuild + oursQuery) / frames;
+  const double peerFrame = (peerBuild + peerQuery) / frames;
+  const bool measured = peerFrame > 0.0;
+  md << "| " << mesh << " | ours (host) | " << Fixed(oursBuild / frames, 3) << " | "
+     << Fixed(oursQuery / frames, 3) << " | " << Fixed(oursFrame, 3) << " | "
+     << (measured ? Fixed(peerFrame / oursFrame, 2) + "x" : std::string("-")) << " | "
+     << allocations << " |\n";
+  if (measured)
+  {
+    md << "| | " << peerName << " | " << Fixed(peerBuild / frames, 3) << " | "
+       << Fixed(peerQuery / frames, 3) << " | " << Fixed(peerFrame, 3) << " | 1.00x | - |\n";
+  }
+  else
+  {
+    md << "| | " << peerName << " | - | - | - | - | not built: libembree-dev missing |\n";
+  }
+}
+
 // The pip wheel's interpreter, if there is one.
 std::string PipVtkPython()
 {
@@ -329,10 +373,6 @@ void mtBuildBenchmarks(const mtBenchOptions& options, vtkUnstructuredGrid* chann
   {
     vtkNew<vtkUnstructuredGrid> mesh;
     mesh->DeepCopy(channel);
-    vtkNew<vtkPoints> rest;
-    rest->DeepCopy(channel->GetPoints());
-    double bounds[6];
-    channel->GetBounds(bounds);
     vtkSmartPointer<vtkPoints> query = RandomPoints(channel, options.Quick ? 10000 : 1000000, 7);
     vtkNew<vtkMatrixTreeLocator> ours;
     ours->SetDataSet(mesh);
@@ -340,39 +380,23 @@ void mtBuildBenchmarks(const mtBenchOptions& options, vtkUnstructuredGrid* chann
     vtkNew<vtkStaticCellLocator> peer;
     peer->SetDataSet(mesh);
     peer->BuildLocator();
-    double oursBuild = 0, oursQuery = 0, peerBuild = 0, peerQuery = 0;
-    int allocations = 0;
     vtkNew<vtkIdTypeArray> ids;
-    for (int f = 1; f <= frames; ++f)
-    {
-      Deform(rest, mesh->GetPoints(), bounds, 1e-4, f);
-      auto start = Clock::now();
-      ours->BuildLocator();
-      oursBuild += Since(start);
-      allocations += ours->GetLastBuildAllocations();
-      start = Clock::now();
-      ours->FindCellsForPoints(query->GetData(), ids);
-      oursQuery += Since(start);
-      start = Clock::now();
-      peer->BuildLocator();
-      peerBuild += Since(start);
-      peerQuery += LocateAll(peer, query);
-    }
-    const double oursFrame = (oursBuild + oursQuery) / frames;
-    const double peerFrame = (peerBuild + peerQuery) / frames;
-    md << "| channel " << channel->GetNumberOfCells() << " tetrahedra | ours (host) | "
-       << Fixed(oursBuild / frames, 3) << " | " << Fixed(oursQuery / frames, 3) << " | "
-       << Fixed(oursFrame, 3) << " | " << Fixed(peerFrame / oursFrame, 2) << "x | " << allocations
-       << " |\n";
-    md << "| | vtkStaticCellLocator, queries over all cores | " << Fixed(peerBuild / frames, 3)
-       << " | " << Fixed(peerQuery / frames, 3) << " | " << Fixed(peerFrame, 3)
-       << " | 1.00x | - |\n";
+    PerFrame(
+      "channel " + std::to_string(channel->GetNumberOfCells()) + " tetrahedra",
+      "vtkStaticCellLocator, queries over all cores", frames, ours, channel->GetPoints(),
+      mesh->GetPoints(), 1e-4, [&] { ours->FindCellsForPoints(query->GetData(), ids); },
+      [&]
+      {
+        const auto start = Clock::now();
+        peer->BuildLocator();
+        const double build = Since(start);
+        return std::make_pair(build, LocateAll(peer, query));
+      },
+      md);
   }
   {
     vtkNew<vtkPolyData> mesh;
     mesh->DeepCopy(sphere);
-    vtkNew<vtkPoints> rest;
-    rest->DeepCopy(sphere->GetPoints());
     double bounds[6];
     sphere->GetBounds(bounds);
     // A pinhole camera on the diagonal, looking at the center, side x side rays 3 radii long.
@@ -410,43 +434,24 @@ void mtBuildBenchmarks(const mtBenchOptions& options, vtkUnstructuredGrid* chann
     ours->BuildLocator();
     mtEmbreeScene embree;
     embree.Build(mesh);
-    double oursBuild = 0, oursTrace = 0, embreeBuild = 0, embreeTrace = 0;
-    int allocations = 0;
     vtkNew<vtkIdTypeArray> ids;
     vtkNew<vtkDoubleArray> t;
     std::vector<long long> hits;
     std::vector<float> ts;
-    for (int f = 1; f <= frames; ++f)
-    {
-      Deform(rest, mesh->GetPoints(), bounds, 1e-2, f);
-      auto start = Clock::now();
-      ours->BuildLocator();
-      oursBuild += Since(start);
-      allocations += ours->GetLastBuildAllocations();
-      start = Clock::now();
-      ours->IntersectRays(origins, directions, 1.0, ids, t);
-      oursTrace += Since(start);
-      embreeBuild += embree.Build(mesh);
-      embreeTrace += embree.Trace(org.data(), dir.data(), org.size() / 3, 1.0, hits, ts);
-    }
-    const double oursFrame = (oursBuild + oursTrace) / frames;
-    md << "| sphere " << sphere->GetNumberOfCells() << " triangles, " << side << "^2 rays"
-       << " | ours (host) | " << Fixed(oursBuild / frames, 3) << " | "
-       << Fixed(oursTrace / frames, 3) << " | " << Fixed(oursFrame, 3) << " | "
-       << (mtEmbreeScene::Available()
-              ? Fixed((embreeBuild + embreeTrace) / frames / oursFrame, 2) + "x"
-              : std::string("-"))
-       << " | " << allocations << " |\n";
-    if (mtEmbreeScene::Available())
-    {
-      md << "| | Embree 3 (BVH rebuilt, rtcIntersect1 over all cores) | "
-         << Fixed(embreeBuild / frames, 3) << " | " << Fixed(embreeTrace / frames, 3) << " | "
-         << Fixed((embreeBuild + embreeTrace) / frames, 3) << " | 1.00x | - |\n";
-    }
-    else
-    {
-      md << "| | Embree 3 | - | - | - | - | not built: libembree-dev missing |\n";
-    }
+    PerFrame(
+      "sphere " + std::to_string(sphere->GetNumberOfCells()) + " triangles, " +
+        std::to_string(side) + "^2 rays",
+      mtEmbreeScene::Available() ? "Embree 3 (BVH rebuilt, rtcIntersect1 over all cores)"
+                                 : "Embree 3",
+      frames, ours, sphere->GetPoints(), mesh->GetPoints(), 1e-2,
+      [&] { ours->IntersectRays(origins, directions, 1.0, ids, t); },
+      [&]
+      {
+        const double build = embree.Build(mesh);
+        return std::make_pair(
+          build, embree.Trace(org.data(), dir.data(), org.size() / 3, 1.0, hits, ts));
+      },
+      md);
   }
   md << "\n";
 
