@@ -417,7 +417,7 @@ int mtLocateCommand(const std::vector<std::string>& args)
     static_cast<long long>(result->GetNumberOfPoints()), static_cast<long long>(inside), seconds);
   if (out.empty())
   {
-    mtWriteCsv(result, std::cout);
+    mtWriteCsvToStandardOutput(result);
   }
   else
   {
@@ -540,7 +540,7 @@ int mtProbeCommand(const std::vector<std::string>& args)
     Probe(probeInput, grid, backend, vtkMatrixTreeLocator::ADAPTIVE, false);
   if (out.empty())
   {
-    mtWriteCsv(result, std::cout);
+    mtWriteCsvToStandardOutput(result);
   }
   else
   {
@@ -612,6 +612,10 @@ int mtRenderCommand(const std::vector<std::string>& args)
   else
   {
     data = mtReadDataSet(files[0]);
+    if (data->GetNumberOfCells() == 0)
+    {
+      throw mtCliError{ 1, files[0] + ": no cells in it, nothing to render" };
+    }
   }
   Render(data, settings, out);
   return 0;

@@ -1,31 +1,41 @@
 #include "mtCliSupport.h"
 
+#include "mtMeshCheck.h"
+
 #include "vtkAlgorithm.h"
 #include "vtkCallbackCommand.h"
 #include "vtkDataSet.h"
 #include "vtkDataSetReader.h"
 #include "vtkDataSetWriter.h"
 #include "vtkDoubleArray.h"
+#include "vtkErrorCode.h"
 #include "vtkNew.h"
 #include "vtkOBJReader.h"
 #include "vtkPLYReader.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkPolyDataWriter.h"
 #include "vtkSTLReader.h"
 #include "vtkUnstructuredGrid.h"
-#include "vtkXMLDataSetWriter.h"
+#include "vtkUnstructuredGridWriter.h"
 #include "vtkXMLPolyDataReader.h"
+#include "vtkXMLPolyDataWriter.h"
 #include "vtkXMLUnstructuredGridReader.h"
+#include "vtkXMLUnstructuredGridWriter.h"
 #include "vtksys/SystemTools.hxx"
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <map>
 #include <sstream>
 
 namespace
@@ -49,7 +59,10 @@ struct ErrorCatcher
         auto* catcher = static_cast<ErrorCatcher*>(self);
         if (catcher->Text.empty() && message)
         {
-          catcher->Text = static_cast<const char*>(message);
+          // "ERROR: In file, line N\nvtkClass (0x...): what" -> "what"
+          std::string text = static_cast<const char*>(message);
+          const std::size_t object = text.find("): ", text.find('\n') + 1);
+          catcher->Text = object == std::string::npos ? text : text.substr(object + 3);
         }
       });
     object->AddObserver(vtkCommand::ErrorEvent, this->Command);
@@ -73,6 +86,218 @@ vtkSmartPointer<vtkDataSet> Run(vtkAlgorithm* reader, const std::string& file)
   vtkSmartPointer<vtkDataSet> copy = vtkSmartPointer<vtkDataSet>::Take(output->NewInstance());
   copy->ShallowCopy(output);
   return copy;
+}
+
+// What is wrong with a binary .stl file's size, or an empty string: vtkSTLReader reads a
+// truncated binary file as one point and no triangles, without an error.
+std::string CheckStlFile(const std::string& file)
+{
+  std::ifstream in(file, std::ios::binary);
+  char header[84] = {};
+  in.read(header, sizeof(header));
+  const std::streamsize got = in.gcount();
+  in.seekg(0, std::ios::end);
+  const std::uint64_t size = static_cast<std::uint64_t>(in.tellg());
+  if (got >= 5 && std::string(header, 5) == "solid")
+  {
+    std::string text(std::istreambuf_iterator<char>(in.seekg(0)), {});
+    if (text.find("facet") != std::string::npos || text.find("endsolid") != std::string::npos)
+    {
+      return std::string(); // ascii
+    }
+  }
+  if (got < 84)
+  {
+    return "too short for a binary STL file (" + std::to_string(size) + " bytes)";
+  }
+  std::uint32_t count = 0;
+  std::memcpy(&count, header + 80, 4); // little-endian, as STL is
+  const std::uint64_t expected = 84 + 50 * static_cast<std::uint64_t>(count);
+  if (size < expected)
+  {
+    return "truncated: its header announces " + std::to_string(count) + " triangles (" +
+      std::to_string(expected) + " bytes), the file has " + std::to_string(size) + " bytes";
+  }
+  return std::string();
+}
+
+// What is wrong with a .ply file's structure, or an empty string: vtkPLYReader trusts the header
+// and the face indices, and crashes on a truncated body or an index out of range. Walks the
+// whole body (ascii or binary) as the header describes it, and checks every vertex index.
+std::string CheckPlyFile(const std::string& file)
+{
+  std::ifstream in(file, std::ios::binary);
+  std::string line, format;
+  if (!std::getline(in, line) || line.compare(0, 3, "ply") != 0)
+  {
+    return "not a PLY file (no 'ply' line)";
+  }
+  struct Property
+  {
+    std::string Name;
+    int Size = 0, CountSize = 0; // CountSize > 0: a list whose count has that many bytes
+    bool Float = false, Signed = false;
+  };
+  struct Element
+  {
+    std::string Name;
+    std::uint64_t Count = 0;
+    std::vector<Property> Properties;
+  };
+  static const std::map<std::string, std::pair<int, int>> types = { { "char", { 1, 1 } },
+    { "int8", { 1, 1 } }, { "uchar", { 1, 0 } }, { "uint8", { 1, 0 } }, { "short", { 2, 1 } },
+    { "int16", { 2, 1 } }, { "ushort", { 2, 0 } }, { "uint16", { 2, 0 } }, { "int", { 4, 1 } },
+    { "int32", { 4, 1 } }, { "uint", { 4, 0 } }, { "uint32", { 4, 0 } }, { "float", { 4, 2 } },
+    { "float32", { 4, 2 } }, { "double", { 8, 2 } }, { "float64", { 8, 2 } } };
+  auto type = [&](const std::string& name, Property& p, bool count)
+  {
+    const auto t = types.find(name);
+    if (t == types.end())
+    {
+      return false;
+    }
+    (count ? p.CountSize : p.Size) = t->second.first;
+    if (!count)
+    {
+      p.Float = t->second.second == 2;
+      p.Signed = t->second.second == 1;
+    }
+    return true;
+  };
+  std::vector<Element> elements;
+  while (std::getline(in, line))
+  {
+    if (!line.empty() && line.back() == '\r')
+    {
+      line.pop_back();
+    }
+    std::istringstream words(line);
+    std::string word;
+    words >> word;
+    if (word == "end_header")
+    {
+      break;
+    }
+    if (word == "format")
+    {
+      words >> format;
+    }
+    else if (word == "element")
+    {
+      Element e;
+      long long count = -1;
+      if (!(words >> e.Name >> count) || count < 0)
+      {
+        return "bad header line '" + line + "'";
+      }
+      e.Count = static_cast<std::uint64_t>(count);
+      elements.push_back(e);
+    }
+    else if (word == "property")
+    {
+      Property p;
+      std::string t, c;
+      words >> t;
+      bool ok = !elements.empty();
+      if (t == "list")
+      {
+        words >> c >> t;
+        ok = ok && type(c, p, true) && !p.Float;
+      }
+      ok = ok && type(t, p, false) && static_cast<bool>(words >> p.Name);
+      if (!ok)
+      {
+        return "bad header line '" + line + "'";
+      }
+      elements.back().Properties.push_back(p);
+    }
+  }
+  if (!in)
+  {
+    return "the header has no end_header line";
+  }
+  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+  {
+    return "unknown format '" + format + "'";
+  }
+  const bool ascii = format == "ascii";
+  const bool swap = format == "binary_big_endian";
+  std::uint64_t vertices = 0;
+  for (const Element& e : elements)
+  {
+    vertices = e.Name == "vertex" ? e.Count : vertices;
+  }
+  // One value of a property: as a double (ascii, or binary in the file's byte order).
+  auto read = [&](int size, bool isFloat, bool isSigned, double& value)
+  {
+    if (ascii)
+    {
+      return static_cast<bool>(in >> value);
+    }
+    unsigned char b[8];
+    if (!in.read(reinterpret_cast<char*>(b), size))
+    {
+      return false;
+    }
+    if (swap)
+    {
+      std::reverse(b, b + size);
+    }
+    std::uint64_t u = 0;
+    std::memcpy(&u, b, size); // little-endian host (x86-64, arm64)
+    if (isFloat)
+    {
+      float f;
+      double d;
+      size == 4 ? (std::memcpy(&f, b, 4), value = f) : (std::memcpy(&d, b, 8), value = d);
+    }
+    else if (isSigned)
+    {
+      const int shift = 64 - 8 * size;
+      value = static_cast<double>(static_cast<std::int64_t>(u << shift) >> shift);
+    }
+    else
+    {
+      value = static_cast<double>(u);
+    }
+    return true;
+  };
+  for (const Element& e : elements)
+  {
+    for (std::uint64_t i = 0; i < e.Count; ++i)
+    {
+      for (const Property& p : e.Properties)
+      {
+        double value = 0.0;
+        std::uint64_t n = 1;
+        if (p.CountSize > 0)
+        {
+          if (!read(p.CountSize, false, false, value) || value < 0)
+          {
+            return "the file ends inside " + e.Name + " " + std::to_string(i);
+          }
+          n = static_cast<std::uint64_t>(value);
+        }
+        const bool indices =
+          p.CountSize > 0 && (p.Name == "vertex_indices" || p.Name == "vertex_index");
+        for (std::uint64_t k = 0; k < n; ++k)
+        {
+          if (!read(p.Size, p.Float, p.Signed, value))
+          {
+            return "the file ends inside " + e.Name + " " + std::to_string(i);
+          }
+          if (indices && (value < 0 || value >= static_cast<double>(vertices)))
+          {
+            std::ostringstream os;
+            os << e.Name << " " << i << " names vertex " << value << ", but there are " << vertices
+               << " vertices";
+            return os.str();
+          }
+        }
+      }
+    }
+  }
+  return std::string();
 }
 } // namespace
 
@@ -104,12 +329,22 @@ vtkSmartPointer<vtkDataSet> mtReadDataSet(const std::string& file)
   }
   else if (ext == ".stl")
   {
+    const std::string problem = CheckStlFile(file);
+    if (!problem.empty())
+    {
+      throw mtCliError{ 1, "cannot read " + file + ": " + problem };
+    }
     vtkNew<vtkSTLReader> reader;
     reader->SetFileName(file.c_str());
     data = Run(reader, file);
   }
   else if (ext == ".ply")
   {
+    const std::string problem = CheckPlyFile(file);
+    if (!problem.empty())
+    {
+      throw mtCliError{ 1, "cannot read " + file + ": " + problem };
+    }
     vtkNew<vtkPLYReader> reader;
     reader->SetFileName(file.c_str());
     data = Run(reader, file);
@@ -128,6 +363,12 @@ vtkSmartPointer<vtkDataSet> mtReadDataSet(const std::string& file)
   if (data->GetNumberOfPoints() == 0)
   {
     throw mtCliError{ 1, "cannot read " + file + ": no points in it" };
+  }
+  // Before any filter sees the mesh: VTK's filters trust its connectivity.
+  const std::string problem = mtCheckMesh(data);
+  if (!problem.empty())
+  {
+    throw mtCliError{ 1, file + ": " + problem };
   }
   return data;
 }
@@ -229,6 +470,60 @@ void mtWriteCsv(vtkDataSet* data, std::ostream& out)
   }
 }
 
+namespace
+{
+// A failed write leaves no partial file behind and says why.
+[[noreturn]] void WriteFailed(const std::string& file, const std::string& why)
+{
+  vtksys::SystemTools::RemoveFile(file);
+  throw mtCliError{ 1, "cannot write " + file + (why.empty() ? "" : ": " + why) };
+}
+
+// Runs a VTK writer; its result, its error code and any error it reports must all say success
+// (vtkXMLWriter returns 1 from Write() on a full device, and vtkDataWriter for a file it
+// could not open).
+template <class Writer>
+void RunWriter(Writer* writer, const std::string& file)
+{
+  ErrorCatcher errors(writer);
+  const int written = writer->Write();
+  if (!written || writer->GetErrorCode() != 0 || !errors.Text.empty())
+  {
+    std::string why = errors.Text;
+    while (!why.empty() && (why.back() == '\n' || why.back() == ' '))
+    {
+      why.pop_back();
+    }
+    if (why.empty() && writer->GetErrorCode() != 0)
+    {
+      why = vtkErrorCode::GetStringFromErrorCode(writer->GetErrorCode());
+    }
+    WriteFailed(file, why);
+  }
+  if (!vtksys::SystemTools::FileExists(file, true))
+  {
+    WriteFailed(file, "the file is not there after writing");
+  }
+}
+
+template <class Writer>
+void WriteLegacy(Writer* writer, const std::string& file)
+{
+  writer->SetFileName(file.c_str());
+  writer->SetFileTypeToBinary();
+  RunWriter(writer, file);
+}
+
+void WriteXml(vtkXMLWriter* writer, vtkDataSet* data, const std::string& file)
+{
+  writer->SetFileName(file.c_str());
+  writer->SetInputData(data);
+  writer->SetDataModeToAppended();
+  writer->SetCompressorTypeToZLib();
+  RunWriter(writer, file);
+}
+} // namespace
+
 void mtWriteDataSet(vtkDataSet* data, const std::string& file)
 {
   const std::string ext = Extension(file);
@@ -245,21 +540,37 @@ void mtWriteDataSet(vtkDataSet* data, const std::string& file)
       throw mtCliError{ 1, "cannot write " + file };
     }
     mtWriteCsv(data, out);
-    return;
-  }
-  if (ext == ".vtk")
-  {
-    vtkNew<vtkDataSetWriter> writer;
-    writer->SetFileName(file.c_str());
-    writer->SetInputData(data);
-    writer->SetFileTypeToBinary();
-    if (!writer->Write())
+    out.close();
+    if (out.fail())
     {
-      throw mtCliError{ 1, "cannot write " + file };
+      WriteFailed(file, std::strerror(errno));
     }
     return;
   }
-  vtkNew<vtkXMLDataSetWriter> writer;
+  // The concrete writers: vtkDataSetWriter and vtkXMLDataSetWriter delegate to an inner writer
+  // whose errors and error code they do not pass on.
+  if (ext == ".vtk")
+  {
+    if (auto* surface = vtkPolyData::SafeDownCast(data))
+    {
+      vtkNew<vtkPolyDataWriter> writer;
+      writer->SetInputData(surface);
+      WriteLegacy(writer.GetPointer(), file);
+    }
+    else if (auto* grid = vtkUnstructuredGrid::SafeDownCast(data))
+    {
+      vtkNew<vtkUnstructuredGridWriter> writer;
+      writer->SetInputData(grid);
+      WriteLegacy(writer.GetPointer(), file);
+    }
+    else
+    {
+      vtkNew<vtkDataSetWriter> writer;
+      writer->SetInputData(data);
+      WriteLegacy(writer.GetPointer(), file);
+    }
+    return;
+  }
   const std::string wanted = data->IsA("vtkPolyData") ? ".vtp"
     : data->IsA("vtkUnstructuredGrid")                ? ".vtu"
                                                       : "";
@@ -274,13 +585,25 @@ void mtWriteDataSet(vtkDataSet* data, const std::string& file)
       file + ": this output is a " + data->GetClassName() + ", write it as " +
         (wanted.empty() ? std::string(".vtk") : wanted) + " (or .csv, .vtk)" };
   }
-  writer->SetFileName(file.c_str());
-  writer->SetInputData(data);
-  writer->SetDataModeToAppended();
-  writer->SetCompressorTypeToZLib();
-  if (!writer->Write())
+  if (ext == ".vtp")
   {
-    throw mtCliError{ 1, "cannot write " + file };
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    WriteXml(writer.GetPointer(), data, file);
+  }
+  else
+  {
+    vtkNew<vtkXMLUnstructuredGridWriter> writer;
+    WriteXml(writer.GetPointer(), data, file);
+  }
+}
+
+void mtWriteCsvToStandardOutput(vtkDataSet* data)
+{
+  mtWriteCsv(data, std::cout);
+  std::cout.flush();
+  if (!std::cout)
+  {
+    throw mtCliError{ 1, "cannot write to the standard output" };
   }
 }
 

@@ -43,6 +43,9 @@ void mtWriteDataSet(vtkDataSet* data, const std::string& file);
 /** The points and point arrays of `data` as CSV rows. */
 void mtWriteCsv(vtkDataSet* data, std::ostream& out);
 
+/** The same to the standard output; throws mtCliError when it cannot be written. */
+void mtWriteCsvToStandardOutput(vtkDataSet* data);
+
 /** "x,y,z" (or more components) into numbers; throws mtCliError (code 2) naming `option`. */
 std::vector<double> mtParseNumbers(
   const std::string& text, std::size_t count, const std::string& option);

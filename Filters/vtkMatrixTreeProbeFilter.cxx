@@ -7,6 +7,7 @@
 #include "vtkDataArray.h"
 #include "vtkDataObjectTreeIterator.h"
 #include "vtkDoubleArray.h"
+#include "vtkErrorCode.h"
 #include "vtkIdTypeArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -243,15 +244,18 @@ int vtkMatrixTreeProbeFilter::RequestData(
   vtkDataSet* output = vtkDataSet::GetData(outputVector, 0);
   Internals& in = *this->Internal;
   in.ValidPoints->Reset();
+  this->SetErrorCode(vtkErrorCode::NoError);
   if (!input || !output)
   {
     vtkErrorMacro("No input to probe.");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return 0;
   }
   if (!sourceObject)
   {
     vtkErrorMacro("No source to probe: set a tetrahedral vtkUnstructuredGrid (or a composite of "
                   "them) with SetSourceData or SetSourceConnection.");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return 0;
   }
 
@@ -274,6 +278,7 @@ int vtkMatrixTreeProbeFilter::RequestData(
           "Every block of the source must be a vtkUnstructuredGrid of tetrahedra; block "
           << it->GetCurrentFlatIndex() << " is a " << it->GetCurrentDataObject()->GetClassName()
           << ".");
+        this->SetErrorCode(vtkErrorCode::UserError);
         return 0;
       }
       if (grid->GetNumberOfCells() > 0)
@@ -285,6 +290,7 @@ int vtkMatrixTreeProbeFilter::RequestData(
   if (blocks.empty() || blocks[0]->GetNumberOfCells() == 0)
   {
     vtkErrorMacro("The source has no cells to probe.");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return 0;
   }
 
@@ -309,6 +315,7 @@ int vtkMatrixTreeProbeFilter::RequestData(
     {
       vtkErrorMacro(
         "Cannot build a locator on source block " << b << " (see the locator's error).");
+      this->SetErrorCode(vtkErrorCode::UserError);
       return 0;
     }
     if (locator->GetBuildTime() != in.BuildStamps[b])

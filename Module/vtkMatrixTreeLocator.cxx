@@ -25,6 +25,7 @@
 #include "mtLocateSource.h"
 #include "mtMatrixTree.h"
 #include "mtMatrixTreeBuilder.h"
+#include "mtMeshCheck.h"
 #include "mtOpenCL.h"
 
 #include "vtkCellArray.h"
@@ -357,15 +358,14 @@ struct vtkMatrixTreeLocatorInternals
     this->PlaneBound = 20.0 * std::sqrt(3.0) * UnitFloat * extent + 1e-12 * extent;
   }
 
-  // Extraction of a tetrahedral mesh, in parallel: every cell checked (a tetrahedron of four
-  // valid point ids, not flat), its points stored positively oriented, the tetrahedra in Morton
+  // Extraction of a tetrahedral mesh (mtCheckMesh has passed it), in parallel: every cell
+  // checked (a tetrahedron, not flat), its points stored positively oriented, the tetrahedra in Morton
   // order of their centroids (a leaf's tetrahedra then lie close together in memory, and the
   // build reads them in order) while leaves keep listing them in cell order (LeafRank), which is
   // the tie order. Returns an empty string, or what is wrong with the first offending cell.
   std::string ExtractTetrahedra(vtkUnstructuredGrid* grid)
   {
     const vtkIdType numCells = grid->GetNumberOfCells();
-    const vtkIdType numPoints = grid->GetNumberOfPoints();
     vtkCellArray* cells = grid->GetCells();
     vtkPoints* points = grid->GetPoints();
     double bounds[6];
@@ -391,11 +391,11 @@ struct vtkMatrixTreeLocatorInternals
           orientation[c] = 0;
           codes[c] = 0;
           order[c] = static_cast<std::uint32_t>(c);
-          if (grid->GetCellType(c) != VTK_TETRA ||
-            !this->TetrahedronPoints(cells, points, numPoints, c, ids, p))
+          if (grid->GetCellType(c) != VTK_TETRA)
           {
             continue;
           }
+          this->TetrahedronPoints(cells, points, c, ids, p);
           orientation[c] =
             static_cast<signed char>(mtTetrahedronOrientation(p[0], p[1], p[2], p[3]));
           double f[3];
@@ -425,7 +425,7 @@ struct vtkMatrixTreeLocatorInternals
         {
           const vtkIdType c = order[m];
           double p[4][3];
-          this->TetrahedronPoints(cells, points, numPoints, c, ids, p);
+          this->TetrahedronPoints(cells, points, c, ids, p);
           if (orientation[c] < 0)
           {
             std::swap(p[0], p[1]); // every tetrahedron positively oriented
@@ -438,25 +438,15 @@ struct vtkMatrixTreeLocatorInternals
     return std::string();
   }
 
-  // The four points of cell c when it has four valid point ids.
-  static bool TetrahedronPoints(vtkCellArray* cells, vtkPoints* points, vtkIdType numPoints,
-    vtkIdType c, vtkIdList* ids, double p[4][3])
+  // The four points of tetrahedron c (mtCheckMesh has checked its ids).
+  static void TetrahedronPoints(
+    vtkCellArray* cells, vtkPoints* points, vtkIdType c, vtkIdList* ids, double p[4][3])
   {
     cells->GetCellAtId(c, ids);
-    if (ids->GetNumberOfIds() != 4)
-    {
-      return false;
-    }
     for (int k = 0; k < 4; ++k)
     {
-      const vtkIdType id = ids->GetId(k);
-      if (id < 0 || id >= numPoints)
-      {
-        return false;
-      }
-      points->GetPoint(id, p[k]);
+      points->GetPoint(ids->GetId(k), p[k]);
     }
-    return true;
   }
 
   // What is wrong with cell c of a tetrahedral mesh (ExtractTetrahedra rejected it).
@@ -464,29 +454,12 @@ struct vtkMatrixTreeLocatorInternals
   {
     std::ostringstream os;
     const int type = grid->GetCellType(c);
-    vtkNew<vtkIdList> ids;
-    grid->GetCells()->GetCellAtId(c, ids);
     os << "Cell " << c;
     if (type != VTK_TETRA)
     {
       os << " is a " << vtkCellTypes::GetClassNameFromTypeId(type) << " (type " << type
          << "); a vtkUnstructuredGrid must hold tetrahedra only.";
       return os.str();
-    }
-    if (ids->GetNumberOfIds() != 4)
-    {
-      os << " is a tetrahedron with " << ids->GetNumberOfIds()
-         << " point ids (4 expected); no search structure was built.";
-      return os.str();
-    }
-    for (int k = 0; k < 4; ++k)
-    {
-      if (ids->GetId(k) < 0 || ids->GetId(k) >= grid->GetNumberOfPoints())
-      {
-        os << " names point " << ids->GetId(k) << ", but the data set has "
-           << grid->GetNumberOfPoints() << " points; no search structure was built.";
-        return os.str();
-      }
     }
     os << " is a degenerate tetrahedron (zero volume, exactly); no search structure was built.";
     return os.str();
@@ -511,12 +484,11 @@ struct vtkMatrixTreeLocatorInternals
 
   // Extraction of a surface made of triangles only (what VTK's sources and filters mostly
   // give), in parallel and in cell order. Returns false when the surface holds other cells (the
-  // general path triangulates polygons and strips); `problem` names the first cell with a point
-  // id out of range or no area.
+  // general path triangulates polygons and strips); `problem` names the first cell with no
+  // area (mtCheckMesh has checked the ids).
   bool ExtractTriangles(vtkPolyData* surface, std::string& problem)
   {
     const vtkIdType numCells = surface->GetNumberOfCells();
-    const vtkIdType numPoints = surface->GetNumberOfPoints();
     if (surface->GetNumberOfPolys() != numCells || surface->GetPolys()->IsHomogeneous() != 3)
     {
       return false;
@@ -534,19 +506,12 @@ struct vtkMatrixTreeLocatorInternals
         for (vtkIdType c = begin; c < end; ++c)
         {
           polys->GetCellAtId(c, ids);
-          double p[3][3] = {};
-          bad[c] = 0;
+          double p[3][3];
           for (int k = 0; k < 3; ++k)
           {
-            const vtkIdType id = ids->GetId(k);
-            if (id < 0 || id >= numPoints)
-            {
-              bad[c] = 1;
-              break;
-            }
-            points->GetPoint(id, p[k]);
+            points->GetPoint(ids->GetId(k), p[k]);
           }
-          bad[c] = bad[c] ? 1 : (TriangleIsFlat(p) ? 2 : 0);
+          bad[c] = TriangleIsFlat(p) ? 1 : 0;
           std::copy(&p[0][0], &p[0][0] + 9, this->Global.data() + 9 * c);
           this->PrimitiveCell[c] = c;
         }
@@ -556,9 +521,7 @@ struct vtkMatrixTreeLocatorInternals
     {
       std::ostringstream os;
       const vtkIdType c = first - bad.begin();
-      os << "Cell " << c
-         << (*first == 1 ? " names a point id out of range" : " is degenerate (zero area, exactly)")
-         << "; no search structure was built.";
+      os << "Cell " << c << " is degenerate (zero area, exactly); no search structure was built.";
       problem = os.str();
     }
     return true;
@@ -878,35 +841,10 @@ bool vtkMatrixTreeLocator::Build()
     return false;
   }
   {
-    // The first point with a non-finite coordinate, if any (in parallel: the points of a large
-    // mesh are many).
-    vtkPoints* points = vtkPointSet::SafeDownCast(data)->GetPoints();
-    vtkSMPThreadLocal<vtkIdType> firstBad(numPoints); // numPoints: none
-    vtkSMPTools::For(0, numPoints,
-      [&](vtkIdType begin, vtkIdType end)
-      {
-        vtkIdType& first = firstBad.Local();
-        for (vtkIdType i = begin; i < end && i < first; ++i)
-        {
-          double x[3];
-          points->GetPoint(i, x);
-          if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
-          {
-            first = i;
-          }
-        }
-      });
-    vtkIdType bad = numPoints;
-    for (vtkIdType first : firstBad)
+    const std::string problem = mtCheckMesh(data);
+    if (!problem.empty())
     {
-      bad = std::min(bad, first);
-    }
-    if (bad < numPoints)
-    {
-      double x[3];
-      data->GetPoint(bad, x);
-      vtkErrorMacro("Point " << bad << " has a non-finite coordinate (" << x[0] << ", " << x[1]
-                             << ", " << x[2] << "); no search structure was built.");
+      vtkErrorMacro(<< problem);
       return false;
     }
   }

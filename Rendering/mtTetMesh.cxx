@@ -1,5 +1,7 @@
 #include "mtTetMesh.h"
 
+#include "mtMeshCheck.h"
+
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellType.h"
@@ -27,7 +29,12 @@ bool mtTetMesh::Build(vtkUnstructuredGrid* grid, std::string& error)
   const vtkIdType cells = grid ? grid->GetNumberOfCells() : 0;
   if (cells == 0 || !grid->GetPoints())
   {
-    error = "the input has no cells";
+    error = "the input has no cells.";
+    return false;
+  }
+  error = mtCheckMesh(grid); // ids in range, four per tetrahedron: the copy below relies on it
+  if (!error.empty())
+  {
     return false;
   }
   this->Tets.resize(4 * cells);
@@ -52,7 +59,7 @@ bool mtTetMesh::Build(vtkUnstructuredGrid* grid, std::string& error)
     error = std::to_string(nonTets) + " of " + std::to_string(cells) +
       " cells are not linear tetrahedra (cell " + std::to_string(firstBad) + " has VTK type " +
       std::to_string(grid->GetCellType(firstBad)) +
-      "); tetrahedralize first, e.g. with vtkDataSetTriangleFilter";
+      "); tetrahedralize first, e.g. with vtkDataSetTriangleFilter.";
     return false;
   }
   this->UpdatePoints(grid);

@@ -2,6 +2,7 @@
 
 #include "mtCameraRays.h"
 #include "mtImageBlit.h"
+#include "mtMeshCheck.h"
 #include "mtShading.h"
 
 #include "vtkActor.h"
@@ -9,8 +10,10 @@
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
+#include "vtkErrorCode.h"
 #include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
+#include "vtkMath.h"
 #include "vtkMatrixTreeLocator.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -35,6 +38,9 @@ struct vtkMatrixTreeSurfaceRayCastMapper::Internals
   vtkNew<vtkTriangleFilter> Triangulate;
   vtkSmartPointer<vtkPolyData> Triangles;
   vtkMTimeType LastBuildStamp = 0;
+  vtkPolyData* Checked = nullptr; // the input mtCheckMesh last saw, its MTime, what it said
+  vtkMTimeType CheckedStamp = 0;
+  std::string Problem;
   mtImageBlit Blit;
   std::vector<float> Rgba, Depth;
 };
@@ -80,6 +86,38 @@ const char* vtkMatrixTreeSurfaceRayCastMapper::GetLastBackendUsed() const
 }
 
 //------------------------------------------------------------------------------
+const std::string& vtkMatrixTreeSurfaceRayCastMapper::InputProblem(vtkPolyData* input)
+{
+  Internals& in = *this->Internal;
+  if (input != in.Checked || input->GetMTime() != in.CheckedStamp)
+  {
+    in.Problem = mtCheckMesh(input);
+    in.Checked = input;
+    in.CheckedStamp = input->GetMTime();
+    if (!in.Problem.empty())
+    {
+      vtkErrorMacro("Cannot ray cast this input: " << in.Problem); // once per change of input
+    }
+  }
+  if (!in.Problem.empty())
+  {
+    this->SetErrorCode(vtkErrorCode::UserError);
+  }
+  return in.Problem;
+}
+
+void vtkMatrixTreeSurfaceRayCastMapper::ComputeBounds()
+{
+  vtkPolyData* input = this->GetInput();
+  if (!input || !this->InputProblem(input).empty())
+  {
+    vtkMath::UninitializeBounds(this->Bounds);
+    return;
+  }
+  this->Superclass::ComputeBounds();
+}
+
+//------------------------------------------------------------------------------
 bool vtkMatrixTreeSurfaceRayCastMapper::UpdateTriangles()
 {
   vtkPolyData* input = this->GetInput();
@@ -88,6 +126,11 @@ bool vtkMatrixTreeSurfaceRayCastMapper::UpdateTriangles()
     return false;
   }
   Internals& in = *this->Internal;
+  // Before vtkTriangleFilter, which trusts the connectivity it is given.
+  if (!this->InputProblem(input).empty())
+  {
+    return false;
+  }
   in.Triangulate->SetInputData(input);
   in.Triangulate->Update();
   in.Triangles = in.Triangulate->GetOutput();
@@ -111,7 +154,12 @@ bool vtkMatrixTreeSurfaceRayCastMapper::UpdateTriangles()
   {
     this->LastBuildSeconds = 0.0;
   }
-  return in.Locator->GetNumberOfNodes() > 0;
+  if (in.Locator->GetNumberOfNodes() == 0)
+  {
+    this->SetErrorCode(vtkErrorCode::UserError); // the locator said why
+    return false;
+  }
+  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -122,6 +170,7 @@ bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkAct
   if (!problem.empty())
   {
     vtkErrorMacro(<< problem); // the mapper's own error: its locator is not built at all
+    this->SetErrorCode(vtkErrorCode::UserError);
     return false;
   }
   mtCameraRays camera;
@@ -136,7 +185,7 @@ bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkAct
   depth.assign(pixels, 1.0f);
   if (!this->UpdateTriangles())
   {
-    return true; // nothing to draw
+    return this->GetErrorCode() == vtkErrorCode::NoError; // else nothing to draw
   }
   const auto start = Clock::now();
   Internals& in = *this->Internal;
@@ -338,10 +387,12 @@ bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkAct
 //------------------------------------------------------------------------------
 void vtkMatrixTreeSurfaceRayCastMapper::RenderPiece(vtkRenderer* renderer, vtkActor* actor)
 {
+  this->SetErrorCode(vtkErrorCode::NoError);
   vtkPolyData* input = this->GetInput();
   if (!input)
   {
     vtkErrorMacro("No input.");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return;
   }
   this->InvokeEvent(vtkCommand::StartEvent, nullptr);

@@ -24,6 +24,7 @@
 #include "vtkPolyDataMapper.h"
 
 #include <memory>
+#include <string>
 #include <vector>
 
 class vtkMatrixTreeLocator;
@@ -100,6 +101,10 @@ protected:
   vtkMatrixTreeSurfaceRayCastMapper();
   ~vtkMatrixTreeSurfaceRayCastMapper() override;
 
+  /** The input's bounds once mtCheckMesh has passed it (vtkPolyDataMapper's reads through the
+   * connectivity); uninitialized bounds for an input it refuses. */
+  void ComputeBounds() override;
+
   int Backend = 0;
   int TreeType = 0;
   int Precision = 2;
@@ -119,6 +124,9 @@ private:
   void operator=(const vtkMatrixTreeSurfaceRayCastMapper&) = delete;
 
   bool UpdateTriangles();
+  /** The input's problem (mtCheckMesh, again only when the input changed: reported then), or
+   * empty; sets the error code when there is one. */
+  const std::string& InputProblem(vtkPolyData* input);
 
   struct Internals;
   std::unique_ptr<Internals> Internal;

@@ -9,6 +9,7 @@
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
+#include "vtkErrorCode.h"
 #include "vtkIdTypeArray.h"
 #include "vtkMatrixTreeLocator.h"
 #include "vtkObjectFactory.h"
@@ -179,6 +180,7 @@ bool vtkMatrixTreeVolumeRayCastMapper::UpdateStructure()
   if (!grid)
   {
     vtkErrorMacro("The input must be a vtkUnstructuredGrid of linear tetrahedra.");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return false;
   }
   const auto start = Clock::now();
@@ -196,7 +198,8 @@ bool vtkMatrixTreeVolumeRayCastMapper::UpdateStructure()
     in.Cells = grid->GetNumberOfCells();
     if (!in.Valid)
     {
-      vtkErrorMacro("Cannot ray cast this input: " << error << ".");
+      vtkErrorMacro("Cannot ray cast this input: " << error);
+      this->SetErrorCode(vtkErrorCode::UserError);
       return false;
     }
     ++this->NumberOfTopologyBuilds;
@@ -209,6 +212,11 @@ bool vtkMatrixTreeVolumeRayCastMapper::UpdateStructure()
   in.Locator->SetDataSet(in.Mesh.GetBoundary());
   in.Locator->SetBackend(this->Backend);
   in.Locator->BuildLocator();
+  if (in.Locator->GetNumberOfNodes() == 0)
+  {
+    this->SetErrorCode(vtkErrorCode::UserError); // the locator said why
+    return false;
+  }
   if (in.Locator->GetBuildTime() != in.BuildStamp)
   {
     in.BuildStamp = in.Locator->GetBuildTime();
@@ -231,6 +239,7 @@ bool vtkMatrixTreeVolumeRayCastMapper::TraceImage(vtkRenderer* renderer, vtkVolu
   if (!problem.empty())
   {
     vtkErrorMacro(<< problem); // the mapper's own error: its locator is not built at all
+    this->SetErrorCode(vtkErrorCode::UserError);
     return false;
   }
   mtCameraRays camera;
@@ -254,6 +263,7 @@ bool vtkMatrixTreeVolumeRayCastMapper::TraceImage(vtkRenderer* renderer, vtkVolu
   {
     vtkErrorMacro("The input has no point or cell scalars to render (set the scalar mode and "
                   "array, or give the grid active scalars).");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return false;
   }
   const bool cellScalars = cellFlag == 1;
@@ -508,9 +518,11 @@ bool vtkMatrixTreeVolumeRayCastMapper::TraceImage(vtkRenderer* renderer, vtkVolu
 //------------------------------------------------------------------------------
 void vtkMatrixTreeVolumeRayCastMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
 {
+  this->SetErrorCode(vtkErrorCode::NoError);
   if (!this->GetInput())
   {
     vtkErrorMacro("No input.");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return;
   }
   this->GetInputAlgorithm()->Update();

@@ -10,6 +10,7 @@
 //  - watertight rays; thread safety; bad input; MTime rules.
 #include "mtExactPredicates.h"
 #include "mtExactReference.h"
+#include "mtMeshCheck.h"
 #include "mtTestSupport.h"
 
 #include "vtkCellArray.h"
@@ -761,6 +762,39 @@ TEST(MatrixTreeLocator, BadInputGetsAClearErrorAndNoCrash)
   EXPECT_GE(out->GetValue(0), 0);
   EXPECT_EQ(-1, out->GetValue(1));
   EXPECT_EQ(1, errors->GetNumberOfWarnings());
+}
+
+//------------------------------------------------------------------------------
+// Connectivity is checked before anything reads through it (mtCheckMesh): an id out of range or
+// a cell with the wrong number of ids is an error naming the cell, never a crash or a tree built
+// on garbage.
+TEST(MatrixTreeLocator, BadConnectivityIsRefusedBeforeAnyRead)
+{
+  std::vector<mt::test::BadMesh> meshes = mt::test::BadTetrahedralMeshes();
+  for (const auto& surface : mt::test::BadSurfaces())
+  {
+    meshes.push_back(surface);
+  }
+  for (const auto& bad : meshes)
+  {
+    SCOPED_TRACE(bad.Name);
+    const std::string problem = mtCheckMesh(bad.Data);
+    EXPECT_NE(std::string::npos, problem.find(bad.Says)) << problem;
+    vtkNew<mt::test::ErrorRecorder> errors;
+    vtkNew<vtkMatrixTreeLocator> locator;
+    errors->Watch(locator);
+    locator->SetDataSet(bad.Data);
+    double x[3] = { 0.2, 0.3, 0.1 };
+    EXPECT_EQ(-1, locator->FindCell(x));
+    EXPECT_EQ(0, locator->GetNumberOfNodes());
+    ASSERT_GE(errors->GetNumberOfErrors(), 1);
+    EXPECT_NE(std::string::npos, errors->GetLastError().find(bad.Says)) << errors->GetLastError();
+  }
+  // The same checks pass good meshes.
+  EXPECT_EQ("", mtCheckMesh(TetScene(vtkMatrixTreeTetSceneSource::CHANNEL, 2000)));
+  vtkNew<vtkSphereSource> sphere;
+  sphere->Update();
+  EXPECT_EQ("", mtCheckMesh(sphere->GetOutput()));
 }
 
 //------------------------------------------------------------------------------

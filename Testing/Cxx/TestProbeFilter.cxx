@@ -480,6 +480,7 @@ TEST(ProbeFilter, ReportsProgressAndClearErrors)
   probe->SetSourceData(grid);
   probe->Update();
   EXPECT_EQ(0, errors->GetNumberOfErrors());
+  EXPECT_EQ(0u, probe->GetErrorCode());
   ASSERT_GE(progress.size(), 3u);
   EXPECT_DOUBLE_EQ(1.0, progress.back());
   // A source that is not tetrahedra: an error, no crash.
@@ -493,6 +494,17 @@ TEST(ProbeFilter, ReportsProgressAndClearErrors)
   probe->SetSourceData(triangles);
   probe->Update();
   EXPECT_GE(errors->GetNumberOfErrors(), 1) << errors->GetLastError();
+  EXPECT_NE(0u, probe->GetErrorCode()); // what a script or the CLI checks
+  // Bad connectivity in the source: an error code each time, no crash; a good source clears it.
+  for (const auto& bad : mt::test::BadTetrahedralMeshes())
+  {
+    probe->SetSourceData(bad.Data);
+    probe->Update();
+    EXPECT_NE(0u, probe->GetErrorCode()) << bad.Name;
+  }
+  probe->SetSourceData(grid);
+  probe->Update();
+  EXPECT_EQ(0u, probe->GetErrorCode());
   // An empty source.
   vtkNew<vtkUnstructuredGrid> empty;
   probe->SetSourceData(empty);

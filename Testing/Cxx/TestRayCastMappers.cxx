@@ -750,6 +750,63 @@ TEST(VolumeRayCastMapper, RejectsNonTetrahedraClearly)
   }
 }
 
+// Bad connectivity (ids out of range, wrong cell sizes, short arrays): an error and the error
+// code from both mappers, nothing drawn, no read out of bounds; a good input afterwards draws.
+TEST(RayCastMappers, BadConnectivityIsAnErrorAndDrawsNothing)
+{
+  Window window; // one window for every case: fewer X resources
+  vtkNew<vtkMatrixTreeVolumeRayCastMapper> volumeMapper;
+  ErrorCounter volumeErrors(volumeMapper);
+  vtkNew<vtkVolume> volume;
+  vtkNew<vtkVolumeProperty> property;
+  volume->SetProperty(property);
+  volume->SetMapper(volumeMapper);
+  window.Renderer->AddVolume(volume);
+  for (const auto& bad : mt::test::BadTetrahedralMeshes())
+  {
+    SCOPED_TRACE(bad.Name);
+    volumeMapper->SetInputData(bad.Data);
+    const int before = volumeErrors.Count;
+    window.Renderer->ResetCamera();
+    window.RenderWindow->Render();
+    EXPECT_GT(volumeErrors.Count, before);
+    EXPECT_NE(0u, volumeMapper->GetErrorCode());
+    for (float v : window.Rgb())
+    {
+      ASSERT_EQ(0.0f, v) << "something was drawn for a rejected input";
+    }
+  }
+  window.Renderer->RemoveVolume(volume);
+
+  vtkNew<vtkMatrixTreeSurfaceRayCastMapper> surfaceMapper;
+  ErrorCounter surfaceErrors(surfaceMapper);
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(surfaceMapper);
+  window.Renderer->AddActor(actor);
+  for (const auto& bad : mt::test::BadSurfaces())
+  {
+    SCOPED_TRACE(bad.Name);
+    surfaceMapper->SetInputData(vtkPolyData::SafeDownCast(bad.Data));
+    const int before = surfaceErrors.Count;
+    window.Renderer->ResetCamera();
+    window.RenderWindow->Render();
+    EXPECT_GT(surfaceErrors.Count, before);
+    EXPECT_NE(0u, surfaceMapper->GetErrorCode());
+    for (float v : window.Rgb())
+    {
+      ASSERT_EQ(0.0f, v) << "something was drawn for a rejected input";
+    }
+  }
+  // The same mapper on a good surface: drawn, and the error code cleared.
+  vtkNew<vtkSphereSource> sphere;
+  sphere->Update();
+  surfaceMapper->SetInputData(sphere->GetOutput());
+  window.Renderer->ResetCamera();
+  window.RenderWindow->Render();
+  EXPECT_EQ(0u, surfaceMapper->GetErrorCode());
+  EXPECT_GT(surfaceMapper->GetLastNumberOfHits(), 0);
+}
+
 TEST(RayCastMappers, OpenCLBackendWithoutADeviceIsAClearError)
 {
   if (vtkMatrixTreeOpenCLContext::GetDefault()->IsUsable())

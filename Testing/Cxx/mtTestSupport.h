@@ -10,6 +10,9 @@
 #include "vtkSmartPointer.h"
 
 #include <string>
+#include <vector>
+
+class vtkDataSet;
 
 namespace mt
 {
@@ -46,6 +49,19 @@ private:
   std::string LastError;
   std::string LastWarning;
 };
+/** A mesh with one fault that every entry point must refuse with a clear error (and no read
+ * out of bounds): a point id out of range, a cell with the wrong number of ids, a short data
+ * array. `Says` is part of the error that must name the fault. Each has good cells first. */
+struct BadMesh
+{
+  std::string Name;
+  vtkSmartPointer<vtkDataSet> Data;
+  std::string Says;
+};
+/** Tetrahedral unstructured grids (with point scalars, so mappers get as far as the mesh). */
+std::vector<BadMesh> BadTetrahedralMeshes();
+/** Polygonal surfaces. */
+std::vector<BadMesh> BadSurfaces();
 } // namespace test
 } // namespace mt
 
