@@ -475,7 +475,10 @@ namespace
 // A failed write leaves no partial file behind and says why.
 [[noreturn]] void WriteFailed(const std::string& file, const std::string& why)
 {
-  vtksys::SystemTools::RemoveFile(file);
+  if (!vtksys::SystemTools::FileIsSymlink(file)) // a link (to /dev/full, say) is not ours
+  {
+    vtksys::SystemTools::RemoveFile(file);
+  }
   throw mtCliError{ 1, "cannot write " + file + (why.empty() ? "" : ": " + why) };
 }
 

@@ -200,6 +200,71 @@ matrixtree_add_cli_test(SceneBadOutput
   COMMAND scene --cells 500 --out "${matrixtree_cli_out}/no-such-dir/x.vtu" EXIT 1 OUTPUT "no directory")
 matrixtree_add_cli_test(UnknownCommand COMMAND frobnicate EXIT 2 OUTPUT "unknown command 'frobnicate'")
 matrixtree_add_cli_test(Help COMMAND help OUTPUT "usage: matrixtree" "locate MESH POINTS")
+
+#------------------------------------------------------------------------------
+# Bad input files and failed writes: a clear message and a failing exit code, never a crash or
+# "wrote" (issue 11). vtkPLYReader and vtkSTLReader crash or read nothing on these.
+set(bad "${inputs}/bad")
+file(MAKE_DIRECTORY "${bad}")
+set(ply_header "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n")
+file(WRITE "${bad}/truncated.ply" "${ply_header}0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0\n")
+file(WRITE "${bad}/index-out-of-range.ply" "${ply_header}0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 99\n")
+file(WRITE "${bad}/no-end-header.ply" "ply\nformat ascii 1.0\nelement vertex 4\n")
+# A binary STL whose header announces 0x41414141 triangles, then a few bytes.
+string(REPEAT "x" 80 stl_header)
+file(WRITE "${bad}/truncated.stl" "${stl_header}AAAAjunk")
+set(tets_header "# vtk DataFile Version 3.0\nbad\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n0 0 0 1 0 0 0 1 0 0 0 1\n")
+file(WRITE "${bad}/id-out-of-range.vtk" "${tets_header}CELLS 2 10\n4 0 1 2 3\n4 0 1 2 77\nCELL_TYPES 2\n10\n10\n")
+file(WRITE "${bad}/short-tetrahedron.vtk" "${tets_header}CELLS 2 8\n4 0 1 2 3\n2 0 1\nCELL_TYPES 2\n10\n10\n")
+file(WRITE "${bad}/surface-id-out-of-range.vtk" "# vtk DataFile Version 3.0\nbad\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 2 8\n3 0 1 2\n3 0 1 9\n")
+file(WRITE "${bad}/two-point-polygon.vtk" "# vtk DataFile Version 3.0\nbad\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 2 7\n3 0 1 2\n2 0 1\n")
+file(WRITE "${bad}/index-out-of-range.obj" "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 99\n")
+file(CREATE_LINK /dev/full "${bad}/full.csv" SYMBOLIC)
+
+matrixtree_add_cli_test(BadPlyTruncated
+  COMMAND locate "${bad}/truncated.ply" "${inputs}/points.csv" EXIT 1
+  OUTPUT "cannot read .*truncated.ply: the file ends inside face 1")
+matrixtree_add_cli_test(BadPlyIndexOutOfRange XVFB
+  COMMAND render "${bad}/index-out-of-range.ply" --out "${matrixtree_cli_out}/bad.png" EXIT 1
+  OUTPUT "face 1 names vertex 99, but there are 4 vertices" FORBID "wrote")
+matrixtree_add_cli_test(BadPlyHeader
+  COMMAND locate "${bad}/no-end-header.ply" "${inputs}/points.csv" EXIT 1 OUTPUT "no end_header")
+matrixtree_add_cli_test(BadStlTruncated XVFB
+  COMMAND render "${bad}/truncated.stl" --out "${matrixtree_cli_out}/bad.png" EXIT 1
+  OUTPUT "truncated: its header announces 1094795585 triangles" FORBID "wrote")
+matrixtree_add_cli_test(BadTetrahedronIdOutOfRange
+  COMMAND locate "${bad}/id-out-of-range.vtk" "${inputs}/points.csv" EXIT 1
+  OUTPUT "Cell 1 \\(a vtkTetra\\) names point 77, but the data set has 4 points")
+matrixtree_add_cli_test(BadTetrahedronIdOutOfRangeRender XVFB
+  COMMAND render "${bad}/id-out-of-range.vtk" --out "${matrixtree_cli_out}/bad.png" EXIT 1
+  OUTPUT "names point 77" FORBID "wrote")
+matrixtree_add_cli_test(BadTetrahedronWithTwoIds
+  COMMAND probe "${bad}/short-tetrahedron.vtk" --line 0,0,0,1,1,1 EXIT 1
+  OUTPUT "has 2 point ids, but a vtkTetra has 4")
+matrixtree_add_cli_test(BadSurfaceIdOutOfRange XVFB
+  COMMAND render "${bad}/surface-id-out-of-range.vtk" --out "${matrixtree_cli_out}/bad.png" EXIT 1
+  OUTPUT "names point 9" FORBID "wrote")
+matrixtree_add_cli_test(BadTwoPointPolygon XVFB
+  COMMAND render "${bad}/two-point-polygon.vtk" --out "${matrixtree_cli_out}/bad.png" EXIT 1
+  OUTPUT "has 2 point ids, but one needs at least 3" FORBID "wrote")
+matrixtree_add_cli_test(BadObjIndexOutOfRange
+  COMMAND locate "${bad}/index-out-of-range.obj" "${inputs}/points.csv" EXIT 1 OUTPUT "names point 98")
+matrixtree_add_mesh_test(WriteToAFullDevice
+  COMMAND locate "${mesh}" "${inputs}/points.csv" --out "${bad}/full.csv" EXIT 1
+  OUTPUT "cannot write .*full.csv: No space left on device" FORBID "wrote")
+matrixtree_add_mesh_test(WriteWhereNoFileCanBe
+  COMMAND locate "${mesh}" "${inputs}/points.csv" --out /proc/matrixtree-test.vtp EXIT 1
+  OUTPUT "cannot write /proc/matrixtree-test.vtp" FORBID "wrote")
+matrixtree_add_mesh_test(WriteLegacyWhereNoFileCanBe
+  COMMAND locate "${mesh}" "${inputs}/points.csv" --out /proc/matrixtree-test.vtk EXIT 1
+  OUTPUT "cannot write /proc/matrixtree-test.vtk: Unable to open file" FORBID "wrote")
+matrixtree_add_mesh_test(OpenCLBackendWithoutADevice
+  COMMAND locate "${mesh}" "${inputs}/points.csv" --backend opencl EXIT 1
+  OUTPUT "probing failed" FORBID "located")
+file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/no-icd-vendors")
+set_tests_properties(CLI.OpenCLBackendWithoutADevice PROPERTIES
+  ENVIRONMENT "OCL_ICD_VENDORS=${CMAKE_CURRENT_BINARY_DIR}/no-icd-vendors")
+
 if (TARGET mtBenchmark)
   matrixtree_add_cli_test(BenchUnreadableFile
     COMMAND bench "${inputs}/garbage.vtu" EXIT 1 OUTPUT "cannot read .*garbage.vtu")
