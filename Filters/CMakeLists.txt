@@ -7,6 +7,6 @@ set(classes
 
 vtk_module_add_module(MatrixTree::Filters
   CLASSES ${classes}
-  SOURCES mtTetGenTerminate.cxx mtSceneMesh.cxx
+  SOURCES mtSceneMesh.cxx
   PRIVATE_HEADERS mtSceneMesh.h)
 vtk_module_link(MatrixTree::Filters PRIVATE TetGen::TetGen)

@@ -1,10 +1,12 @@
 #include "vtkTetGenMesher.h"
 
 #include "mtExactPredicates.h"
+#include "mtMeshCheck.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellType.h"
+#include "vtkErrorCode.h"
 #include "vtkIdTypeArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -102,22 +104,22 @@ int vtkTetGenMesher::RequestData(
   vtkPointSet* inserted = vtkPointSet::GetData(inputVector[1]);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);
   output->Initialize();
+  this->SetErrorCode(vtkErrorCode::NoError);
 
   // 1. Validate: everything TetGen would choke on is reported here, naming the first culprit.
   if (!surface || surface->GetNumberOfPoints() == 0 || surface->GetNumberOfCells() == 0)
   {
     vtkErrorMacro("The input surface is empty: nothing to mesh.");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return 0;
   }
   const vtkIdType numPoints = surface->GetNumberOfPoints();
-  for (vtkIdType i = 0; i < numPoints; ++i)
   {
-    double p[3];
-    surface->GetPoint(i, p);
-    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+    const std::string problem = mtCheckMesh(surface); // finite points, ids in range
+    if (!problem.empty())
     {
-      vtkErrorMacro("Input point " << i << " has a non-finite coordinate (" << p[0] << ", " << p[1]
-                                   << ", " << p[2] << ").");
+      vtkErrorMacro(<< problem);
+      this->SetErrorCode(vtkErrorCode::UserError);
       return 0;
     }
   }
@@ -127,6 +129,7 @@ int vtkTetGenMesher::RequestData(
     vtkErrorMacro("The input surface has vertex or line cells (cell 0 is a "
       << (surface->GetVerts()->GetNumberOfCells() > 0 ? "vertex" : "line")
       << "); only polygons and triangle strips bound a volume.");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return 0;
   }
 
@@ -178,6 +181,7 @@ int vtkTetGenMesher::RequestData(
     {
       vtkErrorMacro("Input cell " << cellId << " is a polygon with " << polygon.size()
                                   << " points; a facet needs at least 3.");
+      this->SetErrorCode(vtkErrorCode::UserError);
       return 0;
     }
     double normal[3] = { 0.0, 0.0, 0.0 }; // Newell's normal: twice the area vector
@@ -185,10 +189,10 @@ int vtkTetGenMesher::RequestData(
     {
       const vtkIdType a = polygon[k];
       const vtkIdType b = polygon[(k + 1) % polygon.size()];
-      if (a == b || a < 0 || a >= numPoints)
+      if (a == b)
       {
-        vtkErrorMacro(
-          "Input cell " << cellId << " has an invalid or repeated point id " << a << ".");
+        vtkErrorMacro("Input cell " << cellId << " has a repeated point id " << a << ".");
+        this->SetErrorCode(vtkErrorCode::UserError);
         return 0;
       }
       double pa[3], pb[3];
@@ -201,6 +205,7 @@ int vtkTetGenMesher::RequestData(
     if (vtkMath::Norm(normal) <= 1e-14 * diagonal * diagonal)
     {
       vtkErrorMacro("Input cell " << cellId << " is degenerate: its area is zero.");
+      this->SetErrorCode(vtkErrorCode::UserError);
       return 0;
     }
   }
@@ -238,6 +243,7 @@ int vtkTetGenMesher::RequestData(
           << edge.second.first
           << (edge.second.first < 2 ? " polygon (an open boundary)" : " polygons (non-manifold)")
           << "; merge coincident points (vtkCleanPolyData) or close the surface.");
+        this->SetErrorCode(vtkErrorCode::UserError);
         return 0;
       }
     }
@@ -305,6 +311,7 @@ int vtkTetGenMesher::RequestData(
         !std::isfinite(addin.pointlist[3 * i + 2]))
       {
         vtkErrorMacro("Inserted point " << i << " has a non-finite coordinate.");
+        this->SetErrorCode(vtkErrorCode::UserError);
         return 0;
       }
     }
@@ -323,17 +330,20 @@ int vtkTetGenMesher::RequestData(
   {
     vtkErrorMacro("TetGen failed with switches '"
       << this->LastSwitches << "': " << TetGenErrorText(code) << " (TetGen error " << code << ").");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return 0;
   }
   catch (const std::bad_alloc&)
   {
     vtkErrorMacro("TetGen ran out of memory with switches '" << this->LastSwitches << "'.");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return 0;
   }
   catch (...)
   {
     vtkErrorMacro(
       "TetGen failed with an unknown exception (switches '" << this->LastSwitches << "').");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return 0;
   }
   this->UpdateProgress(0.9);
@@ -342,6 +352,7 @@ int vtkTetGenMesher::RequestData(
   {
     vtkErrorMacro(
       "TetGen produced no linear tetrahedra (switches '" << this->LastSwitches << "').");
+    this->SetErrorCode(vtkErrorCode::UserError);
     return 0;
   }
 
@@ -370,6 +381,7 @@ int vtkTetGenMesher::RequestData(
     if (orientation == 0)
     {
       vtkErrorMacro("TetGen produced a flat tetrahedron (" << t << "); refusing the mesh.");
+      this->SetErrorCode(vtkErrorCode::UserError);
       return 0;
     }
     if (orientation < 0)

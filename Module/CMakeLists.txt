@@ -32,7 +32,8 @@ vtk_module_add_module(MatrixTree::Core
   HEADER_DIRECTORIES
   CLASSES ${classes}
   SOURCES mtOpenCL.cxx mtOpenCLPrimitives.cxx mtExactPredicates.cxx mtMatrixTree.cxx
-    mtMatrixTreeBuilder.cxx mtHostPrimitives.cxx mtMeshCheck.cxx ${embedded_sources}
+    mtMatrixTreeBuilder.cxx mtHostPrimitives.cxx mtMeshCheck.cxx mtTetGenTerminate.cxx
+    ${embedded_sources}
   NOWRAP_HEADERS mtOpenCL.h mtOpenCLPrimitives.h mtShared.h mtExactPredicates.h mtMatrixTree.h
     mtMatrixTreeBuilder.h mtHostPrimitives.h mtMeshCheck.h
     ${shared_kernel_headers}

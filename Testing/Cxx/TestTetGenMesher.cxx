@@ -239,7 +239,7 @@ TEST(TetGenMesher, NonFiniteCoordinateIsAnErrorNamingThePoint)
   vtkNew<mt::test::ErrorRecorder> errors;
   auto mesh = Mesh(surface, errors);
   EXPECT_EQ(1, errors->GetNumberOfErrors());
-  EXPECT_NE(std::string::npos, errors->GetLastError().find("point 3")) << errors->GetLastError();
+  EXPECT_NE(std::string::npos, errors->GetLastError().find("Point 3")) << errors->GetLastError();
   EXPECT_EQ(0, mesh->GetNumberOfCells());
 
   surface->GetPoints()->SetPoint(3, 0.0, std::numeric_limits<double>::infinity(), 1.0);

@@ -58,6 +58,30 @@ class FiltersTest(unittest.TestCase):
         self.assertTrue((volumes > 0).all())
         self.assertAlmostEqual(volumes.sum(), 1.0, delta=1e-12)
 
+    def test_tetgen_reports_a_self_intersecting_surface_without_crashing(self):
+        # Two overlapping cubes. TetGen frees its mesh and throws; libtet's own handler, bound
+        # when Python loaded it, made the destructor free it again (a segfault).
+        from vtkmodules.vtkFiltersCore import vtkAppendPolyData
+        append = vtkAppendPolyData()
+        for center in (0.0, 0.5):
+            cube = vtkCubeSource()
+            cube.SetCenter(center, center, center)
+            triangles = vtkTriangleFilter()
+            triangles.SetInputConnection(cube.GetOutputPort())
+            append.AddInputConnection(triangles.GetOutputPort())
+        merged = vtkCleanPolyData()
+        merged.SetInputConnection(append.GetOutputPort())
+        mesher = vtkTetGenMesher()
+        mesher.SetInputConnection(merged.GetOutputPort())
+        errors = []
+        mesher.AddObserver("ErrorEvent", lambda obj, event: errors.append(event))
+        for _ in range(3):  # and again: nothing left half-freed
+            mesher.Modified()
+            mesher.Update()
+            self.assertEqual(mesher.GetOutput().GetNumberOfCells(), 0)
+            self.assertNotEqual(mesher.GetErrorCode(), 0)
+        self.assertEqual(len(errors), 3)
+
     def test_channel_scene_carries_the_analytic_field(self):
         scene = vtkMatrixTreeTetSceneSource()
         scene.SetSceneToChannel()

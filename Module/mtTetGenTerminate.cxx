@@ -6,9 +6,14 @@
 // tetgenmesh::memorypool::~memorypool).
 //
 // This strong definition takes precedence over libtet's weak one for libtet's own calls (ELF
-// symbol interposition: our library precedes libtet in the lookup scope of everything that
-// loads it). It only throws; the destructor frees the memory once. TestTetGenMesher checks the
-// result: every TetGen error case ends in a VTK error, not a crash.
+// symbol interposition), provided it is in the lookup scope when libtet's references are bound.
+// It lives in MatrixTree::Core, the first of our libraries that needs libtet: an executable has
+// it in its global scope, and Python's RTLD_LOCAL import of the Core module binds libtet in the
+// scope [Core's module, libvtkMatrixTreeCore, ..., libtet]. Defined in MatrixTree::Filters, as it
+// was, Python had loaded and bound libtet with Core before Filters came: the double free crashed
+// vtkTetGenMesher from Python (test_matrixtree.py checks it no longer does).
+// It only throws; the destructor frees the memory once. TestTetGenMesher checks the result: every
+// TetGen error case ends in a VTK error, not a crash.
 //
 // tetgen.h is deliberately not included here: it defines the inline version.
 class tetgenmesh;
