@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <mutex>
 #include <sstream>
 
 //------------------------------------------------------------------------------
@@ -108,6 +109,10 @@ std::string mtOpenCLDeviceInfo::Describe() const
 //------------------------------------------------------------------------------
 std::vector<std::pair<cl::Platform, cl::Device>> mtOpenCLDevice::Enumerate()
 {
+  // One enumeration at a time: the ICD loader and PoCL initialize on the first call, and
+  // concurrent first calls crashed inside PoCL.
+  static std::mutex enumerating;
+  std::lock_guard<std::mutex> lock(enumerating);
   std::vector<cl::Platform> platforms;
   try
   {

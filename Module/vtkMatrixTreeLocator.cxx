@@ -52,10 +52,12 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <queue>
 #include <sstream>
 #include <unordered_map>
@@ -214,7 +216,7 @@ struct vtkMatrixTreeLocatorInternals
   double PlaneBound = 0.0;   // bound on the error of a float plane test anywhere in the domain
   mtMatrixTree Tree;
   mtMatrixTreeBuilder Builder;
-  bool Built = false;
+  std::atomic<bool> Built{ false };
   vtkDataSet* BuiltFor = nullptr;     // the data set of the build (not owned)
   std::array<int, 8> BuiltSettings{}; // vtkMatrixTreeLocator::StructureSettings() at the build
   bool BuiltWithOpenCL = false;
@@ -235,11 +237,47 @@ struct vtkMatrixTreeLocatorInternals
     cl::Program Programs[2];
   };
   std::unique_ptr<Device> OnDevice;
+  std::mutex DeviceMutex; // the first batches on several threads fill OnDevice once
 
-  // The last batch.
-  vtkIdType CertifiedFloat = 0, RedoneInDouble = 0, DecidedExactly = 0;
-  vtkIdType Lookups = 0, PrimitiveTests = 0;
-  std::string BackendUsed = "none";
+  // Queries on several threads may each find the structure stale: one builds under BuildMutex,
+  // the others wait. VerifiedAt is the locator's and the data set's latest MTime when the
+  // structure was last found fresh or (re)built, successfully or not, for VerifiedFor: a query
+  // that sees both unchanged needs no lock, and a refused mesh is not checked again per query.
+  std::mutex BuildMutex;
+  std::atomic<vtkMTimeType> VerifiedAt{ 0 };
+  std::atomic<vtkIdType> Builds{ 0 };
+  std::atomic<vtkDataSet*> VerifiedFor{ nullptr };
+
+  // What a batch counts: its own (batches may run on several threads), published as the last
+  // batch's when it ends.
+  struct BatchCounts
+  {
+    vtkIdType CertifiedFloat = 0, RedoneInDouble = 0, DecidedExactly = 0;
+    vtkIdType Lookups = 0, PrimitiveTests = 0;
+    const char* Backend = "none";
+  };
+  mutable std::mutex LastBatchMutex;
+  BatchCounts LastBatch;
+  BatchCounts GetLastBatch() const
+  {
+    std::lock_guard<std::mutex> lock(this->LastBatchMutex);
+    return this->LastBatch;
+  }
+  // Publishes a batch's counts when the batch returns, whichever way.
+  struct BatchScope
+  {
+    vtkMatrixTreeLocatorInternals& In;
+    BatchCounts Counts;
+    explicit BatchScope(vtkMatrixTreeLocatorInternals& in)
+      : In(in)
+    {
+    }
+    ~BatchScope()
+    {
+      std::lock_guard<std::mutex> lock(this->In.LastBatchMutex);
+      this->In.LastBatch = this->Counts;
+    }
+  };
 
   const double* GlobalPoint(vtkIdType primitive, int k) const
   {
@@ -764,26 +802,42 @@ void vtkMatrixTreeLocator::FreeSearchStructure()
 //------------------------------------------------------------------------------
 void vtkMatrixTreeLocator::BuildLocator()
 {
-  if (this->Internals->Built && this->UseExistingSearchStructure)
-  {
-    return;
-  }
   auto& in = *this->Internals;
-  if (in.Built && this->DataSet == in.BuiltFor && this->DataSet &&
-    this->BuildTime > this->DataSet->GetMTime() &&
-    (this->BuildTime > this->MTime || in.BuiltSettings == this->StructureSettings()))
+  if (this->UseExistingSearchStructure && in.Built)
   {
-    // Nothing that shapes the structure changed since the build (the locator's other settings,
-    // Precision between FLOAT32 and ADAPTIVE, Backend when the built one serves, apply to
-    // queries only).
     return;
   }
-  this->Build();
+  vtkDataSet* data = this->DataSet;
+  const auto latest = [&]
+  { return std::max(this->GetMTime(), data ? data->GetMTime() : vtkMTimeType(0)); };
+  if (in.VerifiedFor.load() == data && in.VerifiedAt.load() == latest())
+  {
+    return; // nothing changed since the last look: no lock on the query path
+  }
+  std::lock_guard<std::mutex> lock(in.BuildMutex);
+  if (in.VerifiedFor.load() == data && in.VerifiedAt.load() == latest())
+  {
+    return; // another thread has just built it
+  }
+  if (!(in.Built && data == in.BuiltFor && data && this->BuildTime > data->GetMTime() &&
+        (this->BuildTime > this->MTime || in.BuiltSettings == this->StructureSettings())))
+  {
+    // Something that shapes the structure changed since the build (the locator's other
+    // settings, Precision between FLOAT32 and ADAPTIVE, Backend when the built one serves,
+    // apply to queries only).
+    this->Build();
+  }
+  in.VerifiedAt = latest();
+  in.VerifiedFor = data;
 }
 
 void vtkMatrixTreeLocator::ForceBuildLocator()
 {
+  auto& in = *this->Internals;
+  std::lock_guard<std::mutex> lock(in.BuildMutex);
   this->Build();
+  in.VerifiedAt = std::max(this->GetMTime(), this->DataSet ? this->DataSet->GetMTime() : 0);
+  in.VerifiedFor = this->DataSet;
 }
 
 std::array<int, 8> vtkMatrixTreeLocator::StructureSettings() const
@@ -814,6 +868,7 @@ bool vtkMatrixTreeLocator::EnsureBuilt()
 bool vtkMatrixTreeLocator::Build()
 {
   auto& in = *this->Internals;
+  ++in.Builds;
   this->FreeSearchStructure();
   in.Allocations = 0;
   const auto start = Clock::now();
@@ -1555,6 +1610,7 @@ cl::Buffer UploadOrDummy(mtOpenCLDevice& device, const std::vector<T>& data)
 // The device copies of the tree and geometry (float and, when available, double).
 static vtkMatrixTreeLocatorInternals::Device* PrepareDevice(vtkMatrixTreeLocatorInternals& in)
 {
+  std::lock_guard<std::mutex> lock(in.DeviceMutex);
   if (in.OnDevice)
   {
     return in.OnDevice.get();
@@ -1616,7 +1672,8 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
   vtkDataArray* points, vtkIdTypeArray* cellIds, vtkDoubleArray* pcoords)
 {
   auto& in = *this->Internals;
-  in.CertifiedFloat = in.RedoneInDouble = in.DecidedExactly = in.Lookups = in.PrimitiveTests = 0;
+  vtkMatrixTreeLocatorInternals::BatchScope batch(in);
+  auto& counts = batch.Counts;
   if (!cellIds)
   {
     vtkErrorMacro("FindCellsForPoints needs an output vtkIdTypeArray for the cell ids.");
@@ -1717,7 +1774,7 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
 
   if (onDevice)
   {
-    in.BackendUsed = "OpenCL";
+    counts.Backend = "OpenCL";
     auto& d = *in.OnDevice;
     mtOpenCLDevice& cl = *d.CL;
     cl::Buffer totals(cl.Context(), CL_MEM_READ_WRITE, 2 * sizeof(cl_int));
@@ -1726,8 +1783,8 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
     auto addTotals = [&]
     {
       cl.Queue().enqueueReadBuffer(totals, CL_TRUE, 0, sizeof(sums), sums);
-      in.Lookups += sums[0];
-      in.PrimitiveTests += sums[1];
+      counts.Lookups += sums[0];
+      counts.PrimitiveTests += sums[1];
     };
     // The double kernel over points[index] (all points of the chunk when index is null).
     auto runDouble = [&](const double* chunk, vtkIdType count, const std::vector<cl_int>* index,
@@ -1805,7 +1862,7 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
           chunkAgain.push_back(static_cast<cl_int>(i));
         }
       }
-      in.CertifiedFloat += count - static_cast<vtkIdType>(chunkAgain.size());
+      counts.CertifiedFloat += count - static_cast<vtkIdType>(chunkAgain.size());
       if (chunkAgain.empty())
       {
         continue;
@@ -1823,13 +1880,13 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
       for (std::size_t k = 0; k < chunkAgain.size(); ++k)
       {
         result[begin + chunkAgain[k]] = redone[k];
-        in.RedoneInDouble += redone[k] != MT_LOCATE_UNCERTAIN;
+        counts.RedoneInDouble += redone[k] != MT_LOCATE_UNCERTAIN;
       }
     }
   }
   else
   {
-    in.BackendUsed = "host";
+    counts.Backend = "host";
     const mt::f64::mtTreeView view = in.Tree.View();
     const mt::f32::mtTreeView floatView = in.Tree.ViewFloat();
     const float bound = certify ? static_cast<float>(in.PlaneBound) : 0.0f;
@@ -1862,9 +1919,9 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
       });
     for (const auto& c : counters)
     {
-      in.Lookups += c[0];
-      in.PrimitiveTests += c[1];
-      in.CertifiedFloat += c[2];
+      counts.Lookups += c[0];
+      counts.PrimitiveTests += c[1];
+      counts.CertifiedFloat += c[2];
     }
     for (vtkIdType i = 0; i < n; ++i)
     {
@@ -1892,7 +1949,7 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
           decided[k] = result[i] != MT_LOCATE_UNCERTAIN;
         }
       });
-    in.RedoneInDouble += std::count(decided.begin(), decided.end(), 1);
+    counts.RedoneInDouble += std::count(decided.begin(), decided.end(), 1);
   }
 
   // What is still uncertain: exact predicates on the host.
@@ -1913,10 +1970,10 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
         result[i] = static_cast<mt_i32>(in.ExactLocate(&x[3 * i]));
       }
     });
-  in.DecidedExactly = static_cast<vtkIdType>(uncertain.size());
+  counts.DecidedExactly = static_cast<vtkIdType>(uncertain.size());
   if (fastInDouble)
   {
-    in.RedoneInDouble = n; // FLOAT64: the double path decided everything
+    counts.RedoneInDouble = n; // FLOAT64: the double path decided everything
   }
 
   // Cell ids, and parametric coordinates (Eigen, in double, in the cell's own point order).
@@ -1959,7 +2016,8 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
   double tMax, vtkIdTypeArray* cellIds, vtkDoubleArray* t)
 {
   auto& in = *this->Internals;
-  in.CertifiedFloat = in.RedoneInDouble = in.DecidedExactly = in.Lookups = in.PrimitiveTests = 0;
+  vtkMatrixTreeLocatorInternals::BatchScope batch(in);
+  auto& counts = batch.Counts;
   if (!cellIds || !t)
   {
     vtkErrorMacro("IntersectRays needs output arrays for the cell ids and the hit distances.");
@@ -2023,7 +2081,7 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
   std::vector<vtkIdType> redo;
   if (onDevice)
   {
-    in.BackendUsed = "OpenCL";
+    counts.Backend = "OpenCL";
     auto& dev = *in.OnDevice;
     mtOpenCLDevice& cl = *dev.CL;
     const int first = this->Precision == FLOAT64 && dev.HasDouble ? 1 : 0;
@@ -2095,8 +2153,8 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
           tBuffer, CL_TRUE, 0, sizeof(double) * outT.size(), outT.data());
       }
       cl.Queue().enqueueReadBuffer(totalsBuffer, CL_TRUE, 0, sizeof(totals), totals);
-      in.Lookups += totals[0];
-      in.PrimitiveTests += totals[1];
+      counts.Lookups += totals[0];
+      counts.PrimitiveTests += totals[1];
     };
     for (vtkIdType begin = 0; begin < n; begin += this->ChunkSize)
     {
@@ -2114,7 +2172,7 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
           again.push_back(static_cast<cl_int>(i));
         }
       }
-      in.CertifiedFloat += first == 0 ? count - static_cast<vtkIdType>(again.size()) : 0;
+      counts.CertifiedFloat += first == 0 ? count - static_cast<vtkIdType>(again.size()) : 0;
       if (!again.empty() && dev.HasDouble)
       {
         std::vector<cl_int> againResult(again.size());
@@ -2125,7 +2183,7 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
           result[begin + again[k]] = againResult[k];
           hitT[begin + again[k]] = againT[k];
         }
-        in.RedoneInDouble += static_cast<vtkIdType>(again.size());
+        counts.RedoneInDouble += static_cast<vtkIdType>(again.size());
       }
       else
       {
@@ -2138,7 +2196,7 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
   }
   else
   {
-    in.BackendUsed = "host";
+    counts.Backend = "host";
     const mt::f64::mtTreeView view = in.Tree.View();
     const mt::f32::mtTreeView floatView = in.Tree.ViewFloat();
     const bool useFloat = this->Precision != FLOAT64;
@@ -2185,8 +2243,8 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
       });
     for (const auto& c : counters)
     {
-      in.Lookups += c[0];
-      in.PrimitiveTests += c[1];
+      counts.Lookups += c[0];
+      counts.PrimitiveTests += c[1];
     }
     for (vtkIdType i = 0; i < n; ++i)
     {
@@ -2195,7 +2253,7 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
         redo.push_back(i);
       }
     }
-    in.CertifiedFloat = useFloat ? n - static_cast<vtkIdType>(redo.size()) : 0;
+    counts.CertifiedFloat = useFloat ? n - static_cast<vtkIdType>(redo.size()) : 0;
   }
   // Rays traced again in double on the host, whole.
   const mt::f64::mtTreeView view = in.Tree.View();
@@ -2215,7 +2273,7 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
           hitT[i] = hit.T;
         }
       });
-    in.RedoneInDouble += static_cast<vtkIdType>(which.size());
+    counts.RedoneInDouble += static_cast<vtkIdType>(which.size());
   };
   // Near-edge hits that no device redid.
   redoInDouble(redo);
@@ -2326,34 +2384,39 @@ int vtkMatrixTreeLocator::GetLastBuildAllocations() const
   return this->Internals->Allocations;
 }
 
+vtkIdType vtkMatrixTreeLocator::GetNumberOfBuilds() const
+{
+  return this->Internals->Builds;
+}
+
 vtkIdType vtkMatrixTreeLocator::GetLastCertifiedFloat() const
 {
-  return this->Internals->CertifiedFloat;
+  return this->Internals->GetLastBatch().CertifiedFloat;
 }
 
 vtkIdType vtkMatrixTreeLocator::GetLastRedoneInDouble() const
 {
-  return this->Internals->RedoneInDouble;
+  return this->Internals->GetLastBatch().RedoneInDouble;
 }
 
 vtkIdType vtkMatrixTreeLocator::GetLastDecidedExactly() const
 {
-  return this->Internals->DecidedExactly;
+  return this->Internals->GetLastBatch().DecidedExactly;
 }
 
 vtkIdType vtkMatrixTreeLocator::GetLastNodeLookups() const
 {
-  return this->Internals->Lookups;
+  return this->Internals->GetLastBatch().Lookups;
 }
 
 vtkIdType vtkMatrixTreeLocator::GetLastPrimitiveTests() const
 {
-  return this->Internals->PrimitiveTests;
+  return this->Internals->GetLastBatch().PrimitiveTests;
 }
 
 const char* vtkMatrixTreeLocator::GetLastBackendUsed() const
 {
-  return this->Internals->BackendUsed.c_str();
+  return this->Internals->GetLastBatch().Backend;
 }
 
 bool vtkMatrixTreeLocator::GetBuiltWithOpenCL() const
@@ -2388,7 +2451,8 @@ void vtkMatrixTreeLocator::PrintSelf(ostream& os, vtkIndent indent)
   {
     os << indent << "Tree: (none)\n";
   }
-  os << indent << "Last Batch: " << in.BackendUsed << ", certified in float " << in.CertifiedFloat
-     << ", redone in double " << in.RedoneInDouble << ", decided exactly " << in.DecidedExactly
+  const auto last = in.GetLastBatch();
+  os << indent << "Last Batch: " << last.Backend << ", certified in float " << last.CertifiedFloat
+     << ", redone in double " << last.RedoneInDouble << ", decided exactly " << last.DecidedExactly
      << "\n";
 }

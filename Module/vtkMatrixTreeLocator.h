@@ -225,6 +225,11 @@ public:
    * allocated, and this is 0 then unless the tree grew by more than half. */
   int GetLastBuildAllocations() const;
 
+  /** How many times this locator has built its structure (ForceBuildLocator, or BuildLocator
+   * and the queries when it was stale). Queries on several threads that find the mesh modified
+   * wait for one rebuild: this grows by one. */
+  vtkIdType GetNumberOfBuilds() const;
+
   ///@{
   /** Figures of the last batch: queries certified by the float path, decided again in double,
    * decided with exact predicates; node lookups and primitive tests; the backend that ran it

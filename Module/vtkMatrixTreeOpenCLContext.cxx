@@ -17,6 +17,7 @@ namespace
 struct ContextRegistry
 {
   std::mutex Mutex;
+  std::mutex DefaultMutex; // held while the default is chosen: its first use may be on threads
   std::map<int, vtkMatrixTreeOpenCLContext*> ByIndex;
   vtkMatrixTreeOpenCLContext* Default = nullptr;
 };
@@ -155,6 +156,9 @@ vtkMatrixTreeOpenCLContext* vtkMatrixTreeOpenCLContext::GetContext(int index)
 vtkMatrixTreeOpenCLContext* vtkMatrixTreeOpenCLContext::GetDefault()
 {
   ContextRegistry& registry = Registry();
+  // One thread chooses (enumerating devices, creating the context); the others wait for it and
+  // get the same default. Without this they enumerated at once and each created a context.
+  std::lock_guard<std::mutex> choosing(registry.DefaultMutex);
   {
     std::lock_guard<std::mutex> lock(registry.Mutex);
     if (registry.Default)

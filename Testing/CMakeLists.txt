@@ -77,6 +77,14 @@ endfunction ()
 
 #------------------------------------------------------------------------------
 matrixtree_add_gtest(TestOpenCLRuntime SOURCES Cxx/TestOpenCLRuntime.cxx FILTER "-NoPlatform.*")
+# First use of the OpenCL default from eight threads: once per process, so 100 processes.
+add_executable(TestOpenCLFirstUse Cxx/TestOpenCLFirstUse.cxx)
+target_link_libraries(TestOpenCLFirstUse PRIVATE MatrixTree::Core GTest::gtest_main)
+add_test(NAME OpenCLRuntime.FirstUseOnEightThreads.100Processes
+  COMMAND sh -c "i=0; while [ $i -lt 100 ]; do \"$0\" >/dev/null 2>&1 || exec \"$0\"; i=$((i+1)); done"
+    $<TARGET_FILE:TestOpenCLFirstUse>)
+set_tests_properties(OpenCLRuntime.FirstUseOnEightThreads.100Processes PROPERTIES
+  LABELS unit TIMEOUT 600)
 matrixtree_add_gtest(TestSharedHeaders
   SOURCES Cxx/TestSharedHeaders.cxx
   KERNELS Cxx/Kernels/mtSharedHeadersTest.cl)

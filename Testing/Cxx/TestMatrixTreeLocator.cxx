@@ -28,6 +28,7 @@
 #include "vtkLinearSubdivisionFilter.h"
 #include "vtkMaskFields.h"
 #include "vtkMatrixTreeLocator.h"
+#include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkMatrixTreeSurfaceSceneSource.h"
 #include "vtkMatrixTreeTetSceneSource.h"
 #include "vtkNew.h"
@@ -45,6 +46,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -669,6 +671,122 @@ TEST(MatrixTreeLocator, EightThreadsGetTheSerialAnswers)
     thread.join();
   }
   EXPECT_TRUE(serial == parallel);
+}
+
+//------------------------------------------------------------------------------
+// Racing patterns (issue 11), each 100 times: threads that all find the mesh modified rebuild it
+// once and get the serial answers; the first OpenCL batches of a fresh locator on several
+// threads prepare the device copies once.
+namespace
+{
+template <class Work>
+void OnThreads(int count, Work work)
+{
+  std::atomic<int> waiting(count);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < count; ++t)
+  {
+    threads.emplace_back(
+      [&, t]
+      {
+        --waiting;
+        while (waiting.load() > 0)
+        {
+          std::this_thread::yield(); // start together
+        }
+        work(t);
+      });
+  }
+  for (auto& thread : threads)
+  {
+    thread.join();
+  }
+}
+} // namespace
+
+TEST(MatrixTreeLocator, ThreadsThatFindTheMeshModifiedRebuildItOnceAndAgree)
+{
+  auto mesh = TetScene(vtkMatrixTreeTetSceneSource::CHANNEL, 3000);
+  vtkNew<vtkMatrixTreeLocator> locator;
+  locator->SetDataSet(mesh);
+  locator->BuildLocator();
+  const std::vector<double> points = HardPoints(mesh, 200, 5);
+  const vtkIdType n = static_cast<vtkIdType>(points.size() / 3);
+  std::vector<vtkIdType> serial(n);
+  vtkNew<vtkGenericCell> cell;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    double x[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] }, pc[3], w[4];
+    serial[i] = locator->FindCell(x, 0.0, cell, pc, w);
+  }
+  for (int repetition = 0; repetition < 100; ++repetition)
+  {
+    mesh->Modified();
+    const vtkIdType builds = locator->GetNumberOfBuilds();
+    std::vector<std::vector<vtkIdType>> found(8, std::vector<vtkIdType>(n, -7));
+    OnThreads(8,
+      [&](int t)
+      {
+        vtkNew<vtkGenericCell> own;
+        for (vtkIdType i = 0; i < n; ++i)
+        {
+          double x[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] }, pc[3], w[4];
+          found[t][i] = locator->FindCell(x, 0.0, own, pc, w);
+        }
+      });
+    ASSERT_EQ(builds + 1, locator->GetNumberOfBuilds()) << "repetition " << repetition;
+    for (int t = 0; t < 8; ++t)
+    {
+      ASSERT_TRUE(found[t] == serial) << "thread " << t << ", repetition " << repetition;
+    }
+  }
+}
+
+TEST(MatrixTreeLocator, FirstOpenCLBatchesOnSeveralThreadsAgree)
+{
+  if (!vtkMatrixTreeOpenCLContext::GetDefault()->IsUsable())
+  {
+    GTEST_SKIP() << "no OpenCL device";
+  }
+  auto mesh = TetScene(vtkMatrixTreeTetSceneSource::CHANNEL, 2000);
+  const std::vector<double> points = HardPoints(mesh, 500, 9);
+  vtkNew<vtkDoubleArray> query;
+  query->SetNumberOfComponents(3);
+  for (std::size_t i = 0; i < points.size(); i += 3)
+  {
+    query->InsertNextTuple(&points[i]);
+  }
+  vtkNew<vtkIdTypeArray> expected;
+  {
+    vtkNew<vtkMatrixTreeLocator> host;
+    host->SetBackend(vtkMatrixTreeLocator::HOST);
+    host->SetDataSet(mesh);
+    host->FindCellsForPoints(query, expected);
+  }
+  for (int repetition = 0; repetition < 100; ++repetition)
+  {
+    vtkNew<vtkMatrixTreeLocator> locator; // fresh: no device copies yet
+    locator->SetBackend(vtkMatrixTreeLocator::OPENCL);
+    locator->SetDataSet(mesh);
+    locator->BuildLocator();
+    std::vector<vtkSmartPointer<vtkIdTypeArray>> found(4);
+    OnThreads(4,
+      [&](int t)
+      {
+        found[t] = vtkSmartPointer<vtkIdTypeArray>::New();
+        locator->FindCellsForPoints(query, found[t]);
+      });
+    for (int t = 0; t < 4; ++t)
+    {
+      ASSERT_EQ(expected->GetNumberOfTuples(), found[t]->GetNumberOfTuples());
+      for (vtkIdType i = 0; i < expected->GetNumberOfTuples(); ++i)
+      {
+        ASSERT_EQ(expected->GetValue(i), found[t]->GetValue(i))
+          << "point " << i << ", thread " << t << ", repetition " << repetition;
+      }
+    }
+    EXPECT_STREQ("OpenCL", locator->GetLastBackendUsed());
+  }
 }
 
 //------------------------------------------------------------------------------
