@@ -21,7 +21,7 @@ packages=(
   cmake g++ make pkg-config
   libvtk9-dev python3-vtk9 python3-numpy libeigen3-dev
   pocl-opencl-icd ocl-icd-opencl-dev opencl-clhpp-headers clinfo
-  libtet1.5-dev libgtest-dev libbenchmark-dev
+  libtet1.5-dev libgmp-dev libgtest-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri libembree-dev
 )
 missing=()

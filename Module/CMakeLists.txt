@@ -1,6 +1,7 @@
 include(MatrixTreeEmbed)
 
 vtk_module_find_package(PACKAGE OpenCL)
+find_package(GMP REQUIRED) # cmake/FindGMP.cmake; private to Core, not exported
 
 set(classes
   vtkMatrixTreeLocator
@@ -40,4 +41,4 @@ vtk_module_add_module(MatrixTree::Core
   PRIVATE_HEADERS ${embedded_headers})
 vtk_module_link(MatrixTree::Core
   PUBLIC OpenCL::OpenCL
-  PRIVATE Eigen3::Eigen TetGen::TetGen)
+  PRIVATE Eigen3::Eigen TetGen::TetGen GMP::GMP)

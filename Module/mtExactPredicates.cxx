@@ -1,5 +1,7 @@
 #include "mtExactPredicates.h"
 
+#include <gmp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -26,46 +28,158 @@ constexpr double Epsilon = std::numeric_limits<double>::epsilon() * 0.5; // 2^-5
 // Shewchuk's first-stage error bounds for the plain floating-point determinants.
 constexpr double Orient3dBound = (7.0 + 56.0 * Epsilon) * Epsilon;
 constexpr double Orient2dBound = (3.0 + 16.0 * Epsilon) * Epsilon;
+
+// Shewchuk's bounds and expansions assume that no product over- or underflows. Differences whose
+// magnitudes lie in [2^-300, 2^300] (or are zero) keep every product of up to three of them
+// normal; the filter below is used only then.
+bool DifferencesInRange(const double* d, int count)
+{
+  for (int k = 0; k < count; ++k)
+  {
+    const double m = std::fabs(d[k]);
+    if (m != 0.0 && !(m >= 0x1p-300 && m <= 0x1p300))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Scales the points (count of them, `dims` coordinates each) by the power of two that brings
+// the largest magnitude into [0.5, 1): exact, and it keeps the sign of a homogeneous
+// determinant. Returns false (nothing scaled) when the points span more than 2^200 in magnitude
+// (a nonzero coordinate below 2^-200 of the largest): the expansions could underflow then.
+bool ScaleIntoRange(double* v, int count)
+{
+  double largest = 0.0;
+  for (int k = 0; k < count; ++k)
+  {
+    largest = std::max(largest, std::fabs(v[k]));
+  }
+  if (largest == 0.0)
+  {
+    return true;
+  }
+  int exponent;
+  std::frexp(largest, &exponent);
+  for (int k = 0; k < count; ++k)
+  {
+    const double scaled = std::ldexp(v[k], -exponent);
+    if (v[k] != 0.0 && std::fabs(scaled) < 0x1p-200)
+    {
+      return false;
+    }
+    v[k] = scaled;
+  }
+  return true;
+}
+
+// The sign of det[rows] (n x n, n = 2 or 3, entries differences of doubles) in exact rationals
+// (GMP): for the inputs no scaling brings into the expansions' range.
+double RationalDeterminantSign(const double* const points[], int n)
+{
+  // rows: points[k] - points[n], k < n
+  mpq_t m[3][3], t, u, det;
+  for (int r = 0; r < n; ++r)
+  {
+    for (int c = 0; c < n; ++c)
+    {
+      mpq_init(m[r][c]);
+      mpq_init(t);
+      mpq_set_d(m[r][c], points[r][c]);
+      mpq_set_d(t, points[n][c]);
+      mpq_sub(m[r][c], m[r][c], t);
+      mpq_clear(t);
+    }
+  }
+  mpq_inits(t, u, det, nullptr);
+  if (n == 2)
+  {
+    mpq_mul(t, m[0][0], m[1][1]);
+    mpq_mul(u, m[0][1], m[1][0]);
+    mpq_sub(det, t, u);
+  }
+  else
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      // det += m[0][c] * (m[1][c+1] m[2][c+2] - m[1][c+2] m[2][c+1])
+      mpq_mul(t, m[1][(c + 1) % 3], m[2][(c + 2) % 3]);
+      mpq_mul(u, m[1][(c + 2) % 3], m[2][(c + 1) % 3]);
+      mpq_sub(t, t, u);
+      mpq_mul(t, t, m[0][c]);
+      mpq_add(det, det, t);
+    }
+  }
+  const int sign = mpq_sgn(det);
+  mpq_clears(t, u, det, nullptr);
+  for (int r = 0; r < n; ++r)
+  {
+    for (int c = 0; c < n; ++c)
+    {
+      mpq_clear(m[r][c]);
+    }
+  }
+  return static_cast<double>(sign);
+}
 } // namespace
 
 //------------------------------------------------------------------------------
 double mtOrient3d(const double a[3], const double b[3], const double c[3], const double d[3])
 {
-  const double adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
-  const double ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
-  const double adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
-  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-  const double cdxady = cdx * ady, adxcdy = adx * cdy;
-  const double adxbdy = adx * bdy, bdxady = bdx * ady;
-  const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
-  const double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
-    (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) +
-    (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
-  const double bound = Orient3dBound * permanent;
-  if (det > bound || -det > bound)
+  const double diff[9] = { a[0] - d[0], b[0] - d[0], c[0] - d[0], a[1] - d[1], b[1] - d[1],
+    c[1] - d[1], a[2] - d[2], b[2] - d[2], c[2] - d[2] };
+  if (DifferencesInRange(diff, 9))
   {
-    return det;
+    const double adx = diff[0], bdx = diff[1], cdx = diff[2];
+    const double ady = diff[3], bdy = diff[4], cdy = diff[5];
+    const double adz = diff[6], bdz = diff[7], cdz = diff[8];
+    const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+    const double cdxady = cdx * ady, adxcdy = adx * cdy;
+    const double adxbdy = adx * bdy, bdxady = bdx * ady;
+    const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+    const double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
+      (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) +
+      (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
+    const double bound = Orient3dBound * permanent;
+    if (det > bound || -det > bound)
+    {
+      return det;
+    }
   }
   EnsureExactInit();
-  double pa[3] = { a[0], a[1], a[2] }, pb[3] = { b[0], b[1], b[2] };
-  double pc[3] = { c[0], c[1], c[2] }, pd[3] = { d[0], d[1], d[2] };
-  return orient3dexact(pa, pb, pc, pd);
+  double v[12] = { a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2], d[0], d[1], d[2] };
+  if (ScaleIntoRange(v, 12))
+  {
+    return orient3dexact(v, v + 3, v + 6, v + 9);
+  }
+  const double* const points[4] = { a, b, c, d };
+  return RationalDeterminantSign(points, 3);
 }
 
 //------------------------------------------------------------------------------
 double mtOrient2d(const double a[2], const double b[2], const double c[2])
 {
-  const double left = (a[0] - c[0]) * (b[1] - c[1]);
-  const double right = (a[1] - c[1]) * (b[0] - c[0]);
-  const double det = left - right;
-  const double bound = Orient2dBound * (std::fabs(left) + std::fabs(right));
-  if (det > bound || -det > bound)
+  const double diff[4] = { a[0] - c[0], b[1] - c[1], a[1] - c[1], b[0] - c[0] };
+  if (DifferencesInRange(diff, 4))
   {
-    return det;
+    const double left = diff[0] * diff[1];
+    const double right = diff[2] * diff[3];
+    const double det = left - right;
+    const double bound = Orient2dBound * (std::fabs(left) + std::fabs(right));
+    if (det > bound || -det > bound)
+    {
+      return det;
+    }
   }
   EnsureExactInit();
-  double pa[2] = { a[0], a[1] }, pb[2] = { b[0], b[1] }, pc[2] = { c[0], c[1] };
-  return orient2dexact(pa, pb, pc);
+  double v[6] = { a[0], a[1], b[0], b[1], c[0], c[1] };
+  if (ScaleIntoRange(v, 6))
+  {
+    return orient2dexact(v, v + 2, v + 4);
+  }
+  const double* const points[3] = { a, b, c };
+  return RationalDeterminantSign(points, 2);
 }
 
 //------------------------------------------------------------------------------

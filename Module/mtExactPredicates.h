@@ -3,7 +3,10 @@
  * @brief Exact orientation predicates (Shewchuk's, as exported by libtet).
  *
  * The sign of each result is exact for any finite double input. A fast floating-point filter
- * decides most calls; uncertain ones go to Shewchuk's exact expansion arithmetic. We do not call
+ * decides most calls; uncertain ones go to Shewchuk's exact expansion arithmetic, on the inputs
+ * scaled by a power of two (exact) so that nothing over- or underflows, and the few whose
+ * magnitudes span more than 2^200 to exact rationals (GMP). Only the sign is meant: the magnitude
+ * is the determinant's, or a scaled one. We do not call
  * libtet's orient3d() itself: its optional static filter depends on a bounding box that every
  * TetGen run resets globally, which would make our answers depend on the last mesh meshed.
  *
@@ -15,7 +18,7 @@
 #include "vtkMatrixTreeCoreModule.h" // for export macro
 
 /** Shewchuk's orient3d: positive when d lies below the plane through a, b, c (a, b, c appear
- * counterclockwise seen from above), negative above, zero when coplanar. Equals
+ * counterclockwise seen from above), negative above, zero when coplanar: the sign of
  * det[a-d; b-d; c-d]. */
 VTKMATRIXTREECORE_EXPORT double mtOrient3d(
   const double a[3], const double b[3], const double c[3], const double d[3]);

@@ -58,6 +58,7 @@
 #include <cstdint>
 #include <limits>
 #include <mutex>
+#include <numeric>
 #include <queue>
 #include <sstream>
 #include <unordered_map>
@@ -72,6 +73,11 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double UnitDouble = 1.1102230246251565e-16; // 2^-53
 constexpr double UnitFloat = 5.9604644775390625e-08;  // 2^-24
+// Extents of a domain over which the arithmetic neither over- nor underflows (products of up to
+// three local coordinates, error bounds of a few ulps of the extent): the build and the double
+// path everywhere in the first range, the float path in the second.
+constexpr double MinimumExtent = 0x1p-250, MaximumExtent = 0x1p300;
+constexpr double MinimumFloatExtent = 0x1p-30, MaximumFloatExtent = 0x1p40;
 
 //------------------------------------------------------------------------------
 // Closest point of a triangle (Ericson, Real-Time Collision Detection, 5.1.5).
@@ -223,6 +229,7 @@ struct vtkMatrixTreeLocatorInternals
   double BuildSeconds = 0.0;
   double InputErrorDouble = 0.0; // bound on the rounding of a local coordinate
   double InputErrorFloat = 0.0;
+  bool FloatCertifies = true; // by the domain's extent (Build)
   bool WarnedOpenCL = false;
 
   // Device copies for batches, made on the first batch after a build.
@@ -336,14 +343,18 @@ struct vtkMatrixTreeLocatorInternals
   {
     double p[3];
     this->ToLocal(x, p);
-    const float pf[3] = { static_cast<float>(p[0]), static_cast<float>(p[1]),
-      static_cast<float>(p[2]) };
-    mt::f32::mtTraversalCounters cf = { 0, 0, 0, 0 };
-    mt_i32 found = mt::f32::mtLocatePointPlanes(&floatView, this->Planes.data(), pf,
-      static_cast<float>(this->PlaneBound), static_cast<float>(this->InputErrorFloat), &cf);
-    c.Lookups += cf.Lookups;
-    c.PrimitiveTests += cf.PrimitiveTests;
+    mt_i32 found = MT_LOCATE_UNCERTAIN;
     path = 0;
+    if (this->FloatCertifies)
+    {
+      const float pf[3] = { static_cast<float>(p[0]), static_cast<float>(p[1]),
+        static_cast<float>(p[2]) };
+      mt::f32::mtTraversalCounters cf = { 0, 0, 0, 0 };
+      found = mt::f32::mtLocatePointPlanes(&floatView, this->Planes.data(), pf,
+        static_cast<float>(this->PlaneBound), static_cast<float>(this->InputErrorFloat), &cf);
+      c.Lookups += cf.Lookups;
+      c.PrimitiveTests += cf.PrimitiveTests;
+    }
     if (found == MT_LOCATE_UNCERTAIN)
     {
       path = 1;
@@ -902,6 +913,18 @@ bool vtkMatrixTreeLocator::Build()
       vtkErrorMacro(<< problem);
       return false;
     }
+    double bounds[6];
+    data->GetBounds(bounds);
+    const double extent =
+      std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
+    if (!(extent >= MinimumExtent && extent <= MaximumExtent))
+    {
+      vtkErrorMacro("The mesh's extent ("
+        << extent << ") lies outside what the build and the certified double path handle "
+        << "without over- or underflow (2^-250 = " << MinimumExtent << " to 2^300 = "
+        << MaximumExtent << "); no search structure was built. Scale the mesh first.");
+      return false;
+    }
   }
 
   // Primitives.
@@ -1068,6 +1091,10 @@ bool vtkMatrixTreeLocator::Build()
   const double extent = std::max({ in.Tree.Extent[0], in.Tree.Extent[1], in.Tree.Extent[2] });
   in.InputErrorDouble = 2.0 * UnitDouble * extent;
   in.InputErrorFloat = 2.0 * (UnitFloat + UnitDouble) * extent;
+  // The float path's certificate holds only where its arithmetic neither over- nor underflows
+  // over the domain: products of up to three local coordinates, bounds of a few ulps of the
+  // extent. Elsewhere queries skip it (certified double instead), never trust it.
+  in.FloatCertifies = extent >= MinimumFloatExtent && extent <= MaximumFloatExtent;
   if (in.N == 4)
   {
     in.ComputePlanes();
@@ -1772,7 +1799,16 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
   const bool onDevice = this->UseOpenCL() && PrepareDevice(in);
   std::vector<cl_int> again; // uncertain after the fast path (indices into the batch)
 
-  if (onDevice)
+  if (!fastInDouble && !in.FloatCertifies)
+  {
+    // Float arithmetic over- or underflows over this domain: no answer from it, not even an
+    // uncertified one (FLOAT32); certified double, then exact.
+    counts.Backend = "host";
+    std::fill(result.begin(), result.end(), MT_LOCATE_UNCERTAIN);
+    again.resize(static_cast<std::size_t>(n));
+    std::iota(again.begin(), again.end(), 0);
+  }
+  else if (onDevice)
   {
     counts.Backend = "OpenCL";
     auto& d = *in.OnDevice;
@@ -2073,11 +2109,12 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
     });
   std::vector<mt_i32> result(n, -1);
   std::vector<double> hitT(n, tMax);
-  const bool certify = this->Precision == ADAPTIVE;
+  // No float path where float over- or underflows over the domain: every ray in double.
+  const bool certify = this->Precision == ADAPTIVE && in.FloatCertifies;
   // A hit closer than this to an edge of its triangle (barycentric) is redone in double: which
   // of the triangles sharing the edge is hit first can depend on float rounding.
   const double edgeMargin = 1e-4;
-  const bool onDevice = this->UseOpenCL() && PrepareDevice(in);
+  const bool onDevice = in.FloatCertifies && this->UseOpenCL() && PrepareDevice(in);
   std::vector<vtkIdType> redo;
   if (onDevice)
   {
@@ -2199,7 +2236,7 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
     counts.Backend = "host";
     const mt::f64::mtTreeView view = in.Tree.View();
     const mt::f32::mtTreeView floatView = in.Tree.ViewFloat();
-    const bool useFloat = this->Precision != FLOAT64;
+    const bool useFloat = this->Precision != FLOAT64 && in.FloatCertifies;
     vtkSMPThreadLocal<std::array<vtkIdType, 2>> counters;
     vtkSMPTools::For(0, n,
       [&](vtkIdType b, vtkIdType e)

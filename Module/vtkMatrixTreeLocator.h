@@ -89,7 +89,10 @@ public:
   ///@{
   /** Arithmetic of batch queries: FLOAT32, FLOAT64 (plain, uncertified), or ADAPTIVE (default:
    * float with certified fallback to double and exact predicates). Single queries are always
-   * certified (double, then exact). */
+   * certified the same way. Where float arithmetic would over- or underflow over the mesh
+   * (extents outside 2^-30 to 2^40, about 1e-9 to 1e12), the float path is not used at all:
+   * certified double answers, whatever the precision. Meshes with extents outside 2^-250 to
+   * 2^300 (about 5e-76 to 2e90) are refused with an error. */
   vtkSetClampMacro(Precision, int, FLOAT32, ADAPTIVE);
   vtkGetMacro(Precision, int);
   void SetPrecisionToFloat32() { this->SetPrecision(FLOAT32); }

@@ -13,9 +13,10 @@ file(MAKE_DIRECTORY "${MATRIXTREE_TEST_OUTPUT_DIR}")
 
 # Exact references (point location by orient3d, first hits by a grid walk): shared by the tests
 # and the benchmark report, so no GoogleTest here.
+find_package(GMP REQUIRED) # the rational referee (cmake/FindGMP.cmake)
 add_library(mtExactReference STATIC Cxx/mtExactReference.cxx)
 target_include_directories(mtExactReference PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
-target_link_libraries(mtExactReference PUBLIC MatrixTree::Core VTK::CommonCore
+target_link_libraries(mtExactReference PUBLIC GMP::GMP MatrixTree::Core VTK::CommonCore
   VTK::CommonDataModel)
 
 # Differences between renderings (coverage, depth, RMSE): the mapper tests and the benchmark.

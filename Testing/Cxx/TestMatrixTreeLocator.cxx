@@ -790,6 +790,163 @@ TEST(MatrixTreeLocator, FirstOpenCLBatchesOnSeveralThreadsAgree)
 }
 
 //------------------------------------------------------------------------------
+// Coordinates from 1e-300 to 1e300 (issue 11): answers equal to an independent referee in exact
+// rationals wherever the locator builds (batches on both backends, single queries), and a clear
+// error where the extent lies outside what it handles, never a wrong "outside".
+namespace
+{
+vtkSmartPointer<vtkUnstructuredGrid> Scaled(vtkUnstructuredGrid* mesh, const double scale[3])
+{
+  auto copy = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  copy->DeepCopy(mesh);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(mesh->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < mesh->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    mesh->GetPoint(i, x);
+    points->SetPoint(i, x[0] * scale[0], x[1] * scale[1], x[2] * scale[2]);
+  }
+  copy->SetPoints(points);
+  return copy;
+}
+
+// Every point against the referee: the batch on each backend, and single queries.
+void ExpectRefereeAnswers(vtkUnstructuredGrid* mesh, const std::vector<double>& points)
+{
+  const mt::test::RationalPointReference referee(mesh);
+  vtkNew<vtkDoubleArray> query;
+  query->SetNumberOfComponents(3);
+  std::vector<vtkIdType> expected;
+  for (std::size_t i = 0; i < points.size(); i += 3)
+  {
+    query->InsertNextTuple(&points[i]);
+    expected.push_back(referee.Locate(&points[i]));
+  }
+  const auto inside =
+    std::count_if(expected.begin(), expected.end(), [](vtkIdType c) { return c >= 0; });
+  EXPECT_GT(inside, 0); // the referee sees cells: the comparison means something
+  EXPECT_LT(inside, static_cast<long>(expected.size()));
+  std::vector<int> backends = { vtkMatrixTreeLocator::HOST };
+  if (vtkMatrixTreeOpenCLContext::GetDefault()->IsUsable())
+  {
+    backends.push_back(vtkMatrixTreeLocator::OPENCL);
+  }
+  for (int backend : backends)
+  {
+    vtkNew<mt::test::ErrorRecorder> errors;
+    vtkNew<vtkMatrixTreeLocator> locator;
+    errors->Watch(locator);
+    locator->SetBackend(backend);
+    locator->SetDataSet(mesh);
+    vtkNew<vtkIdTypeArray> found;
+    locator->FindCellsForPoints(query, found);
+    ASSERT_EQ(0, errors->GetNumberOfErrors()) << errors->GetLastError();
+    int wrong = 0;
+    for (std::size_t i = 0; i < expected.size(); ++i)
+    {
+      wrong += found->GetValue(static_cast<vtkIdType>(i)) != expected[i];
+      if (backend == vtkMatrixTreeLocator::HOST)
+      {
+        double x[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] };
+        wrong += locator->FindCell(x) != expected[i];
+      }
+    }
+    EXPECT_EQ(0, wrong) << "backend " << backend << " of " << expected.size() << " points";
+  }
+}
+} // namespace
+
+// mtOrient3d's sign for every finite double: simplices scaled by powers of two from 2^-1073 to
+// 2^1000 keep the unit simplex's sign (the filter, the scaled expansions), and a simplex whose
+// coordinates span more than 2^200 gets its sign from rationals.
+TEST(MatrixTreeLocator, ExactPredicatesKeepTheirSignAtEveryScale)
+{
+  const double a[3] = { 1.0, 0.0, 0.0 }, b[3] = { 0.0, 1.0, 0.0 }, c[3] = { 0.0, 0.0, 1.0 };
+  const double below[3] = { 0.0, 0.0, 0.0 }, on[3] = { 0.5, 0.5, 0.0 };
+  const double unitSign = mtOrient3d(a, b, c, below) > 0.0 ? 1.0 : -1.0;
+  for (int k = -1073; k <= 1000; k += 7) // 0.5 * 2^k representable
+  {
+    double sa[3], sb[3], sc[3], sd[3], so[3], sn[3];
+    for (int i = 0; i < 3; ++i)
+    {
+      sa[i] = std::ldexp(a[i], k);
+      sb[i] = std::ldexp(b[i], k);
+      sc[i] = std::ldexp(c[i], k);
+      sd[i] = std::ldexp(below[i], k);
+      so[i] = std::ldexp(on[i], k);
+      sn[i] = std::ldexp(a[i] + b[i], k); // (1, 1, 0): across the plane x + y + z = 1
+    }
+    ASSERT_EQ(unitSign, mtOrient3d(sa, sb, sc, sd) > 0.0 ? 1.0 : -1.0) << "2^" << k;
+    ASSERT_EQ(0.0, mtOrient3d(sa, sb, sc, so)) << "2^" << k << ": coplanar";
+    ASSERT_EQ(-unitSign, mtOrient3d(sa, sb, sc, sn) > 0.0 ? 1.0 : -1.0) << "2^" << k;
+  }
+  // Coordinates 2^1000 apart in magnitude: d a subnormal away from the plane through a, b, c.
+  const double big = 0x1p500;
+  const double A[3] = { big, 0.0, 0.0 }, B[3] = { 0.0, big, 0.0 }, C[3] = { 0.0, 0.0, 0.0 };
+  const double above[3] = { 1.0, 1.0, std::numeric_limits<double>::denorm_min() };
+  const double under[3] = { 1.0, 1.0, -std::numeric_limits<double>::denorm_min() };
+  const double level[3] = { 1.0, 1.0, 0.0 };
+  EXPECT_LT(mtOrient3d(A, B, C, above) * mtOrient3d(A, B, C, under), 0.0);
+  EXPECT_EQ(0.0, mtOrient3d(A, B, C, level));
+  const double a2[2] = { big, 0.0 }, b2[2] = { 0.0, big },
+               c2[2] = { std::numeric_limits<double>::denorm_min(), 0.0 };
+  EXPECT_GT(mtOrient2d(a2, b2, c2) * mtOrient2d(a2, b2, c2), 0.0);
+}
+
+TEST(MatrixTreeLocator, ExtremeScalesAnswerExactlyOrRefuseClearly)
+{
+  auto unit = TetScene(vtkMatrixTreeTetSceneSource::UNIT_CUBE, 150);
+  const std::vector<double> unitPoints = HardPoints(unit, 60, 3);
+  for (double s : { 1e-300, 1e-200, 1e-110, 1e-75, 1e-60, 1e-38, 1e-20, 1e-9, 1.0, 1e13, 1e20, 1e39,
+         1e60, 1e90, 1e100, 1e150, 1e300 })
+  {
+    SCOPED_TRACE(s);
+    const double scale[3] = { s, s, s };
+    auto mesh = Scaled(unit, scale);
+    std::vector<double> points(unitPoints);
+    for (double& x : points)
+    {
+      x *= s;
+    }
+    double bounds[6];
+    mesh->GetBounds(bounds);
+    const double extent =
+      std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
+    if (extent < 0x1p-250 || extent > 0x1p300)
+    {
+      vtkNew<mt::test::ErrorRecorder> errors;
+      vtkNew<vtkMatrixTreeLocator> locator;
+      errors->Watch(locator);
+      locator->SetDataSet(mesh);
+      EXPECT_EQ(-1, locator->FindCell(&points[0]));
+      EXPECT_NE(std::string::npos, errors->GetLastError().find("Scale the mesh first"))
+        << errors->GetLastError();
+      continue;
+    }
+    ExpectRefereeAnswers(mesh, points);
+  }
+
+  // Subnormal coordinates: a grid scaled 1e-4 in z, points one subnormal ulp outside its face
+  // at x = 0 (outside), and on it (inside).
+  const double flat[3] = { 1.0, 1.0, 1e-4 };
+  auto mesh = Scaled(unit, flat);
+  std::vector<double> points;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unitInterval(0.05, 0.95);
+  for (int i = 0; i < 40; ++i)
+  {
+    const double y = unitInterval(rng), z = 1e-4 * unitInterval(rng);
+    const double outside[3] = { -std::numeric_limits<double>::denorm_min(), y, z };
+    const double on[3] = { 0.0, y, z };
+    points.insert(points.end(), outside, outside + 3);
+    points.insert(points.end(), on, on + 3);
+  }
+  ExpectRefereeAnswers(mesh, points);
+}
+
+//------------------------------------------------------------------------------
 TEST(MatrixTreeLocator, BadInputGetsAClearErrorAndNoCrash)
 {
   vtkNew<mt::test::ErrorRecorder> errors;

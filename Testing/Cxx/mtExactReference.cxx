@@ -10,6 +10,8 @@
 #include "vtkPolyData.h"
 #include "vtkUnstructuredGrid.h"
 
+#include <gmp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -246,6 +248,100 @@ vtkIdType RayReference::FirstHit(
   }
   t = bestT;
   return best;
+}
+} // namespace test
+} // namespace mt
+
+namespace
+{
+// The sign of det[a-d; b-d; c-d], in exact rationals.
+int RationalOrient3d(const double* a, const double* b, const double* c, const double* d)
+{
+  mpq_t m[3][3], x, t, u, det;
+  const double* rows[3] = { a, b, c };
+  mpq_inits(x, t, u, det, nullptr);
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      mpq_init(m[r][k]);
+      mpq_set_d(m[r][k], rows[r][k]);
+      mpq_set_d(x, d[k]);
+      mpq_sub(m[r][k], m[r][k], x);
+    }
+  }
+  // Rule of Sarrus.
+  for (int k = 0; k < 3; ++k)
+  {
+    mpq_mul(t, m[0][k], m[1][(k + 1) % 3]);
+    mpq_mul(t, t, m[2][(k + 2) % 3]);
+    mpq_add(det, det, t);
+    mpq_mul(u, m[0][(k + 2) % 3], m[1][(k + 1) % 3]);
+    mpq_mul(u, u, m[2][k]);
+    mpq_sub(det, det, u);
+  }
+  const int sign = mpq_sgn(det);
+  for (auto& row : m)
+  {
+    for (auto& entry : row)
+    {
+      mpq_clear(entry);
+    }
+  }
+  mpq_clears(x, t, u, det, nullptr);
+  return sign;
+}
+} // namespace
+
+namespace mt
+{
+namespace test
+{
+RationalPointReference::RationalPointReference(vtkUnstructuredGrid* mesh)
+{
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+  {
+    mesh->GetCellPoints(c, ids);
+    std::array<std::array<double, 3>, 4> tet;
+    for (int k = 0; k < 4; ++k)
+    {
+      mesh->GetPoint(ids->GetId(k), tet[k].data());
+    }
+    this->Tets.push_back(tet);
+  }
+}
+
+vtkIdType RationalPointReference::Locate(const double p[3]) const
+{
+  for (std::size_t c = 0; c < this->Tets.size(); ++c)
+  {
+    const auto& v = this->Tets[c];
+    bool inBox = true; // exact comparisons: a cheap, exact prefilter
+    for (int a = 0; a < 3 && inBox; ++a)
+    {
+      inBox = p[a] >= std::min({ v[0][a], v[1][a], v[2][a], v[3][a] }) &&
+        p[a] <= std::max({ v[0][a], v[1][a], v[2][a], v[3][a] });
+    }
+    if (!inBox)
+    {
+      continue;
+    }
+    const int orientation = RationalOrient3d(v[0].data(), v[1].data(), v[2].data(), v[3].data());
+    bool inside = orientation != 0;
+    for (int k = 0; k < 4 && inside; ++k)
+    {
+      const double* w[4] = { v[0].data(), v[1].data(), v[2].data(), v[3].data() };
+      w[k] = p;
+      const int o = RationalOrient3d(w[0], w[1], w[2], w[3]);
+      inside = o == 0 || o == orientation;
+    }
+    if (inside)
+    {
+      return static_cast<vtkIdType>(c);
+    }
+  }
+  return -1;
 }
 } // namespace test
 } // namespace mt

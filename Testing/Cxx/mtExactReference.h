@@ -38,6 +38,19 @@ private:
   std::vector<std::vector<vtkIdType>> Bins;
 };
 
+/** The same by brute force in exact rationals (GMP), sharing no code with the library's
+ * predicates: the referee for scales where floating-point expansions over- or underflow. */
+class RationalPointReference
+{
+public:
+  explicit RationalPointReference(vtkUnstructuredGrid* mesh);
+  /** The cell (smallest id) whose closed tetrahedron holds p, or -1. */
+  vtkIdType Locate(const double p[3]) const;
+
+private:
+  std::vector<std::array<std::array<double, 3>, 4>> Tets;
+};
+
 /** First hits of rays on a triangle surface: a uniform grid of triangle references walked cell
  * by cell (Amanatides and Woo), the double watertight test on every triangle of a cell. */
 class RayReference
