@@ -373,6 +373,27 @@ vtkSmartPointer<vtkDataSet> mtReadDataSet(const std::string& file)
   return data;
 }
 
+namespace
+{
+// Whether a CSV row (commas already blanks) is a header: no field of it is a number. A first
+// row with a number in it is data, and an error if it is not all numbers.
+bool IsHeader(const std::string& row)
+{
+  std::istringstream fields(row);
+  std::string field;
+  while (fields >> field)
+  {
+    char* end = nullptr;
+    std::strtod(field.c_str(), &end);
+    if (end != field.c_str())
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
 vtkSmartPointer<vtkPolyData> mtReadPoints(const std::string& file)
 {
   auto points = vtkSmartPointer<vtkPolyData>::New();
@@ -399,9 +420,9 @@ vtkSmartPointer<vtkPolyData> mtReadPoints(const std::string& file)
       double x[3];
       if (!(fields >> x[0] >> x[1] >> x[2]))
       {
-        if (row == 1)
+        if (row == 1 && IsHeader(line))
         {
-          continue; // a header
+          continue; // a header: names, no numbers
         }
         throw mtCliError{ 1, file + ":" + std::to_string(row) + ": expected x,y,z numbers" };
       }

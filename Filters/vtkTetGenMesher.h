@@ -44,14 +44,18 @@ public:
   ///@}
 
   ///@{
-  /** Largest allowed radius-edge ratio under quality meshing (TetGen's default 2.0). */
-  vtkSetClampMacro(RadiusEdgeRatio, double, 1.0, VTK_DOUBLE_MAX);
+  /** Largest allowed radius-edge ratio under quality meshing (TetGen's default 2.0), at least
+   * 1.2: below it TetGen may never finish (measured: 1.05 on a 24 x 24 vtkSphereSource ran past
+   * 30 s; 1.1 made 188k tetrahedra of its 1k triangles; TetGen's manual warns below 1.0). */
+  vtkSetClampMacro(RadiusEdgeRatio, double, 1.2, VTK_DOUBLE_MAX);
   vtkGetMacro(RadiusEdgeRatio, double);
   ///@}
 
   ///@{
-  /** Smallest allowed dihedral angle in degrees under quality meshing (0: TetGen's default). */
-  vtkSetClampMacro(MinDihedralAngle, double, 0.0, 70.0);
+  /** Smallest allowed dihedral angle in degrees under quality meshing (0: TetGen's default), at
+   * most 18: above it TetGen may never finish (measured: 25 on a 24 x 24 vtkSphereSource ran
+   * past 20 s, 18 took 0.05 s; 60-70 on a cube never finished). */
+  vtkSetClampMacro(MinDihedralAngle, double, 0.0, 18.0);
   vtkGetMacro(MinDihedralAngle, double);
   ///@}
 

@@ -564,7 +564,7 @@ public:
       });
     mt_u64 pairs = 0;
     time(3, [&] { pairs = this->X.Scan(counts, offsets, primitives); });
-    this->CheckPairs(pairs);
+    this->CheckPairs(pairs, l0);
     Array<mt_u64>& keys = this->X.template Get<mt_u64>("startKeys", pairs);
     Array<mt_u32>* values = &this->X.template Get<mt_u32>(Name("pairs", cur), pairs);
     time(6,
@@ -672,7 +672,7 @@ public:
           nextPairs = this->X.Scan(childPairs, childPairOffsets, nodes);
           nextNodes = this->X.Scan(childNodes, childNodeOffsets, nodes);
         });
-      this->CheckPairs(nextPairs);
+      this->CheckPairs(nextPairs, l + 1);
       // Step 6: the children, with their pairs in order (no sort: see mtSharedBuild.h).
       const std::size_t childCount = static_cast<std::size_t>(nextNodes);
       Array<mt_u32>& outPairs = this->X.template Get<mt_u32>(Name("pairs", nxt), nextPairs);
@@ -705,13 +705,28 @@ private:
     return std::string(base) + "." + std::to_string(index);
   }
 
-  void CheckPairs(mt_u64 pairs)
+  void CheckPairs(mt_u64 pairs, int level)
   {
     if (pairs >= std::numeric_limits<mt_u32>::max())
     {
       throw std::runtime_error("the matrix tree build needs " + std::to_string(pairs) +
         " (node, primitive) pairs at one level, more than 2^32 - 1; lower MaxHeight or raise "
         "the leaf budget");
+    }
+    // A leaf budget below the number of cells that meet at a point (around a vertex of the
+    // mesh, say) cannot be met by splitting: the nodes there split to the maximum height and
+    // the pairs multiply by up to 8 per level until memory runs out. Listing every primitive
+    // more than 256 times over is far beyond any useful tree (meshes here: 1 to 9 times).
+    const mt_u64 primitives = this->Tree.NumberOfPrimitives;
+    if (pairs > 256 * primitives + (mt_u64(1) << 20))
+    {
+      throw std::runtime_error("the matrix tree would list its " + std::to_string(primitives) +
+        " primitives " + std::to_string(pairs / std::max<mt_u64>(primitives, 1)) +
+        " times over at level " + std::to_string(level) + " (leaf budget " +
+        std::to_string(this->Tree.LeafBudget) + ", maximum height " +
+        std::to_string(this->Tree.MaxHeight) +
+        "): more cells meet at a point than the leaf budget allows. Raise the leaf budget or "
+        "lower the maximum height");
     }
   }
 

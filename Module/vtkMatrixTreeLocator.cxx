@@ -79,6 +79,13 @@ constexpr double UnitFloat = 5.9604644775390625e-08;  // 2^-24
 constexpr double MinimumExtent = 0x1p-250, MaximumExtent = 0x1p300;
 constexpr double MinimumFloatExtent = 0x1p-30, MaximumFloatExtent = 0x1p40;
 
+// Whether every one of n values is finite: a single query with NaN or infinite input finds
+// nothing (NaN compares false everywhere, and the traversal took that for "inside everything").
+bool AllFinite(const double* v, int n)
+{
+  return std::all_of(v, v + n, [](double x) { return std::isfinite(x); });
+}
+
 //------------------------------------------------------------------------------
 // Closest point of a triangle (Ericson, Real-Time Collision Detection, 5.1.5).
 Vec3 ClosestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c)
@@ -253,6 +260,11 @@ struct vtkMatrixTreeLocatorInternals
   std::mutex BuildMutex;
   std::atomic<vtkMTimeType> VerifiedAt{ 0 };
   std::atomic<vtkIdType> Builds{ 0 };
+  // The locator's MTime right after a query setting changed (Precision, Backend, ChunkSize):
+  // if it is still the MTime, only query settings changed since the build (or the structure's
+  // settings compare equal), and no rebuild is needed; Modified() after it means rebuild.
+  vtkMTimeType QueryChangeMTime = 0;
+  bool WarnedExistingStructure = false;
   std::atomic<vtkDataSet*> VerifiedFor{ nullptr };
 
   // What a batch counts: its own (batches may run on several threads), published as the last
@@ -792,7 +804,45 @@ vtkMatrixTreeLocator::vtkMatrixTreeLocator()
 {
 }
 
-vtkMatrixTreeLocator::~vtkMatrixTreeLocator() = default;
+vtkMatrixTreeLocator::~vtkMatrixTreeLocator()
+{
+  this->FreeCellBounds(); // vtkAbstractCellLocator's destructor does not
+}
+
+//------------------------------------------------------------------------------
+// Query settings: Modified() (pipelines see the change), but no rebuild (QueryChangeMTime).
+void vtkMatrixTreeLocator::SetPrecision(int value)
+{
+  value = std::min(std::max(value, static_cast<int>(FLOAT32)), static_cast<int>(ADAPTIVE));
+  if (value != this->Precision)
+  {
+    this->Precision = value;
+    this->Modified();
+    this->Internals->QueryChangeMTime = this->GetMTime();
+  }
+}
+
+void vtkMatrixTreeLocator::SetBackend(int value)
+{
+  value = std::min(std::max(value, static_cast<int>(AUTO)), static_cast<int>(HOST));
+  if (value != this->Backend)
+  {
+    this->Backend = value;
+    this->Modified();
+    this->Internals->QueryChangeMTime = this->GetMTime();
+  }
+}
+
+void vtkMatrixTreeLocator::SetChunkSize(vtkIdType value)
+{
+  value = std::max<vtkIdType>(value, 256);
+  if (value != this->ChunkSize)
+  {
+    this->ChunkSize = value;
+    this->Modified();
+    this->Internals->QueryChangeMTime = this->GetMTime();
+  }
+}
 
 //------------------------------------------------------------------------------
 void vtkMatrixTreeLocator::FreeSearchStructure()
@@ -814,11 +864,21 @@ void vtkMatrixTreeLocator::FreeSearchStructure()
 void vtkMatrixTreeLocator::BuildLocator()
 {
   auto& in = *this->Internals;
+  vtkDataSet* data = this->DataSet;
   if (this->UseExistingSearchStructure && in.Built)
   {
-    return;
+    if (data == in.BuiltFor)
+    {
+      return;
+    }
+    if (!in.WarnedExistingStructure)
+    {
+      // The structure names cells of another data set: queries would read out of range.
+      vtkWarningMacro("UseExistingSearchStructure is on, but the data set is not the one the "
+                      "structure was built for: rebuilding.");
+      in.WarnedExistingStructure = true;
+    }
   }
-  vtkDataSet* data = this->DataSet;
   const auto latest = [&]
   { return std::max(this->GetMTime(), data ? data->GetMTime() : vtkMTimeType(0)); };
   if (in.VerifiedFor.load() == data && in.VerifiedAt.load() == latest())
@@ -831,7 +891,8 @@ void vtkMatrixTreeLocator::BuildLocator()
     return; // another thread has just built it
   }
   if (!(in.Built && data == in.BuiltFor && data && this->BuildTime > data->GetMTime() &&
-        (this->BuildTime > this->MTime || in.BuiltSettings == this->StructureSettings())))
+        (this->BuildTime > this->MTime ||
+          (this->MTime == in.QueryChangeMTime && in.BuiltSettings == this->StructureSettings()))))
   {
     // Something that shapes the structure changed since the build (the locator's other
     // settings, Precision between FLOAT32 and ADAPTIVE, Backend when the built one serves,
@@ -1118,7 +1179,7 @@ bool vtkMatrixTreeLocator::Build()
 vtkIdType vtkMatrixTreeLocator::FindCell(
   double x[3], double tol2, vtkGenericCell* cell, double pcoords[3], double* weights)
 {
-  if (!this->EnsureBuilt())
+  if (!AllFinite(x, 3) || std::isnan(tol2) || !this->EnsureBuilt())
   {
     return -1;
   }
@@ -1177,7 +1238,7 @@ vtkIdType vtkMatrixTreeLocator::FindClosestPointWithinRadius(double x[3], double
   cellId = -1;
   inside = 0;
   subId = 0;
-  if (!this->EnsureBuilt())
+  if (!AllFinite(x, 3) || std::isnan(radius) || !this->EnsureBuilt())
   {
     return 0;
   }
@@ -1206,7 +1267,7 @@ int vtkMatrixTreeLocator::IntersectWithLine(const double p1[3], const double p2[
 {
   cellId = -1;
   subId = 0;
-  if (!this->EnsureBuilt())
+  if (!AllFinite(p1, 3) || !AllFinite(p2, 3) || !std::isfinite(tol) || !this->EnsureBuilt())
   {
     return 0;
   }
@@ -1284,7 +1345,7 @@ int vtkMatrixTreeLocator::IntersectWithLine(
   {
     cellIds->Reset();
   }
-  if (!this->EnsureBuilt())
+  if (!AllFinite(p1, 3) || !AllFinite(p2, 3) || !this->EnsureBuilt())
   {
     return 0;
   }
@@ -1355,7 +1416,7 @@ int vtkMatrixTreeLocator::IntersectWithLine(
 void vtkMatrixTreeLocator::FindCellsWithinBounds(double* bbox, vtkIdList* cells)
 {
   cells->Reset();
-  if (!this->EnsureBuilt())
+  if (std::any_of(bbox, bbox + 6, [](double v) { return std::isnan(v); }) || !this->EnsureBuilt())
   {
     return;
   }
@@ -1403,7 +1464,7 @@ void vtkMatrixTreeLocator::FindCellsAlongLine(
   // VTK's meaning (vtkCellLocator): the cells whose bounds the segment meets, here grown by the
   // tolerance. Candidates come from the leaves along the segment.
   cells->Reset();
-  if (!this->EnsureBuilt())
+  if (!AllFinite(p1, 3) || !AllFinite(p2, 3) || !std::isfinite(tolerance) || !this->EnsureBuilt())
   {
     return;
   }
@@ -1433,7 +1494,7 @@ void vtkMatrixTreeLocator::FindCellsAlongPlane(
   const double o[3], const double n[3], double tolerance, vtkIdList* cells)
 {
   cells->Reset();
-  if (!this->EnsureBuilt())
+  if (!AllFinite(o, 3) || !AllFinite(n, 3) || !std::isfinite(tolerance) || !this->EnsureBuilt())
   {
     return;
   }

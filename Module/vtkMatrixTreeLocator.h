@@ -93,7 +93,7 @@ public:
    * (extents outside 2^-30 to 2^40, about 1e-9 to 1e12), the float path is not used at all:
    * certified double answers, whatever the precision. Meshes with extents outside 2^-250 to
    * 2^300 (about 5e-76 to 2e90) are refused with an error. */
-  vtkSetClampMacro(Precision, int, FLOAT32, ADAPTIVE);
+  void SetPrecision(int value); // clamped to [FLOAT32, ADAPTIVE]; a query setting: no rebuild
   vtkGetMacro(Precision, int);
   void SetPrecisionToFloat32() { this->SetPrecision(FLOAT32); }
   void SetPrecisionToFloat64() { this->SetPrecision(FLOAT64); }
@@ -105,7 +105,7 @@ public:
    * accelerator; the host when the only device is a CPU, where the host runs the same code
    * faster than an OpenCL CPU driver, as measured, or when no device is usable), OPENCL (an
    * error when no device is usable), HOST. */
-  vtkSetClampMacro(Backend, int, AUTO, HOST);
+  void SetBackend(int value); // clamped to [AUTO, HOST]; a query setting: no rebuild
   vtkGetMacro(Backend, int);
   void SetBackendToAuto() { this->SetBackend(AUTO); }
   void SetBackendToOpenCL() { this->SetBackend(OPENCL); }
@@ -134,7 +134,7 @@ public:
   ///@{
   /** Points or rays per OpenCL chunk of a batch (default 1M): device memory stays bounded;
    * results do not depend on it. */
-  vtkSetClampMacro(ChunkSize, vtkIdType, 256, VTK_ID_MAX);
+  void SetChunkSize(vtkIdType value); // clamped to [256, VTK_ID_MAX]; a query setting: no rebuild
   vtkGetMacro(ChunkSize, vtkIdType);
   ///@}
 
@@ -144,8 +144,10 @@ public:
   using vtkAbstractCellLocator::IntersectWithLine;
 
   ///@{
-  /** Satisfy vtkLocator's interface. BuildLocator rebuilds only when the locator or the data set
-   * changed since the last build (or UseExistingSearchStructure is on and a structure exists);
+  /** Satisfy vtkLocator's interface. BuildLocator rebuilds only when the locator (Modified(), or
+   * a setting that shapes the structure; Precision, Backend and ChunkSize apply to queries only)
+   * or the data set changed since the last build, or UseExistingSearchStructure is on and a
+   * structure exists for the same data set (for another one it rebuilds, with a warning);
    * ForceBuildLocator always does. */
   void BuildLocator() override;
   void ForceBuildLocator();

@@ -91,8 +91,10 @@ int ChooseDevice(const std::vector<std::pair<cl::Platform, cl::Device>>& devices
   }
   if (std::all_of(wanted.begin(), wanted.end(), [](unsigned char c) { return std::isdigit(c); }))
   {
-    const int index = std::atoi(wanted.c_str());
-    if (index >= static_cast<int>(devices.size()))
+    // Compared as text first: atoi wrapped 4294967296 to device 0.
+    const bool small = wanted.size() <= 9;
+    const int index = small ? std::stoi(wanted) : -1;
+    if (!small || index >= static_cast<int>(devices.size()))
     {
       error = "MATRIXTREE_OPENCL_DEVICE=" + selection + " is out of range; available:" + available;
       return -1;
@@ -187,6 +189,11 @@ vtkMatrixTreeOpenCLContext* vtkMatrixTreeOpenCLContext::GetDefault()
     }
   }
 
+  if (index < 0 && !selection.empty() && Lowercase(selection) != "none")
+  {
+    // The user named a device that is not there: say so once (the host paths serve AUTO).
+    vtkGenericWarningMacro(<< error);
+  }
   vtkMatrixTreeOpenCLContext* chosen = index >= 0 ? GetContext(index) : nullptr;
   std::lock_guard<std::mutex> lock(registry.Mutex);
   if (!registry.Default)

@@ -220,6 +220,7 @@ file(WRITE "${bad}/surface-id-out-of-range.vtk" "# vtk DataFile Version 3.0\nbad
 file(WRITE "${bad}/two-point-polygon.vtk" "# vtk DataFile Version 3.0\nbad\nASCII\nDATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\nPOLYGONS 2 7\n3 0 1 2\n2 0 1\n")
 file(WRITE "${bad}/index-out-of-range.obj" "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 99\n")
 file(CREATE_LINK /dev/full "${bad}/full.csv" SYMBOLIC)
+file(WRITE "${bad}/bad-first-row.csv" "1.0,abc,2.0\n1.0,4.0,2.0\n")
 
 matrixtree_add_cli_test(BadPlyTruncated
   COMMAND locate "${bad}/truncated.ply" "${inputs}/points.csv" EXIT 1
@@ -249,6 +250,9 @@ matrixtree_add_cli_test(BadTwoPointPolygon XVFB
   OUTPUT "has 2 point ids, but one needs at least 3" FORBID "wrote")
 matrixtree_add_cli_test(BadObjIndexOutOfRange
   COMMAND locate "${bad}/index-out-of-range.obj" "${inputs}/points.csv" EXIT 1 OUTPUT "names point 98")
+matrixtree_add_mesh_test(BadFirstRowOfPoints
+  COMMAND locate "${mesh}" "${bad}/bad-first-row.csv" EXIT 1
+  OUTPUT "bad-first-row.csv:1: expected x,y,z numbers")
 matrixtree_add_mesh_test(WriteToAFullDevice
   COMMAND locate "${mesh}" "${inputs}/points.csv" --out "${bad}/full.csv" EXIT 1
   OUTPUT "cannot write .*full.csv: No space left on device" FORBID "wrote")

@@ -1106,10 +1106,113 @@ TEST(MatrixTreeLocator, RebuildsOnlyWhenTheLocatorOrTheDataChanged)
   locator->FindCell(x);
   const vtkMTimeType fourth = locator->GetBuildTime();
   EXPECT_GT(fourth, third);
+  // Modified() on the locator itself rebuilds, as vtkLocator's contract says.
+  locator->Modified();
+  locator->FindCell(x);
+  const vtkMTimeType fifth = locator->GetBuildTime();
+  EXPECT_GT(fifth, fourth);
   locator->UseExistingSearchStructureOn();
   mesh->Modified();
   locator->FindCell(x);
-  EXPECT_EQ(fourth, locator->GetBuildTime());
+  EXPECT_EQ(fifth, locator->GetBuildTime());
+  // ... but not for another data set, whose cells the structure does not name: a rebuild and a
+  // warning, instead of ids out of range.
+  vtkNew<mt::test::ErrorRecorder> errors;
+  errors->Watch(locator);
+  auto other = TetScene(vtkMatrixTreeTetSceneSource::CHANNEL, 300);
+  locator->SetDataSet(other);
+  double inChannel[3];
+  vtkNew<vtkGenericCell> cell;
+  double pc[3], w[4];
+  {
+    int subId = 0;
+    double center[3];
+    other->GetCell(7)->GetParametricCenter(pc);
+    other->GetCell(7)->EvaluateLocation(subId, pc, center, w);
+    std::copy(center, center + 3, inChannel);
+  }
+  EXPECT_EQ(7, locator->FindCell(inChannel, 0.0, cell, pc, w));
+  EXPECT_GT(locator->GetBuildTime(), fifth);
+  EXPECT_EQ(1, errors->GetNumberOfWarnings());
+}
+
+// A leaf budget below the number of cells that meet at a vertex cannot be met: the build stops
+// with a clear error once the pairs would list every cell 256 times over, instead of
+// multiplying them level after level until memory runs out (issue 11: 24 GB, killed).
+TEST(MatrixTreeLocator, AnUnreachableLeafBudgetFailsEarlyWithAClearError)
+{
+  auto mesh = TetScene(vtkMatrixTreeTetSceneSource::CHANNEL, 20000);
+  vtkNew<mt::test::ErrorRecorder> errors;
+  vtkNew<vtkMatrixTreeLocator> locator;
+  errors->Watch(locator);
+  locator->SetDataSet(mesh);
+  locator->SetLeafBudget(1);
+  locator->SetMaxHeight(16);
+  locator->BuildLocator();
+  EXPECT_EQ(0, locator->GetNumberOfNodes());
+  EXPECT_NE(std::string::npos, errors->GetLastError().find("Raise the leaf budget"))
+    << errors->GetLastError();
+  // A reachable budget on the same locator builds.
+  locator->SetLeafBudget(16);
+  locator->BuildLocator();
+  EXPECT_GT(locator->GetNumberOfNodes(), 0);
+}
+
+// NaN and infinite single queries find nothing (they returned every cell of a box query, or a
+// hit at t = -0 on a line).
+TEST(MatrixTreeLocator, NonFiniteSingleQueriesFindNothing)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto volume = TetScene(vtkMatrixTreeTetSceneSource::UNIT_CUBE, 500);
+  vtkNew<vtkSphereSource> sphere;
+  sphere->Update();
+  for (vtkDataSet* data :
+    { static_cast<vtkDataSet*>(volume), static_cast<vtkDataSet*>(sphere->GetOutput()) })
+  {
+    vtkNew<vtkMatrixTreeLocator> locator;
+    locator->SetDataSet(data);
+    locator->BuildLocator();
+    vtkNew<vtkGenericCell> cell;
+    vtkNew<vtkIdList> cells;
+    for (double bad : { nan, inf, -inf })
+    {
+      double x[3] = { 0.1, bad, 0.2 }, pc[3], w[8], closest[3], t, dist2;
+      const double inside[3] = { 0.3, 0.3, 0.3 };
+      int subId, in;
+      vtkIdType id = 0;
+      EXPECT_EQ(-1, locator->FindCell(x, 0.0, cell, pc, w));
+      EXPECT_EQ(
+        0, locator->FindClosestPointWithinRadius(x, 1.0, closest, cell, id, subId, dist2, in));
+      EXPECT_EQ(0, locator->IntersectWithLine(inside, x, 0.0, t, closest, pc, subId, id, cell));
+      EXPECT_EQ(-1, id);
+      double box[6] = { 0.0, 1.0, nan, 1.0, 0.0, 1.0 };
+      locator->FindCellsWithinBounds(box, cells);
+      EXPECT_EQ(0, cells->GetNumberOfIds());
+      locator->FindCellsAlongLine(inside, x, 0.0, cells);
+      EXPECT_EQ(0, cells->GetNumberOfIds());
+      locator->FindCellsAlongPlane(inside, x, 0.0, cells);
+      EXPECT_EQ(0, cells->GetNumberOfIds());
+    }
+  }
+}
+
+// CacheCellBounds: the bounds the locator caches are freed with it (LSan in the sanitizer
+// suite sees the leak this used to be: 48 bytes per cell per destroyed locator).
+TEST(MatrixTreeLocator, CachedCellBoundsAreUsedAndFreed)
+{
+  auto mesh = TetScene(vtkMatrixTreeTetSceneSource::UNIT_CUBE, 500);
+  for (int repetition = 0; repetition < 3; ++repetition)
+  {
+    vtkNew<vtkMatrixTreeLocator> locator;
+    locator->CacheCellBoundsOn();
+    locator->SetDataSet(mesh);
+    locator->BuildLocator();
+    double x[3] = { 0.3, 0.4, 0.5 };
+    const vtkIdType c = locator->FindCell(x);
+    ASSERT_GE(c, 0);
+    EXPECT_TRUE(locator->InsideCellBounds(x, c));
+  }
 }
 
 TEST(MatrixTreeLocator, StatisticsDescribeTheStructure)

@@ -171,6 +171,18 @@ TEST(OpenCLRuntime, EnvironmentVariableChoosesTheDefaultDevice)
   }
 }
 
+// Device numbers are read whole: 2^32 named device 0 when atoi wrapped it.
+TEST(OpenCLRuntime, DeviceNumbersOutOfRangeChooseNoDevice)
+{
+  EXPECT_EQ(-1, vtkMatrixTreeOpenCLContext::FindDeviceIndex("4294967296"));
+  EXPECT_EQ(-1, vtkMatrixTreeOpenCLContext::FindDeviceIndex("99999999999999999999999"));
+  EXPECT_EQ(-1, vtkMatrixTreeOpenCLContext::FindDeviceIndex("no-such-device"));
+  if (vtkMatrixTreeOpenCLContext::GetNumberOfDevices() > 0)
+  {
+    EXPECT_EQ(0, vtkMatrixTreeOpenCLContext::FindDeviceIndex("0"));
+  }
+}
+
 TEST(OpenCLRuntime, KernelRunsWithCheckedResultsInFloat)
 {
   RunSquareKernel<float>(false);

@@ -82,6 +82,13 @@ class FiltersTest(unittest.TestCase):
             self.assertNotEqual(mesher.GetErrorCode(), 0)
         self.assertEqual(len(errors), 3)
 
+    def test_tetgen_quality_settings_are_clamped_to_what_finishes(self):
+        mesher = vtkTetGenMesher()
+        mesher.SetRadiusEdgeRatio(1.0)  # never finished on a sphere
+        mesher.SetMinDihedralAngle(65.0)  # never finished on a cube
+        self.assertEqual(mesher.GetRadiusEdgeRatio(), 1.2)
+        self.assertEqual(mesher.GetMinDihedralAngle(), 18.0)
+
     def test_channel_scene_carries_the_analytic_field(self):
         scene = vtkMatrixTreeTetSceneSource()
         scene.SetSceneToChannel()
