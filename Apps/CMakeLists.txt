@@ -5,7 +5,7 @@ add_executable(matrixtree matrixtree.cxx mtCliCommands.cxx mtCliSupport.cxx)
 target_link_libraries(matrixtree PRIVATE
   MatrixTree::Core MatrixTree::Filters MatrixTree::Rendering
   VTK::CommonCore VTK::CommonDataModel VTK::CommonSystem VTK::FiltersVerdict VTK::FiltersCore
-  VTK::FiltersGeometry VTK::FiltersSources VTK::IOXML VTK::IOLegacy VTK::IOGeometry VTK::IOPLY
+  VTK::FiltersGeometry VTK::FiltersSources VTK::IOXML VTK::IOLegacy VTK::IOGeometry
   VTK::IOImage VTK::RenderingCore VTK::RenderingVolume VTK::RenderingOpenGL2
   VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::FiltersGeneral)
 set(matrixtree_autoinit_modules VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2

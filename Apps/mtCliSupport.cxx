@@ -4,6 +4,7 @@
 
 #include "vtkAlgorithm.h"
 #include "vtkCallbackCommand.h"
+#include "vtkCellArray.h"
 #include "vtkDataSet.h"
 #include "vtkDataSetReader.h"
 #include "vtkDataSetWriter.h"
@@ -11,7 +12,6 @@
 #include "vtkErrorCode.h"
 #include "vtkNew.h"
 #include "vtkOBJReader.h"
-#include "vtkPLYReader.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -93,38 +93,43 @@ vtkSmartPointer<vtkDataSet> Run(vtkAlgorithm* reader, const std::string& file)
 std::string CheckStlFile(const std::string& file)
 {
   std::ifstream in(file, std::ios::binary);
-  char header[84] = {};
-  in.read(header, sizeof(header));
-  const std::streamsize got = in.gcount();
-  in.seekg(0, std::ios::end);
-  const std::uint64_t size = static_cast<std::uint64_t>(in.tellg());
-  if (got >= 5 && std::string(header, 5) == "solid")
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::uint64_t size = bytes.size();
+  std::uint32_t count = 0;
+  if (size >= 84)
   {
-    std::string text(std::istreambuf_iterator<char>(in.seekg(0)), {});
-    if (text.find("facet") != std::string::npos || text.find("endsolid") != std::string::npos)
+    std::memcpy(&count, bytes.data() + 80, 4); // little-endian, as STL is
+    if (size >= 84 + 50 * static_cast<std::uint64_t>(count))
     {
-      return std::string(); // ascii
+      return std::string(); // binary, all its triangles there
     }
   }
-  if (got < 84)
+  // Else it must be text throughout: vtkSTLReader takes a file with other bytes for binary and
+  // trusts its triangle count (a NUL in an ASCII file made it allocate gigabytes).
+  const auto binary = std::find_if(bytes.begin(), bytes.end(),
+    [](char c) {
+      return (c < 32 && c != '\n' && c != '\r' && c != '\t') || static_cast<unsigned char>(c) > 126;
+    });
+  if (binary == bytes.end() && bytes.compare(0, 5, "solid") == 0)
   {
-    return "too short for a binary STL file (" + std::to_string(size) + " bytes)";
+    return std::string(); // ascii
   }
-  std::uint32_t count = 0;
-  std::memcpy(&count, header + 80, 4); // little-endian, as STL is
-  const std::uint64_t expected = 84 + 50 * static_cast<std::uint64_t>(count);
-  if (size < expected)
+  if (size < 84)
   {
-    return "truncated: its header announces " + std::to_string(count) + " triangles (" +
-      std::to_string(expected) + " bytes), the file has " + std::to_string(size) + " bytes";
+    return "neither an ASCII STL file nor a binary one (" + std::to_string(size) + " bytes)";
   }
-  return std::string();
+  return "truncated: its header announces " + std::to_string(count) + " triangles (" +
+    std::to_string(84 + 50 * static_cast<std::uint64_t>(count)) + " bytes), the file has " +
+    std::to_string(size) + " bytes";
 }
 
-// What is wrong with a .ply file's structure, or an empty string: vtkPLYReader trusts the header
-// and the face indices, and crashes on a truncated body or an index out of range. Walks the
-// whole body (ascii or binary) as the header describes it, and checks every vertex index.
-std::string CheckPlyFile(const std::string& file)
+// Reads a .ply file (ascii, binary little or big endian) into `surface`: the vertices' x, y, z
+// and the faces' vertex lists; other properties and elements are read past. Returns what is
+// wrong with the file, or an empty string. Our own reader, walking the whole body as the header
+// describes it and checking every index: vtkPLYReader trusts the header and the indices, and
+// crashed on truncated files, indices out of range and a dozen more malformed headers and
+// bodies that fuzzing found (Testing/Fuzz).
+std::string ReadPly(const std::string& file, vtkPolyData* surface)
 {
   std::ifstream in(file, std::ios::binary);
   std::string line, format;
@@ -171,6 +176,11 @@ std::string CheckPlyFile(const std::string& file)
     {
       line.pop_back();
     }
+    if (std::any_of(line.begin(), line.end(),
+          [](char c) { return (c < 32 && c != '\t') || static_cast<unsigned char>(c) > 126; }))
+    {
+      return "its header holds bytes that are not text";
+    }
     std::istringstream words(line);
     std::string word;
     words >> word;
@@ -180,17 +190,27 @@ std::string CheckPlyFile(const std::string& file)
     }
     if (word == "format")
     {
+      if (!format.empty())
+      {
+        return "its header has two format lines";
+      }
       words >> format;
     }
     else if (word == "element")
     {
       Element e;
-      long long count = -1;
-      if (!(words >> e.Name >> count) || count < 0)
+      std::string count, extra;
+      if (!(words >> e.Name >> count) || (words >> extra) || count.empty() || count.size() > 18 ||
+        !std::all_of(count.begin(), count.end(), [](char c) { return c >= '0' && c <= '9'; }))
       {
         return "bad header line '" + line + "'";
       }
-      e.Count = static_cast<std::uint64_t>(count);
+      e.Count = std::stoull(count);
+      if (std::any_of(
+            elements.begin(), elements.end(), [&](const Element& o) { return o.Name == e.Name; }))
+      {
+        return "its header has two elements named " + e.Name;
+      }
       elements.push_back(e);
     }
     else if (word == "property")
@@ -204,12 +224,17 @@ std::string CheckPlyFile(const std::string& file)
         words >> c >> t;
         ok = ok && type(c, p, true) && !p.Float;
       }
-      ok = ok && type(t, p, false) && static_cast<bool>(words >> p.Name);
+      std::string extra;
+      ok = ok && type(t, p, false) && static_cast<bool>(words >> p.Name) && !(words >> extra);
       if (!ok)
       {
         return "bad header line '" + line + "'";
       }
       elements.back().Properties.push_back(p);
+    }
+    else if (word != "comment" && word != "obj_info") // a blank line too
+    {
+      return "bad header line '" + line + "'";
     }
   }
   if (!in)
@@ -220,6 +245,32 @@ std::string CheckPlyFile(const std::string& file)
   {
     return "unknown format '" + format + "'";
   }
+  // Vertices with x, y, z; faces with their vertex list.
+  if (std::none_of(
+        elements.begin(), elements.end(), [](const Element& e) { return e.Name == "vertex"; }))
+  {
+    return "it has no vertex element";
+  }
+  for (const Element& e : elements)
+  {
+    auto has = [&](const char* name, bool list)
+    {
+      return std::any_of(e.Properties.begin(), e.Properties.end(),
+        [&](const Property& p) { return p.Name == name && (p.CountSize > 0) == list; });
+    };
+    if (e.Properties.empty())
+    {
+      return "element " + e.Name + " has no properties";
+    }
+    if (e.Name == "vertex" && !(has("x", false) && has("y", false) && has("z", false)))
+    {
+      return "its vertices lack an x, y or z property";
+    }
+    if (e.Name == "face" && !has("vertex_indices", true) && !has("vertex_index", true))
+    {
+      return "its faces have no vertex_indices list";
+    }
+  }
   const bool ascii = format == "ascii";
   const bool swap = format == "binary_big_endian";
   std::uint64_t vertices = 0;
@@ -228,11 +279,13 @@ std::string CheckPlyFile(const std::string& file)
     vertices = e.Name == "vertex" ? e.Count : vertices;
   }
   // One value of a property: as a double (ascii, or binary in the file's byte order).
+  // An ascii element is one line: its values come from that line only.
+  std::istringstream words;
   auto read = [&](int size, bool isFloat, bool isSigned, double& value)
   {
     if (ascii)
     {
-      return static_cast<bool>(in >> value);
+      return static_cast<bool>(words >> value);
     }
     unsigned char b[8];
     if (!in.read(reinterpret_cast<char*>(b), size))
@@ -262,10 +315,33 @@ std::string CheckPlyFile(const std::string& file)
     }
     return true;
   };
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> faces;
+  std::vector<vtkIdType> face;
   for (const Element& e : elements)
   {
+    const bool isVertex = e.Name == "vertex", isFace = e.Name == "face";
     for (std::uint64_t i = 0; i < e.Count; ++i)
     {
+      double xyz[3] = { 0.0, 0.0, 0.0 };
+      face.clear();
+      if (ascii)
+      {
+        std::string elementLine;
+        // A whole line of plain text, with its end of line.
+        if (!std::getline(in, elementLine) || in.eof() ||
+          std::any_of(elementLine.begin(), elementLine.end(),
+            [](char c)
+            { return (c < 32 && c != '\t' && c != '\r') || static_cast<unsigned char>(c) > 126; }))
+        {
+          return e.Name + " " + std::to_string(i) +
+            (ascii ? " is cut short (too few values on its line)"
+                   : " is cut short (the file ends inside it)");
+        }
+        words.clear();
+        words.str(elementLine);
+      }
       for (const Property& p : e.Properties)
       {
         double value = 0.0;
@@ -274,7 +350,16 @@ std::string CheckPlyFile(const std::string& file)
         {
           if (!read(p.CountSize, false, false, value) || value < 0)
           {
-            return "the file ends inside " + e.Name + " " + std::to_string(i);
+            return e.Name + " " + std::to_string(i) +
+              (ascii ? " is cut short (too few values on its line)"
+                     : " is cut short (the file ends inside it)");
+          }
+          // A count its type can hold (ascii: any number was read), and whole.
+          if (value != std::floor(value) || value > std::ldexp(1.0, 8 * p.CountSize) - 1.0)
+          {
+            std::ostringstream os;
+            os << e.Name << " " << i << " has a list of " << value << " values";
+            return os.str();
           }
           n = static_cast<std::uint64_t>(value);
         }
@@ -284,7 +369,9 @@ std::string CheckPlyFile(const std::string& file)
         {
           if (!read(p.Size, p.Float, p.Signed, value))
           {
-            return "the file ends inside " + e.Name + " " + std::to_string(i);
+            return e.Name + " " + std::to_string(i) +
+              (ascii ? " is cut short (too few values on its line)"
+                     : " is cut short (the file ends inside it)");
           }
           if (indices && (value < 0 || value >= static_cast<double>(vertices)))
           {
@@ -293,10 +380,29 @@ std::string CheckPlyFile(const std::string& file)
                << " vertices";
             return os.str();
           }
+          if (isFace && indices)
+          {
+            face.push_back(static_cast<vtkIdType>(value));
+          }
+          else if (isVertex && p.CountSize == 0 && p.Name.size() == 1 && p.Name[0] >= 'x' &&
+            p.Name[0] <= 'z')
+          {
+            xyz[p.Name[0] - 'x'] = value;
+          }
         }
+      }
+      if (isVertex)
+      {
+        points->InsertNextPoint(xyz);
+      }
+      else if (isFace)
+      {
+        faces->InsertNextCell(static_cast<vtkIdType>(face.size()), face.data());
       }
     }
   }
+  surface->SetPoints(points);
+  surface->SetPolys(faces);
   return std::string();
 }
 } // namespace
@@ -340,14 +446,13 @@ vtkSmartPointer<vtkDataSet> mtReadDataSet(const std::string& file)
   }
   else if (ext == ".ply")
   {
-    const std::string problem = CheckPlyFile(file);
+    auto surface = vtkSmartPointer<vtkPolyData>::New();
+    const std::string problem = ReadPly(file, surface);
     if (!problem.empty())
     {
       throw mtCliError{ 1, "cannot read " + file + ": " + problem };
     }
-    vtkNew<vtkPLYReader> reader;
-    reader->SetFileName(file.c_str());
-    data = Run(reader, file);
+    data = surface;
   }
   else if (ext == ".obj")
   {

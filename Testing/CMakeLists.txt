@@ -138,6 +138,11 @@ endforeach ()
 if (MATRIXTREE_BUILD_BENCHMARKS)
   add_subdirectory(Benchmarks)
 endif ()
+# libFuzzer targets: configure with clang and -DMATRIXTREE_FUZZ=ON (quickstart.sh test does).
+option(MATRIXTREE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if (MATRIXTREE_FUZZ)
+  add_subdirectory(Fuzz)
+endif ()
 add_subdirectory(CLI)
 
 #------------------------------------------------------------------------------

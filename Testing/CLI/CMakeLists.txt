@@ -224,7 +224,7 @@ file(WRITE "${bad}/bad-first-row.csv" "1.0,abc,2.0\n1.0,4.0,2.0\n")
 
 matrixtree_add_cli_test(BadPlyTruncated
   COMMAND locate "${bad}/truncated.ply" "${inputs}/points.csv" EXIT 1
-  OUTPUT "cannot read .*truncated.ply: the file ends inside face 1")
+  OUTPUT "cannot read .*truncated.ply: face 1 is cut short")
 matrixtree_add_cli_test(BadPlyIndexOutOfRange XVFB
   COMMAND render "${bad}/index-out-of-range.ply" --out "${matrixtree_cli_out}/bad.png" EXIT 1
   OUTPUT "face 1 names vertex 99, but there are 4 vertices" FORBID "wrote")
@@ -253,6 +253,13 @@ matrixtree_add_cli_test(BadObjIndexOutOfRange
 matrixtree_add_mesh_test(BadFirstRowOfPoints
   COMMAND locate "${mesh}" "${bad}/bad-first-row.csv" EXIT 1
   OUTPUT "bad-first-row.csv:1: expected x,y,z numbers")
+# The inputs fuzzing found crashing VTK's readers (Testing/Fuzz/regressions): a clear error.
+file(GLOB fuzz_regressions "${CMAKE_SOURCE_DIR}/Testing/Fuzz/regressions/readers/*")
+foreach (input IN LISTS fuzz_regressions)
+  get_filename_component(input_name "${input}" NAME)
+  matrixtree_add_cli_test(FuzzRegression.${input_name}
+    COMMAND locate "${input}" "${inputs}/points.csv" EXIT 1 OUTPUT "matrixtree locate: ")
+endforeach ()
 matrixtree_add_mesh_test(WriteToAFullDevice
   COMMAND locate "${mesh}" "${inputs}/points.csv" --out "${bad}/full.csv" EXIT 1
   OUTPUT "cannot write .*full.csv: No space left on device" FORBID "wrote")
