@@ -149,7 +149,7 @@ MT_FN void mtLevelChildIndex(
   for (int a = 0; a < 3; ++a)
   {
     const int split = child->Depth[a] - level->Depth[a];
-    out[a] = ijk[a] << split;
+    out[a] = ijk[a] * (1 << split); /* not ijk << split: undefined for a negative index */
     if (split)
     {
       out[a] |= (which >> bit) & 1;
