@@ -42,6 +42,27 @@ find_package(TetGen REQUIRED) # cmake/FindTetGen.cmake
 # fma: the OpenCL side disables contraction too, so both sides round the same way (DESIGN 4).
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 
+# Sanitized builds (./quickstart.sh test builds build-asan and build-tsan with these): every
+# target of this project compiles and links with -fsanitize=<list>, e.g. "address,undefined" or
+# "thread". Any undefined behaviour is fatal (-fno-sanitize-recover), so a report fails its test.
+# -O1 -g come after the build type's flags and win: fast enough, and readable stacks. VTK, PoCL,
+# Mesa and the C++ runtime stay uninstrumented (Testing/Sanitizers/ holds their suppressions).
+set(MATRIXTREE_SANITIZE "" CACHE STRING
+  "Compile and link the project's targets with -fsanitize=<this> (address,undefined | thread)")
+if (MATRIXTREE_SANITIZE)
+  if (NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    message(FATAL_ERROR "MATRIXTREE_SANITIZE needs GCC or Clang")
+  endif ()
+  if (MATRIXTREE_SANITIZE MATCHES "thread" AND MATRIXTREE_SANITIZE MATCHES "address")
+    message(FATAL_ERROR "MATRIXTREE_SANITIZE: thread and address cannot be combined")
+  endif ()
+  set(matrixtree_sanitize_flags "-fsanitize=${MATRIXTREE_SANITIZE}" -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  add_compile_options(${matrixtree_sanitize_flags} -O1 -g)
+  add_link_options(${matrixtree_sanitize_flags})
+  message(STATUS "MatrixTree: sanitized build (-fsanitize=${MATRIXTREE_SANITIZE} -O1 -g)")
+endif ()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
@@ -106,6 +127,17 @@ if (MATRIXTREE_WRAP_PYTHON)
     BUILD_STATIC OFF
     INSTALL_HEADERS OFF)
   add_subdirectory(Wrapping/Python)
+  # `cmake --build <dir> --target matrixtree_python_modules`: the package's extension modules
+  # only (the sanitized Python tests need them, not the rest of `all`).
+  get_property(matrixtree_top_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+  set(matrixtree_python_modules)
+  foreach (target IN LISTS matrixtree_top_targets)
+    if (target MATCHES "Python$")
+      list(APPEND matrixtree_python_modules ${target})
+    endif ()
+  endforeach ()
+  add_custom_target(matrixtree_python_modules)
+  add_dependencies(matrixtree_python_modules ${matrixtree_python_modules})
 endif ()
 
 #------------------------------------------------------------------------------
@@ -136,3 +168,18 @@ endif ()
 
 # After Testing: `matrixtree bench` links the benchmark report library defined there.
 add_subdirectory(Apps)
+
+# `cmake --build <dir> --target matrixtree_gtests` builds the GoogleTest executables only (what
+# the sanitized test runs need; not the CLI, the benchmarks or the Python wrapping).
+if (MATRIXTREE_BUILD_TESTING)
+  get_property(matrixtree_testing_targets DIRECTORY Testing PROPERTY BUILDSYSTEM_TARGETS)
+  set(matrixtree_gtests)
+  foreach (target IN LISTS matrixtree_testing_targets)
+    get_target_property(type ${target} TYPE)
+    if (type STREQUAL "EXECUTABLE" AND target MATCHES "^Test")
+      list(APPEND matrixtree_gtests ${target})
+    endif ()
+  endforeach ()
+  add_custom_target(matrixtree_gtests)
+  add_dependencies(matrixtree_gtests ${matrixtree_gtests})
+endif ()
