@@ -20,7 +20,7 @@ if [ "$mode" != run ] && [ "$mode" != test ]; then
   echo "usage: $0 run|test" >&2
   exit 2
 fi
-build_dir="${BUILD_DIR:-build}"
+build_dir="$(realpath -m "${BUILD_DIR:-build}")" # absolute: the suites build paths from it
 jobs="${JOBS:-$(nproc)}"
 
 packages=(
@@ -196,7 +196,7 @@ fuzz_suite() {
   local dir="$1" seconds="${MATRIXTREE_FUZZ_SECONDS:-60}"
   mkdir -p "$dir/artifacts"
   rm -rf "$dir/pocl-cache"
-  export POCL_CACHE_DIR="$PWD/$dir/pocl-cache"
+  export POCL_CACHE_DIR="$dir/pocl-cache"
   export ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=clang \
     -DCMAKE_CXX_COMPILER=clang++ \
