@@ -811,37 +811,30 @@ vtkMatrixTreeLocator::~vtkMatrixTreeLocator()
 
 //------------------------------------------------------------------------------
 // Query settings: Modified() (pipelines see the change), but no rebuild (QueryChangeMTime).
-void vtkMatrixTreeLocator::SetPrecision(int value)
+template <class T>
+void vtkMatrixTreeLocator::SetQuerySetting(T& setting, T value)
 {
-  value = std::min(std::max(value, static_cast<int>(FLOAT32)), static_cast<int>(ADAPTIVE));
-  if (value != this->Precision)
+  if (value != setting)
   {
-    this->Precision = value;
+    setting = value;
     this->Modified();
     this->Internals->QueryChangeMTime = this->GetMTime();
   }
+}
+
+void vtkMatrixTreeLocator::SetPrecision(int value)
+{
+  this->SetQuerySetting(this->Precision, std::min(std::max(value, int(FLOAT32)), int(ADAPTIVE)));
 }
 
 void vtkMatrixTreeLocator::SetBackend(int value)
 {
-  value = std::min(std::max(value, static_cast<int>(AUTO)), static_cast<int>(HOST));
-  if (value != this->Backend)
-  {
-    this->Backend = value;
-    this->Modified();
-    this->Internals->QueryChangeMTime = this->GetMTime();
-  }
+  this->SetQuerySetting(this->Backend, std::min(std::max(value, int(AUTO)), int(HOST)));
 }
 
 void vtkMatrixTreeLocator::SetChunkSize(vtkIdType value)
 {
-  value = std::max<vtkIdType>(value, 256);
-  if (value != this->ChunkSize)
-  {
-    this->ChunkSize = value;
-    this->Modified();
-    this->Internals->QueryChangeMTime = this->GetMTime();
-  }
+  this->SetQuerySetting(this->ChunkSize, std::max<vtkIdType>(value, 256));
 }
 
 //------------------------------------------------------------------------------

@@ -276,6 +276,9 @@ private:
   std::array<int, 8> StructureSettings() const;
   // Whether builds and batches run in OpenCL (Backend, and AUTO's choice).
   bool UseOpenCL() const;
+  // Sets a query-only setting (Precision, Backend, ChunkSize): Modified(), but no rebuild.
+  template <class T>
+  void SetQuerySetting(T& setting, T value);
   bool Build();
 
   std::unique_ptr<vtkMatrixTreeLocatorInternals> Internals;
