@@ -210,9 +210,10 @@ fuzz_suite() {
     { grep -E "error" -A5 "$dir/build.log" | head -50; failed "fuzz build ($dir/build.log)"; return; }
   local fuzzer corpus options=(-seed=1 -timeout=10 -rss_limit_mb=4096 -detect_leaks=0
     "-artifact_prefix=$dir/artifacts/")
-  # .ply and .stl: the readers the CLI checks or owns; VTK's legacy, XML and OBJ readers crash on
-  # malformed files within seconds of fuzzing (VTK 9.1), which is VTK's to fix.
-  export MT_FUZZ_FORMATS=ply,stl
+  # Every format the CLI reads. VTK's readers run in a child process (Apps/mtChildProcessRead.h),
+  # where their crashes (VTK 9.1's legacy and OBJ readers, within seconds) are error messages;
+  # their ASan reports in the log are the children's. The fork makes those formats ~30x slower.
+  unset MT_FUZZ_FORMATS
   for fuzzer in mesh readers; do
     local binary="$dir/bin/mtFuzz${fuzzer^}"
     corpus="$dir/corpus-$fuzzer"

@@ -1,5 +1,6 @@
 #include "mtCliSupport.h"
 
+#include "mtChildProcessRead.h"
 #include "mtMeshCheck.h"
 
 #include "vtkAlgorithm.h"
@@ -86,6 +87,12 @@ vtkSmartPointer<vtkDataSet> Run(vtkAlgorithm* reader, const std::string& file)
   vtkSmartPointer<vtkDataSet> copy = vtkSmartPointer<vtkDataSet>::Take(output->NewInstance());
   copy->ShallowCopy(output);
   return copy;
+}
+
+// VTK's readers run in a child process (mtChildProcessRead.h): they crash on malformed files.
+vtkSmartPointer<vtkDataSet> RunIsolated(vtkAlgorithm* reader, const std::string& file)
+{
+  return mtReadInChildProcess([&] { return Run(reader, file); }, file, reader->GetClassName());
 }
 
 // What is wrong with a binary .stl file's size, or an empty string: vtkSTLReader reads a
@@ -419,19 +426,19 @@ vtkSmartPointer<vtkDataSet> mtReadDataSet(const std::string& file)
   {
     vtkNew<vtkXMLUnstructuredGridReader> reader;
     reader->SetFileName(file.c_str());
-    data = Run(reader, file);
+    data = RunIsolated(reader, file);
   }
   else if (ext == ".vtp")
   {
     vtkNew<vtkXMLPolyDataReader> reader;
     reader->SetFileName(file.c_str());
-    data = Run(reader, file);
+    data = RunIsolated(reader, file);
   }
   else if (ext == ".vtk")
   {
     vtkNew<vtkDataSetReader> reader;
     reader->SetFileName(file.c_str());
-    data = Run(reader, file);
+    data = RunIsolated(reader, file);
   }
   else if (ext == ".stl")
   {
@@ -442,7 +449,7 @@ vtkSmartPointer<vtkDataSet> mtReadDataSet(const std::string& file)
     }
     vtkNew<vtkSTLReader> reader;
     reader->SetFileName(file.c_str());
-    data = Run(reader, file);
+    data = RunIsolated(reader, file);
   }
   else if (ext == ".ply")
   {
@@ -458,7 +465,7 @@ vtkSmartPointer<vtkDataSet> mtReadDataSet(const std::string& file)
   {
     vtkNew<vtkOBJReader> reader;
     reader->SetFileName(file.c_str());
-    data = Run(reader, file);
+    data = RunIsolated(reader, file);
   }
   else
   {

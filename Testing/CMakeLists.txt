@@ -98,6 +98,11 @@ matrixtree_add_gtest(TestMatrixTree
   KERNELS Cxx/Kernels/mtTreeQueriesTest.cl
   TIMEOUT 1200)
 matrixtree_add_gtest(TestSceneSources SOURCES Cxx/TestSceneSources.cxx)
+# The CLI's reads in a child process (Apps/mtChildProcessRead.cxx, compiled in).
+matrixtree_add_gtest(TestChildProcessRead
+  SOURCES Cxx/TestChildProcessRead.cxx "${CMAKE_SOURCE_DIR}/Apps/mtChildProcessRead.cxx"
+  LIBRARIES VTK::ParallelCore)
+target_include_directories(TestChildProcessRead PRIVATE "${CMAKE_SOURCE_DIR}/Apps")
 matrixtree_add_gtest(TestProbeFilter SOURCES Cxx/TestProbeFilter.cxx
   LIBRARIES VTK::FiltersCore VTK::FiltersGeneral TIMEOUT 1200)
 matrixtree_add_gtest(TestRenderingHarness

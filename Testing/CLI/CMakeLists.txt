@@ -258,8 +258,20 @@ file(GLOB fuzz_regressions "${CMAKE_SOURCE_DIR}/Testing/Fuzz/regressions/readers
 foreach (input IN LISTS fuzz_regressions)
   get_filename_component(input_name "${input}" NAME)
   matrixtree_add_cli_test(FuzzRegression.${input_name}
-    COMMAND locate "${input}" "${inputs}/points.csv" EXIT 1 OUTPUT "matrixtree locate: ")
+    COMMAND locate "${input}" "${inputs}/points.csv" EXIT 1
+    OUTPUT "matrixtree locate: [^\n]*${input_name}"
+    FORBID "located")
 endforeach ()
+# VTK 9.1's OBJ and legacy readers crash on these two (a face with texture and normal indices
+# where the file has neither; a control character in the connectivity): they run in a child
+# process, so the crash is the message.
+set(fuzz_inputs "${CMAKE_SOURCE_DIR}/Testing/Fuzz/regressions/readers")
+matrixtree_add_cli_test(CrashingObjReader
+  COMMAND locate "${fuzz_inputs}/fuzz-15.obj" "${inputs}/points.csv" EXIT 1
+  OUTPUT "cannot read .*fuzz-15.obj: VTK's vtkOBJReader failed on it, it crashed \\(Segmentation fault\\); the file is malformed")
+matrixtree_add_cli_test(CrashingLegacyReader
+  COMMAND locate "${fuzz_inputs}/fuzz-16.vtk" "${inputs}/points.csv" EXIT 1
+  OUTPUT "cannot read .*fuzz-16.vtk: VTK's vtkDataSetReader failed on it, it crashed")
 matrixtree_add_mesh_test(WriteToAFullDevice
   COMMAND locate "${mesh}" "${inputs}/points.csv" --out "${bad}/full.csv" EXIT 1
   OUTPUT "cannot write .*full.csv: No space left on device" FORBID "wrote")

@@ -14,6 +14,8 @@ build, out = sys.argv[1], sys.argv[2]
 cli = os.path.join(build, "bin", "matrixtree")
 bad = os.path.join(build, "Testing", "CLI", "inputs", "bad")
 inputs = os.path.join(build, "Testing", "CLI", "inputs")
+source = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+fuzz = os.path.join(source, "Testing", "Fuzz", "regressions", "readers")
 mesh = os.path.join(build, "Testing", "Temporary", "cli", "examples", "channel.vtu")
 if not os.path.exists(mesh):
     subprocess.run([cli, "scene", "--cells", "20000", "--out", mesh], check=True,
@@ -32,6 +34,10 @@ cases = [
     ("legacy .vtk surface, a polygon naming point 9 of 3", ["render", f"{bad}/surface-id-out-of-range.vtk", "--out", png]),
     ("legacy .vtk surface, a 2-point polygon", ["render", f"{bad}/two-point-polygon.vtk", "--out", png]),
     (".obj, a face index out of range", ["locate", f"{bad}/index-out-of-range.obj", points]),
+    (".obj, a face with texture and normal indices but none in the file (VTK's reader crashes)",
+     ["locate", f"{fuzz}/fuzz-15.obj", points]),
+    ("legacy .vtk, a control character in the connectivity (VTK's reader crashes)",
+     ["locate", f"{fuzz}/fuzz-16.vtk", points]),
     ("not a VTK file (.vtu)", ["locate", f"{inputs}/garbage.vtu", points]),
     ("points .csv, a bad first row", ["locate", mesh, f"{bad}/bad-first-row.csv"]),
     ("points .csv, a bad later row", ["locate", mesh, f"{inputs}/bad.csv"]),
@@ -51,7 +57,7 @@ for title, args in cases:
     result = subprocess.run(command, capture_output=True, text=True, env=env, timeout=300)
     lines = [l for l in (result.stderr + result.stdout).splitlines() if "matrixtree" in l]
     message = lines[-1].replace("|", "\\|") if lines else "(no message)"
-    for path in (build + "/",):
+    for path in (os.path.abspath(build) + "/", build + "/", source + "/"):
         message = message.replace(path, "")
     verdict = "signal %d" % -result.returncode if result.returncode < 0 else str(result.returncode)
     failed |= result.returncode <= 0
