@@ -161,13 +161,13 @@ install(FILES
   DESTINATION "${matrixtree_cmake_destination}")
 
 #------------------------------------------------------------------------------
+# The command-line tool, before Testing: the tests and matrixtree-bench link its mtCliSupport.
+add_subdirectory(Apps)
+
 if (MATRIXTREE_BUILD_TESTING)
   enable_testing()
   add_subdirectory(Testing)
 endif ()
-
-# After Testing: `matrixtree bench` links the benchmark report library defined there.
-add_subdirectory(Apps)
 
 # `cmake --build <dir> --target matrixtree_gtests` builds the GoogleTest executables only (what
 # the sanitized test runs need; not the CLI, the benchmarks or the Python wrapping).

@@ -6,13 +6,10 @@
 //   matrixtree locate MESH POINTS [--out FILE]              cell ids and interpolated values
 //   matrixtree probe [MESH] --line|--plane|--points ...     probe along a line, plane, cloud
 //   matrixtree render [MESH] [--out PNG] [--mode ...]       ray-cast pictures
-//   matrixtree bench [--out DIR] [--quick] [files...]       the speed-against-error report
+//   matrixtree bench [--out DIR] [--quick] [files...]       runs matrixtree-bench, the report
 //   matrixtree devices                                      the OpenCL devices
 //
 // Exit code 0 on success, 2 on bad arguments, 1 on failure (with a message on stderr).
-#ifdef MATRIXTREE_WITH_BENCHMARK
-#include "mtBenchReport.h"
-#endif
 #include "mtCliCommands.h"
 #include "mtCliSupport.h"
 
@@ -28,12 +25,15 @@
 #include "vtkUnstructuredGrid.h"
 #include "vtksys/SystemTools.hxx"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
+
+#include <unistd.h> // execv
 
 namespace
 {
@@ -62,7 +62,8 @@ void Usage(std::ostream& os)
         "scene\n"
         "  bench [--out DIR] [--quick] [--no-render] [--points N] [--peer-points N] [files...]\n"
         "      the speed-against-error report against VTK's locators: DIR/benchmarks.md, .csv and\n"
-        "      plots/*.png (default DIR docs)\n"
+        "      plots/*.png (default DIR docs); runs matrixtree-bench, which builds with the tests\n"
+        "      and is not installed\n"
         "  devices   list the OpenCL devices and the default choice\n"
         "  help      this text\n"
         "Meshes: .vtu .vtk .vtp .stl .ply .obj. Pictures need an X display: run under xvfb-run "
@@ -197,31 +198,29 @@ int Scene(const std::vector<std::string>& args)
   return 0;
 }
 
+// The benchmark report is a program of its own, matrixtree-bench (Testing/Benchmarks): it links
+// the tests' exact references, so it is built with the tests and never installed. `matrixtree
+// bench` runs the one beside this executable, when there is one.
 int Bench(const std::vector<std::string>& args)
 {
-#ifdef MATRIXTREE_WITH_BENCHMARK
-  mtBenchOptions options;
-  std::string error;
-  if (!mtParseBenchArguments(args, options, error))
+  const std::string self = vtksys::SystemTools::GetRealPath("/proc/self/exe");
+  const std::string bench = vtksys::SystemTools::GetFilenamePath(self) + "/matrixtree-bench";
+  if (self.empty() || !vtksys::SystemTools::FileExists(bench, true))
   {
-    throw mtCliError{ 2, error };
+    throw mtCliError{ 1,
+      "the benchmark report is the program matrixtree-bench, which is not beside this "
+      "matrixtree (it is built, never installed, with -DMATRIXTREE_BUILD_TESTING=ON and "
+      "-DMATRIXTREE_BUILD_BENCHMARKS=ON: run <build>/bin/matrixtree-bench)" };
   }
-  for (const std::string& file : options.Files)
-  {
-    options.Meshes.emplace_back(vtksys::SystemTools::GetFilenameName(file), mtReadDataSet(file));
-  }
-  options.Command = "xvfb-run -a -s \"-screen 0 1280x1024x24\" matrixtree bench";
+  std::vector<char*> argv{ const_cast<char*>(bench.c_str()) };
   for (const std::string& a : args)
   {
-    options.Command += " " + a;
+    argv.push_back(const_cast<char*>(a.c_str()));
   }
-  return mtRunBenchmarkReport(options, std::cerr);
-#else
-  (void)args;
-  throw mtCliError{ 1,
-    "this build has no benchmark report (configure with MATRIXTREE_BUILD_TESTING=ON "
-    "and MATRIXTREE_BUILD_BENCHMARKS=ON)" };
-#endif
+  argv.push_back(nullptr);
+  std::cout.flush();
+  execv(bench.c_str(), argv.data());
+  throw mtCliError{ 1, "cannot run " + bench + ": " + std::strerror(errno) };
 }
 } // namespace
 

@@ -11,7 +11,6 @@
 #include "vtkDataSetSurfaceFilter.h"
 #include "vtkDoubleArray.h"
 #include "vtkIdTypeArray.h"
-#include "vtkMatrixTreeImageComparison.h"
 #include "vtkMatrixTreeLocator.h"
 #include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkMatrixTreeProbeFilter.h"
@@ -182,14 +181,6 @@ vtkDataArray* ColorArray(vtkDataSet* data, const std::string& name)
   return nullptr;
 }
 
-void Capture(vtkRenderWindow* window, const std::string& file)
-{
-  if (!vtkMatrixTreeImageComparison::WriteWindow(window, file))
-  {
-    throw mtCliError{ 1, "cannot write " + file };
-  }
-}
-
 void StandardView(vtkRenderer* renderer)
 {
   renderer->ResetCamera();
@@ -244,7 +235,7 @@ double RenderSurface(vtkDataSet* data, const RenderSettings& settings, const std
   const auto start = Clock::now();
   window->Render();
   const double seconds = Since(start);
-  Capture(window, file);
+  mtWritePng(window, file);
   return seconds;
 }
 
@@ -311,7 +302,7 @@ double RenderVolume(
   {
     throw mtCliError{ 1, "volume rendering failed" };
   }
-  Capture(window, file);
+  mtWritePng(window, file);
   return seconds;
 }
 

@@ -13,13 +13,16 @@
 #include "vtkErrorCode.h"
 #include "vtkNew.h"
 #include "vtkOBJReader.h"
+#include "vtkPNGWriter.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkPolyDataWriter.h"
+#include "vtkRenderWindow.h"
 #include "vtkSTLReader.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkUnstructuredGridWriter.h"
+#include "vtkWindowToImageFilter.h"
 #include "vtkXMLPolyDataReader.h"
 #include "vtkXMLPolyDataWriter.h"
 #include "vtkXMLUnstructuredGridReader.h"
@@ -38,6 +41,7 @@
 #include <iterator>
 #include <map>
 #include <sstream>
+#include <type_traits>
 
 namespace
 {
@@ -622,7 +626,15 @@ template <class Writer>
 void RunWriter(Writer* writer, const std::string& file)
 {
   ErrorCatcher errors(writer);
-  const int written = writer->Write();
+  int written = 1;
+  if constexpr (std::is_void_v<decltype(writer->Write())>)
+  {
+    writer->Write(); // vtkImageWriter says only through its error code and errors
+  }
+  else
+  {
+    written = writer->Write();
+  }
   if (!written || writer->GetErrorCode() != 0 || !errors.Text.empty())
   {
     std::string why = errors.Text;
@@ -650,6 +662,16 @@ void WriteLegacy(Writer* writer, const std::string& file)
   RunWriter(writer, file);
 }
 
+// A missing directory is named as such, before any writer opens the file.
+void CheckDirectory(const std::string& file)
+{
+  const std::string directory = vtksys::SystemTools::GetFilenamePath(file);
+  if (!directory.empty() && !vtksys::SystemTools::FileIsDirectory(directory))
+  {
+    throw mtCliError{ 1, "cannot write " + file + ": no directory " + directory };
+  }
+}
+
 void WriteXml(vtkXMLWriter* writer, vtkDataSet* data, const std::string& file)
 {
   writer->SetFileName(file.c_str());
@@ -663,11 +685,7 @@ void WriteXml(vtkXMLWriter* writer, vtkDataSet* data, const std::string& file)
 void mtWriteDataSet(vtkDataSet* data, const std::string& file)
 {
   const std::string ext = Extension(file);
-  const std::string directory = vtksys::SystemTools::GetFilenamePath(file);
-  if (!directory.empty() && !vtksys::SystemTools::FileIsDirectory(directory))
-  {
-    throw mtCliError{ 1, "cannot write " + file + ": no directory " + directory };
-  }
+  CheckDirectory(file);
   if (ext == ".csv")
   {
     std::ofstream out(file);
@@ -731,6 +749,21 @@ void mtWriteDataSet(vtkDataSet* data, const std::string& file)
     vtkNew<vtkXMLUnstructuredGridWriter> writer;
     WriteXml(writer.GetPointer(), data, file);
   }
+}
+
+void mtWritePng(vtkRenderWindow* window, const std::string& file)
+{
+  CheckDirectory(file);
+  // The back buffer of the frame just rendered, RGB: the picture without rendering again.
+  vtkNew<vtkWindowToImageFilter> capture;
+  capture->SetInput(window);
+  capture->SetInputBufferTypeToRGB();
+  capture->ReadFrontBufferOff();
+  capture->ShouldRerenderOff();
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetFileName(file.c_str());
+  writer->SetInputConnection(capture->GetOutputPort());
+  RunWriter(writer.GetPointer(), file);
 }
 
 void mtWriteCsvToStandardOutput(vtkDataSet* data)

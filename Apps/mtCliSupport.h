@@ -1,7 +1,10 @@
 /**
  * @file mtCliSupport.h
  * @brief What the matrixtree subcommands share: readers and writers chosen by file extension,
- *        argument parsing with clear errors, and a progress bar on stderr.
+ *        a PNG writer, argument parsing with clear errors, and a progress bar on stderr.
+ *
+ * The library mtCliSupport (with mtChildProcessRead) that both `matrixtree` and the benchmark
+ * report `matrixtree-bench` link.
  */
 #ifndef mtCliSupport_h
 #define mtCliSupport_h
@@ -18,6 +21,7 @@ class vtkAlgorithm;
 class vtkDataObject;
 class vtkDataSet;
 class vtkPolyData;
+class vtkRenderWindow;
 class vtkUnstructuredGrid;
 
 /** A command-line failure: what to tell the user and the exit code (2: bad arguments, 1: the
@@ -39,6 +43,11 @@ vtkSmartPointer<vtkPolyData> mtReadPoints(const std::string& file);
 /** Writes by extension: .vtp/.vtu/.vtk (the dataset's own type where it fits) or .csv (one row
  * per point: id, x, y, z and every point array's components). Throws mtCliError. */
 void mtWriteDataSet(vtkDataSet* data, const std::string& file);
+
+/** Writes the color buffer of a window that has just been rendered as an RGB PNG, with the
+ * checks of mtWriteDataSet (the directory exists, VTK reports no error, the file is there
+ * afterwards; a failed write leaves no file). Throws mtCliError (code 1). */
+void mtWritePng(vtkRenderWindow* window, const std::string& file);
 
 /** The points and point arrays of `data` as CSV rows. */
 void mtWriteCsv(vtkDataSet* data, std::ostream& out);

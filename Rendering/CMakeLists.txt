@@ -1,5 +1,4 @@
 set(classes
-  vtkMatrixTreeImageComparison
   vtkMatrixTreeSurfaceRayCastMapper
   vtkMatrixTreeVolumeRayCastMapper)
 

@@ -24,6 +24,13 @@ add_library(mtImageMeasures STATIC Cxx/mtImageMeasures.cxx)
 target_include_directories(mtImageMeasures PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
 target_link_libraries(mtImageMeasures PUBLIC VTK::RenderingCore)
 
+# The regression-image harness (baselines, vtkImageDifference): the rendering tests and the
+# benchmark's plots. Test support, so neither installed nor wrapped.
+add_library(mtImageComparison STATIC Cxx/mtImageComparison.cxx)
+target_include_directories(mtImageComparison PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
+target_link_libraries(mtImageComparison PUBLIC VTK::CommonCore VTK::CommonDataModel
+  VTK::RenderingCore PRIVATE VTK::IOImage VTK::ImagingCore)
+
 # The scene generators (Filters) and the test helpers every test links.
 add_library(mtTestSupport STATIC Cxx/mtTestSupport.cxx Cxx/mtReferenceTree.cxx)
 target_include_directories(mtTestSupport PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
@@ -98,21 +105,20 @@ matrixtree_add_gtest(TestMatrixTree
   KERNELS Cxx/Kernels/mtTreeQueriesTest.cl
   TIMEOUT 1200)
 matrixtree_add_gtest(TestSceneSources SOURCES Cxx/TestSceneSources.cxx)
-# The CLI's reads in a child process (Apps/mtChildProcessRead.cxx, compiled in).
+# The CLI's reads in a child process (Apps/mtChildProcessRead.cxx, in the library mtCliSupport).
 matrixtree_add_gtest(TestChildProcessRead
-  SOURCES Cxx/TestChildProcessRead.cxx "${CMAKE_SOURCE_DIR}/Apps/mtChildProcessRead.cxx"
-  LIBRARIES VTK::ParallelCore)
-target_include_directories(TestChildProcessRead PRIVATE "${CMAKE_SOURCE_DIR}/Apps")
+  SOURCES Cxx/TestChildProcessRead.cxx
+  LIBRARIES mtCliSupport VTK::ParallelCore)
 matrixtree_add_gtest(TestProbeFilter SOURCES Cxx/TestProbeFilter.cxx
   LIBRARIES VTK::FiltersCore VTK::FiltersGeneral TIMEOUT 1200)
 matrixtree_add_gtest(TestRenderingHarness
   SOURCES Cxx/TestRenderingHarness.cxx
-  LIBRARIES MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::FiltersGeometry
+  LIBRARIES mtImageComparison MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::FiltersGeometry
   RENDERING)
 
 matrixtree_add_gtest(TestRayCastMappers
   SOURCES Cxx/TestRayCastMappers.cxx
-  LIBRARIES mtImageMeasures MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume
+  LIBRARIES mtImageComparison mtImageMeasures MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume
     VTK::RenderingVolumeOpenGL2 VTK::FiltersGeometry VTK::FiltersCore VTK::FiltersSources VTK::IOImage
   RENDERING TIMEOUT 1200 FILTER "-RayCastMappers.OpenCLBackendWithoutADevice*")
 vtk_module_autoinit(TARGETS TestRayCastMappers MODULES VTK::RenderingVolumeOpenGL2)

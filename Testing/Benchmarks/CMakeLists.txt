@@ -14,8 +14,10 @@ matrixtree_add_benchmark(BenchPrimitives SOURCES BenchPrimitives.cxx)
 matrixtree_add_benchmark(BenchMatrixTree SOURCES BenchMatrixTree.cxx
   LIBRARIES MatrixTree::Filters VTK::FiltersGeneral VTK::CommonDataModel)
 
-# The speed-against-error report (docs/benchmarks.md): a library the `matrixtree bench`
-# subcommand runs. VTK's charts draw its plots; vtkModifiedBSPTree is one of the peers.
+# The speed-against-error report (docs/benchmarks.md): the library mtBenchmark and the program
+# matrixtree-bench that runs it (`matrixtree bench` runs that program when it is beside it). It
+# links the tests' exact references, so it is built with the tests and never installed. VTK's
+# charts draw its plots; vtkModifiedBSPTree is one of the peers.
 find_package(VTK 9.1 REQUIRED COMPONENTS ChartsCore ViewsContext2D RenderingContext2D
   RenderingContextOpenGL2 FiltersFlowPaths IOImage ImagingCore)
 add_library(mtBenchmark STATIC mtBenchReport.cxx mtBenchPlot.cxx mtBenchRender.cxx
@@ -23,7 +25,8 @@ add_library(mtBenchmark STATIC mtBenchReport.cxx mtBenchPlot.cxx mtBenchRender.c
 target_include_directories(mtBenchmark PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 # The one-shot probe's wheel peer runs a script of this directory (pip_vtk_probe.py).
 target_compile_definitions(mtBenchmark PRIVATE MATRIXTREE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(mtBenchmark PUBLIC mtExactReference mtImageMeasures MatrixTree::Core MatrixTree::Filters
+target_link_libraries(mtBenchmark PUBLIC mtExactReference mtImageMeasures mtImageComparison
+  MatrixTree::Core MatrixTree::Filters
   VTK::CommonCore VTK::CommonDataModel VTK::CommonSystem VTK::FiltersGeneral VTK::FiltersCore
   VTK::FiltersFlowPaths VTK::IOXML VTK::IOLegacy VTK::IOGeometry VTK::IOImage VTK::ChartsCore
   VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2
@@ -39,4 +42,10 @@ else ()
 endif ()
 # The plot code includes the context headers, so its translation units register the factories.
 vtk_module_autoinit(TARGETS mtBenchmark MODULES VTK::RenderingOpenGL2
+  VTK::RenderingContextOpenGL2 VTK::InteractionStyle VTK::RenderingVolumeOpenGL2)
+
+# Beside `matrixtree` in the build tree's bin/, where `matrixtree bench` finds it.
+add_executable(matrixtree-bench mtBenchMain.cxx)
+target_link_libraries(matrixtree-bench PRIVATE mtBenchmark mtCliSupport)
+vtk_module_autoinit(TARGETS matrixtree-bench MODULES VTK::RenderingOpenGL2
   VTK::RenderingContextOpenGL2 VTK::InteractionStyle VTK::RenderingVolumeOpenGL2)

@@ -1,6 +1,6 @@
 #include "mtBenchPlot.h"
 
-#include "vtkMatrixTreeImageComparison.h"
+#include "mtImageComparison.h"
 
 #include "vtkAxis.h"
 #include "vtkChartLegend.h"
@@ -8,7 +8,6 @@
 #include "vtkContextScene.h"
 #include "vtkContextView.h"
 #include "vtkDoubleArray.h"
-#include "vtkMatrixTreeImageComparison.h"
 #include "vtkNew.h"
 #include "vtkPen.h"
 #include "vtkPlotPoints.h"
@@ -72,7 +71,7 @@ bool mtWriteScatterPlot(const std::string& file, const std::string& title,
   // Two frames: the chart lays out its axes in the first and draws the points in the second.
   view->GetRenderWindow()->Render();
   view->GetRenderWindow()->Render();
-  if (!vtkMatrixTreeImageComparison::WriteWindow(view->GetRenderWindow(), file))
+  if (!mtImageComparison::WriteWindow(view->GetRenderWindow(), file))
   {
     error = "could not write " + file;
     return false;

@@ -1647,7 +1647,7 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
   const std::string timePlaceholder = "@MINUTES@";
   md << "Regenerate (" << timePlaceholder << " here):\n\n```sh\n" << options.Command << "\n```\n\n";
   md << "Generated " << date
-     << " by `matrixtree bench`. Analysis: [benchmarks-analysis.md](benchmarks-analysis.md). "
+     << " by `matrixtree-bench`. Analysis: [benchmarks-analysis.md](benchmarks-analysis.md). "
      << "CSV: [benchmarks.csv](benchmarks.csv).\n\n";
   md << "## Machine\n\n";
   md << "- CPU:" << ReadFirstLine("/proc/cpuinfo", "model name") << ", "

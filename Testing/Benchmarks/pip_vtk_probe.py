@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """VTK's own wheel (pip install vtk) as a peer of the benchmark's one-shot probe.
 
-Run by `matrixtree bench` in its own process with the wheel's interpreter (the venv that
+Run by `matrixtree-bench` in its own process with the wheel's interpreter (the venv that
 pip_vtk_venv.sh makes, or MATRIXTREE_PIP_VTK_PYTHON):
 
     python pip_vtk_probe.py MESH.vtu POINTS.vtp THREADS

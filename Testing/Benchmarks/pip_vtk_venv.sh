@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Makes the venv that `matrixtree bench` runs VTK's wheel from (pip install vtk): the one-shot
+# Makes the venv that `matrixtree-bench` runs VTK's wheel from (pip install vtk): the one-shot
 # probe's peer in its own process. Needs a Python with venv and access to PyPI; tests and CI do
 # not use it. The bench finds it at ~/.cache/matrixtree-pip-vtk (or MATRIXTREE_PIP_VTK_PYTHON).
 set -euo pipefail

@@ -44,7 +44,8 @@ endfunction ()
 
 #------------------------------------------------------------------------------
 # bench: the whole report on tiny scenes (a smoke test of every section; figures are not checked).
-if (TARGET mtBenchmark)
+# The report is the program matrixtree-bench; `matrixtree bench` runs it (both are tested).
+if (TARGET matrixtree-bench)
   set(out "${matrixtree_cli_out}/bench-quick")
   matrixtree_add_cli_test(BenchQuickReport XVFB TIMEOUT 900
     COMMAND bench --quick --out "${out}"
@@ -62,7 +63,22 @@ if (TARGET mtBenchmark)
   matrixtree_add_cli_test(BenchMissingFile
     COMMAND bench "${matrixtree_cli_out}/no-such-mesh.vtu"
     EXIT 2 OUTPUT "no such file")
+  add_test(NAME CLI.BenchProgramBadArguments
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:matrixtree-bench>|;--points|;zero"
+      -DEXPECT_EXIT=2 "-DEXPECT_OUTPUT=matrixtree-bench: --points needs a positive integer"
+      -P "${matrixtree_check}")
+  add_test(NAME CLI.BenchProgramHelp
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:matrixtree-bench>|;--help"
+      "-DEXPECT_OUTPUT=usage: matrixtree-bench" -P "${matrixtree_check}")
+  set_tests_properties(CLI.BenchProgramBadArguments CLI.BenchProgramHelp PROPERTIES LABELS cli)
 endif ()
+# A matrixtree with no matrixtree-bench beside it (an installation): a clear error.
+set(lone "${matrixtree_cli_out}/lone")
+add_test(NAME CLI.BenchWithoutTheBenchProgram
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=sh|;-c|;mkdir -p \"$1\" && cp \"$0\" \"$1/matrixtree\" && exec \"$1/matrixtree\" bench --quick|;$<TARGET_FILE:matrixtree>|;${lone}"
+    -DEXPECT_EXIT=1 "-DEXPECT_OUTPUT=matrixtree-bench, which is not beside this matrixtree"
+    "-DFORBID_OUTPUT=report written" "-DCLEAN=${lone}" -P "${matrixtree_check}")
+set_tests_properties(CLI.BenchWithoutTheBenchProgram PROPERTIES LABELS cli)
 
 #------------------------------------------------------------------------------
 # The Python examples (Examples/Python), pvpython style, run with the Python VTK wraps for on a
@@ -178,6 +194,14 @@ matrixtree_add_mesh_test(RenderVolumeNeedsTetrahedra XVFB
   COMMAND render "${inputs}/triangle.vtk" --mode volume EXIT 2 OUTPUT "needs an unstructured grid")
 matrixtree_add_mesh_test(RenderBadOutput
   COMMAND render "${mesh}" --out picture.jpg EXIT 2 OUTPUT "--out needs a .png file")
+# The PNG writer's checks: a file that cannot be written is an error, and none is left behind.
+matrixtree_add_mesh_test(RenderWhereNoFileCanBe XVFB
+  COMMAND render "${mesh}" --mode surface --size 64x64 --out /proc/matrixtree-test.png EXIT 1
+  OUTPUT "cannot write /proc/matrixtree-test.png" FORBID "wrote")
+matrixtree_add_mesh_test(RenderIntoNoDirectory XVFB
+  COMMAND render "${mesh}" --mode surface --size 64x64
+    --out "${matrixtree_cli_out}/no-such-dir/picture.png" EXIT 1
+  OUTPUT "cannot write .*picture.png: no directory" FORBID "wrote")
 matrixtree_add_mesh_test(RenderBadArray XVFB
   COMMAND render "${mesh}" --array nope --out "${matrixtree_cli_out}/nope.png" EXIT 2
   OUTPUT "no point array 'nope'")
@@ -288,7 +312,7 @@ file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/no-icd-vendors")
 set_tests_properties(CLI.OpenCLBackendWithoutADevice PROPERTIES
   ENVIRONMENT "OCL_ICD_VENDORS=${CMAKE_CURRENT_BINARY_DIR}/no-icd-vendors")
 
-if (TARGET mtBenchmark)
+if (TARGET matrixtree-bench)
   matrixtree_add_cli_test(BenchUnreadableFile
     COMMAND bench "${inputs}/garbage.vtu" EXIT 1 OUTPUT "cannot read .*garbage.vtu")
 endif ()

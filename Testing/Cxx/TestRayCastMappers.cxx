@@ -4,6 +4,7 @@
 // actors; the exact volume mode against vtkUnstructuredGridVolumeRayCastMapper (Bunyk, with
 // VTK's linear ray integrator) within a stated RMSE and the fixed-step mode converging to it;
 // rebuilds only on change; clear errors; progress and abort.
+#include "mtImageComparison.h"
 #include "mtImageMeasures.h"
 #include "mtTestSupport.h"
 
@@ -20,7 +21,6 @@
 #include "vtkHexahedron.h"
 #include "vtkImageData.h"
 #include "vtkLight.h"
-#include "vtkMatrixTreeImageComparison.h"
 #include "vtkMatrixTreeLocator.h"
 #include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkMatrixTreeSurfaceRayCastMapper.h"
@@ -143,12 +143,12 @@ Agreement Compare(
 // Keeps a picture of the window in the test output directory, for looking at a failure.
 void Save(vtkRenderWindow* window, const std::string& name)
 {
-  vtkMatrixTreeImageComparison::WriteWindow(window, mt::test::OutputDirectory() + "/" + name);
+  mtImageComparison::WriteWindow(window, mt::test::OutputDirectory() + "/" + name);
 }
 
-vtkNew<vtkMatrixTreeImageComparison> Comparison(const std::string& baseline)
+vtkNew<mtImageComparison> Comparison(const std::string& baseline)
 {
-  vtkNew<vtkMatrixTreeImageComparison> comparison;
+  vtkNew<mtImageComparison> comparison;
   comparison->SetBaselineFileName((mt::test::BaselineDirectory() + "/" + baseline).c_str());
   comparison->SetOutputDirectory(mt::test::OutputDirectory().c_str());
   return comparison;

@@ -1,13 +1,13 @@
 // The image-test harness that the ray-cast mappers drop into: the default scene's surface,
 // rendered offscreen through VTK's own mapper under Xvfb, matches the committed baseline; and
 // the comparison is able to fail (a changed picture, a missing baseline, a wrong size).
+#include "mtImageComparison.h"
 #include "mtTestSupport.h"
 
 #include "vtkActor.h"
 #include "vtkCamera.h"
 #include "vtkDataSetSurfaceFilter.h"
 #include "vtkImageData.h"
-#include "vtkMatrixTreeImageComparison.h"
 #include "vtkMatrixTreeTetSceneSource.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
@@ -58,9 +58,9 @@ struct DefaultSceneView
   }
 };
 
-vtkNew<vtkMatrixTreeImageComparison> Comparison(const std::string& baseline)
+vtkNew<mtImageComparison> Comparison(const std::string& baseline)
 {
-  vtkNew<vtkMatrixTreeImageComparison> comparison;
+  vtkNew<mtImageComparison> comparison;
   comparison->SetBaselineFileName((mt::test::BaselineDirectory() + "/" + baseline).c_str());
   comparison->SetOutputDirectory(mt::test::OutputDirectory().c_str());
   return comparison;

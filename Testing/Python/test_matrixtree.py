@@ -10,12 +10,13 @@ from vtkmodules.util import numpy_support
 from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.vtkFiltersCore import vtkCleanPolyData, vtkTriangleFilter
 from vtkmodules.vtkFiltersSources import vtkCubeSource
-from vtkmodules.vtkIOImage import vtkPNGWriter
+from vtkmodules.vtkIOImage import vtkPNGReader, vtkPNGWriter
+from vtkmodules.vtkImagingCore import vtkImageDifference
 
 import matrixtree
-from matrixtree import (vtkMatrixTreeImageComparison, vtkMatrixTreeOpenCLContext,
+from matrixtree import (vtkMatrixTreeOpenCLContext, vtkMatrixTreeSurfaceRayCastMapper,
                         vtkMatrixTreeSurfaceSceneSource, vtkMatrixTreeTetSceneSource,
-                        vtkTetGenMesher)
+                        vtkMatrixTreeVolumeRayCastMapper, vtkTetGenMesher)
 
 OUTPUT = os.environ.get("MATRIXTREE_TEST_OUTPUT_DIR", ".")
 
@@ -127,9 +128,19 @@ class RenderingTest(unittest.TestCase):
         image.GetPointData().SetScalars(array)
         return image
 
-    def test_image_comparison_passes_equal_and_fails_different_images(self):
+    def test_mappers_are_vtk_mappers_and_the_test_harness_is_not_shipped(self):
+        self.assertTrue(vtkMatrixTreeSurfaceRayCastMapper().IsA("vtkPolyDataMapper"))
+        self.assertTrue(
+            vtkMatrixTreeVolumeRayCastMapper().IsA("vtkUnstructuredGridVolumeMapper"))
+        # The regression-image harness is test support (Testing/Cxx/mtImageComparison).
+        self.assertFalse(hasattr(matrixtree, "vtkMatrixTreeImageComparison"))
+
+    def test_image_difference_passes_equal_and_fails_different_images(self):
+        # The measure the C++ image tests use (mtImageComparison): vtkImageDifference's
+        # thresholded error against a baseline PNG, at most 10 (VTK's own threshold) to pass.
         # A smooth picture, as renders are (vtkImageDifference tolerates small shifts and
         # averages neighbourhoods, so pixel noise would not be a fair test).
+        threshold = 10.0
         y, x = np.mgrid[0:64, 0:80]
         values = np.stack([x * 3, y * 4, np.full_like(x, 60)], axis=-1).astype(np.uint8)
         baseline_file = os.path.join(OUTPUT, "python_baseline.png")
@@ -137,18 +148,24 @@ class RenderingTest(unittest.TestCase):
         writer.SetFileName(baseline_file)
         writer.SetInputData(self.image(values))
         writer.Write()
+        self.assertEqual(writer.GetErrorCode(), 0)
+        reader = vtkPNGReader()
+        reader.SetFileName(baseline_file)
+        reader.Update()
+        baseline = reader.GetOutput()
 
-        comparison = vtkMatrixTreeImageComparison()
-        comparison.SetBaselineFileName(baseline_file)
-        comparison.SetOutputDirectory(OUTPUT)
-        self.assertTrue(comparison.CompareImage(self.image(values)), comparison.GetLastMessage())
-        self.assertEqual(comparison.GetLastError(), 0.0)
+        def thresholded_error(values):
+            difference = vtkImageDifference()
+            difference.SetInputData(self.image(values))
+            difference.SetImageData(baseline)
+            difference.Update()
+            return difference.GetThresholdedError()
+
+        self.assertEqual(thresholded_error(values), 0.0)
 
         changed = values.copy()
         changed[10:40, 20:50] = (255, 0, 255)  # a patch of another colour
-        self.assertFalse(comparison.CompareImage(self.image(changed)))
-        self.assertGreater(comparison.GetLastError(), comparison.GetThreshold())
-
+        self.assertGreater(thresholded_error(changed), threshold)
 
 if __name__ == "__main__":
     unittest.main()

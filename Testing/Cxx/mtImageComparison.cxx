@@ -1,4 +1,4 @@
-#include "vtkMatrixTreeImageComparison.h"
+#include "mtImageComparison.h"
 
 #include "vtkImageData.h"
 #include "vtkImageDifference.h"
@@ -14,10 +14,10 @@
 #include <cstdlib>
 #include <sstream>
 
-vtkStandardNewMacro(vtkMatrixTreeImageComparison);
+vtkStandardNewMacro(mtImageComparison);
 
 //------------------------------------------------------------------------------
-void vtkMatrixTreeImageComparison::CaptureWindow(vtkRenderWindow* window, vtkImageData* image)
+void mtImageComparison::CaptureWindow(vtkRenderWindow* window, vtkImageData* image)
 {
   vtkNew<vtkWindowToImageFilter> capture;
   capture->SetInput(window);
@@ -29,7 +29,7 @@ void vtkMatrixTreeImageComparison::CaptureWindow(vtkRenderWindow* window, vtkIma
 }
 
 //------------------------------------------------------------------------------
-bool vtkMatrixTreeImageComparison::CompareWindow(vtkRenderWindow* window)
+bool mtImageComparison::CompareWindow(vtkRenderWindow* window)
 {
   if (!window)
   {
@@ -38,12 +38,12 @@ bool vtkMatrixTreeImageComparison::CompareWindow(vtkRenderWindow* window)
   }
   window->Render();
   vtkNew<vtkImageData> image;
-  vtkMatrixTreeImageComparison::CaptureWindow(window, image);
+  mtImageComparison::CaptureWindow(window, image);
   return this->CompareImage(image);
 }
 
 //------------------------------------------------------------------------------
-bool vtkMatrixTreeImageComparison::WriteImage(vtkImageData* image, const std::string& fileName)
+bool mtImageComparison::WriteImage(vtkImageData* image, const std::string& fileName)
 {
   vtkNew<vtkPNGWriter> writer;
   writer->SetFileName(fileName.c_str());
@@ -53,15 +53,15 @@ bool vtkMatrixTreeImageComparison::WriteImage(vtkImageData* image, const std::st
 }
 
 //------------------------------------------------------------------------------
-bool vtkMatrixTreeImageComparison::WriteWindow(vtkRenderWindow* window, const std::string& fileName)
+bool mtImageComparison::WriteWindow(vtkRenderWindow* window, const std::string& fileName)
 {
   vtkNew<vtkImageData> image;
-  vtkMatrixTreeImageComparison::CaptureWindow(window, image);
-  return vtkMatrixTreeImageComparison::WriteImage(image, fileName);
+  mtImageComparison::CaptureWindow(window, image);
+  return mtImageComparison::WriteImage(image, fileName);
 }
 
 //------------------------------------------------------------------------------
-bool vtkMatrixTreeImageComparison::CompareImage(vtkImageData* input)
+bool mtImageComparison::CompareImage(vtkImageData* input)
 {
   this->LastError = -1.0;
   if (!input || input->GetNumberOfPoints() == 0)
@@ -167,7 +167,7 @@ bool vtkMatrixTreeImageComparison::CompareImage(vtkImageData* input)
 }
 
 //------------------------------------------------------------------------------
-void vtkMatrixTreeImageComparison::PrintSelf(ostream& os, vtkIndent indent)
+void mtImageComparison::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Baseline File Name: "

@@ -1,5 +1,5 @@
 /**
- * @class   vtkMatrixTreeImageComparison
+ * @class   mtImageComparison
  * @brief   Regression-image harness: compares a rendered window with a committed baseline.
  *
  * Captures the color buffer of a render window (vtkWindowToImageFilter, RGB, back buffer) and
@@ -14,11 +14,12 @@
  *
  * Rendering tests run under `xvfb-run` in a Release build (VTK 9.1 is X-only here and Mesa traps
  * floating-point exceptions in Debug builds).
+ *
+ * Test support (the library mtImageComparison of Testing/): neither installed nor wrapped.
  */
-#ifndef vtkMatrixTreeImageComparison_h
-#define vtkMatrixTreeImageComparison_h
+#ifndef mtImageComparison_h
+#define mtImageComparison_h
 
-#include "vtkMatrixTreeRenderingModule.h" // for export macro
 #include "vtkObject.h"
 
 #include <string> // for std::string
@@ -26,11 +27,11 @@
 class vtkImageData;
 class vtkRenderWindow;
 
-class VTKMATRIXTREERENDERING_EXPORT vtkMatrixTreeImageComparison : public vtkObject
+class mtImageComparison : public vtkObject
 {
 public:
-  static vtkMatrixTreeImageComparison* New();
-  vtkTypeMacro(vtkMatrixTreeImageComparison, vtkObject);
+  static mtImageComparison* New();
+  vtkTypeMacro(mtImageComparison, vtkObject);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
@@ -73,12 +74,12 @@ public:
   const char* GetLastMessage() const { return this->LastMessage.c_str(); }
 
 protected:
-  vtkMatrixTreeImageComparison() = default;
-  ~vtkMatrixTreeImageComparison() override = default;
+  mtImageComparison() = default;
+  ~mtImageComparison() override = default;
 
 private:
-  vtkMatrixTreeImageComparison(const vtkMatrixTreeImageComparison&) = delete;
-  void operator=(const vtkMatrixTreeImageComparison&) = delete;
+  mtImageComparison(const mtImageComparison&) = delete;
+  void operator=(const mtImageComparison&) = delete;
 
   std::string BaselineFileName;
   std::string OutputDirectory = ".";
