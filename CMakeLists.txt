@@ -39,7 +39,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(TetGen REQUIRED) # cmake/FindTetGen.cmake
 
 # Compile every file that includes the shared host/device headers without contracting a*b+c into
-# fma: the OpenCL side disables contraction too, so both sides round the same way (DESIGN 4).
+# fma: the OpenCL side disables contraction too, so both sides round the same way (docs/design.md section 4).
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 
 # Sanitized builds (./quickstart.sh test builds build-asan and build-tsan with these): every
