@@ -1,12 +1,6 @@
 cmake_minimum_required(VERSION 3.16)
 
-# Dropped into a VTK source tree as a remote module, VTK's own module build adds this directory
-# for the umbrella module MatrixTree::MatrixTree; the three real modules are found by VTK's scan.
-if (NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR AND COMMAND vtk_module_add_module)
-  vtk_module_add_module(MatrixTree::MatrixTree HEADER_ONLY)
-  return ()
-endif ()
-
+# A standalone build against an installed VTK (not a VTK remote module: nothing tests that).
 # VTK's MPI target needs the C language.
 project(MatrixTree VERSION 0.1.0 LANGUAGES C CXX)
 
@@ -70,9 +64,7 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 #------------------------------------------------------------------------------
 # The VTK modules: MatrixTree::Core (Module/), MatrixTree::Filters (Filters/),
-# MatrixTree::Rendering (Rendering/). The umbrella MatrixTree::MatrixTree is described by the
-# root vtk.module; a standalone build cannot add the top directory as a module subdirectory, so
-# it becomes an interface target over the DEPENDS that file lists.
+# MatrixTree::Rendering (Rendering/), and the umbrella MatrixTree::MatrixTree over the three.
 set(BUILD_SHARED_LIBS ON) # vtk_module_build of VTK 9.1 has no argument for it
 set(matrixtree_cmake_destination "${CMAKE_INSTALL_LIBDIR}/cmake/MatrixTree")
 
@@ -93,23 +85,9 @@ vtk_module_build(
   VERSION "${PROJECT_VERSION}"
   SOVERSION "${PROJECT_VERSION_MAJOR}")
 
-file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/vtk.module" matrixtree_umbrella_lines)
-set(matrixtree_umbrella_depends)
-set(matrixtree_in_depends OFF)
-foreach (line IN LISTS matrixtree_umbrella_lines)
-  string(STRIP "${line}" line)
-  if (line MATCHES "^[A-Z_]+$")
-    set(matrixtree_in_depends OFF)
-    if (line STREQUAL "DEPENDS")
-      set(matrixtree_in_depends ON)
-    endif ()
-  elseif (matrixtree_in_depends AND line)
-    list(APPEND matrixtree_umbrella_depends "${line}")
-  endif ()
-endforeach ()
 add_library(MatrixTree INTERFACE)
 add_library(MatrixTree::MatrixTree ALIAS MatrixTree)
-target_link_libraries(MatrixTree INTERFACE ${matrixtree_umbrella_depends})
+target_link_libraries(MatrixTree INTERFACE MatrixTree::Core MatrixTree::Filters MatrixTree::Rendering)
 install(TARGETS MatrixTree EXPORT MatrixTree)
 
 #------------------------------------------------------------------------------
@@ -154,10 +132,10 @@ configure_package_config_file(cmake/MatrixTreeConfig.cmake.in
   INSTALL_DESTINATION "${matrixtree_cmake_destination}")
 write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/MatrixTreeConfigVersion.cmake"
   COMPATIBILITY SameMinorVersion)
+# TetGen, Eigen and GMP are private to the shared libraries: their Find modules stay here.
 install(FILES
   "${CMAKE_CURRENT_BINARY_DIR}/MatrixTreeConfig.cmake"
   "${CMAKE_CURRENT_BINARY_DIR}/MatrixTreeConfigVersion.cmake"
-  cmake/FindTetGen.cmake
   DESTINATION "${matrixtree_cmake_destination}")
 
 #------------------------------------------------------------------------------

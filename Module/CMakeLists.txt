@@ -1,7 +1,11 @@
 include(MatrixTreeEmbed)
 
+# OpenCL is public (the tests and benchmarks of this repository use mtOpenCL.h); Eigen, TetGen
+# (libtet's exact predicates) and GMP are private to the shared library: not needed downstream.
 vtk_module_find_package(PACKAGE OpenCL)
-find_package(GMP REQUIRED) # cmake/FindGMP.cmake; private to Core, not exported
+vtk_module_find_package(PRIVATE CONFIG_MODE PACKAGE Eigen3)
+vtk_module_find_package(PRIVATE PACKAGE TetGen) # cmake/FindTetGen.cmake
+find_package(GMP REQUIRED) # cmake/FindGMP.cmake
 
 set(classes
   vtkMatrixTreeLocator
@@ -30,15 +34,14 @@ set(embedded_headers)
 matrixtree_embed_sources(embedded_sources embedded_headers ${shared_kernel_headers} ${kernels})
 
 vtk_module_add_module(MatrixTree::Core
-  HEADER_DIRECTORIES
   CLASSES ${classes}
   SOURCES mtOpenCL.cxx mtOpenCLPrimitives.cxx mtExactPredicates.cxx mtMatrixTree.cxx
     mtMatrixTreeBuilder.cxx mtHostPrimitives.cxx mtMeshCheck.cxx mtTetGenTerminate.cxx
     ${embedded_sources}
-  NOWRAP_HEADERS mtOpenCL.h mtOpenCLPrimitives.h mtShared.h mtExactPredicates.h mtMatrixTree.h
+  # Internal headers: no public header includes them, so none is installed.
+  PRIVATE_HEADERS mtOpenCL.h mtOpenCLPrimitives.h mtShared.h mtExactPredicates.h mtMatrixTree.h
     mtMatrixTreeBuilder.h mtHostPrimitives.h mtMeshCheck.h
-    ${shared_kernel_headers}
-  PRIVATE_HEADERS ${embedded_headers})
+    ${shared_kernel_headers} ${embedded_headers})
 vtk_module_link(MatrixTree::Core
   PUBLIC OpenCL::OpenCL
   PRIVATE Eigen3::Eigen TetGen::TetGen GMP::GMP)
