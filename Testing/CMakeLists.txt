@@ -196,6 +196,10 @@ add_test(NAME Downstream.Build
   COMMAND "${CMAKE_COMMAND}" --build "${CMAKE_BINARY_DIR}/Testing/downstream-build")
 add_test(NAME Downstream.Run
   COMMAND "${CMAKE_BINARY_DIR}/Testing/downstream-build/mtDownstream")
+# What is installed: public headers, the matrixtree program, nothing from Testing/.
+add_test(NAME Downstream.InstallsTheProductOnly
+  COMMAND "${CMAKE_COMMAND}" "-DPREFIX=${downstream_prefix}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/Downstream/mtCheckInstall.cmake")
 add_test(NAME Downstream.PythonFromInstall
   COMMAND "${Python3_EXECUTABLE}" -c
     "import matrixtree, sys; m = matrixtree.vtkTetGenMesher(); sys.exit(0 if m.GetQualityMeshing() else 1)")
@@ -207,6 +211,8 @@ set_tests_properties(Downstream.Configure PROPERTIES
 set_tests_properties(Downstream.Build PROPERTIES
   FIXTURES_REQUIRED downstream_configured FIXTURES_SETUP downstream_built)
 set_tests_properties(Downstream.Run PROPERTIES FIXTURES_REQUIRED downstream_built)
-set_tests_properties(Downstream.PythonFromInstall PROPERTIES FIXTURES_REQUIRED downstream_installed)
+set_tests_properties(Downstream.PythonFromInstall Downstream.InstallsTheProductOnly PROPERTIES
+  FIXTURES_REQUIRED downstream_installed)
 set_tests_properties(Downstream.Install Downstream.Configure Downstream.Build Downstream.Run
-  Downstream.PythonFromInstall PROPERTIES LABELS downstream RESOURCE_LOCK downstream)
+  Downstream.PythonFromInstall Downstream.InstallsTheProductOnly PROPERTIES
+  LABELS downstream RESOURCE_LOCK downstream)
