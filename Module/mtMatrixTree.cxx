@@ -1,5 +1,7 @@
 #include "mtMatrixTree.h"
 
+#include "mtMatrixTreeDevice.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -146,21 +148,74 @@ void mtMatrixTreeLayout(
 }
 
 //------------------------------------------------------------------------------
-mt::f64::mtTreeView mtMatrixTree::View() const
+template <class View, class LevelTable>
+View mtMatrixTree::MakeView(const LevelTable* levels) const
 {
-  mt::f64::mtTreeView view;
-  view.Levels = this->Levels.data();
-  view.Directory = this->Directory.data();
-  view.Tables = this->Tables.data();
-  view.Nodes = this->Nodes.data();
-  view.Splits = this->Splits.data();
-  view.LeafStart = this->LeafStart.data();
-  view.LeafItems = this->LeafItems.data();
+  this->EnsureOnHost();
+  View view;
+#define MT_VIEW_OF_HOST_LEVELS(Name, Type, argument) view.Name = levels;
+#define MT_VIEW_OF_HOST_BUFFER(Name, Type, argument) view.Name = this->Name.data();
+  MT_TREE_BUFFERS(MT_VIEW_OF_HOST_LEVELS, MT_VIEW_OF_HOST_BUFFER)
+#undef MT_VIEW_OF_HOST_LEVELS
+#undef MT_VIEW_OF_HOST_BUFFER
   view.NumberOfLevels = this->GetNumberOfLevels();
   view.Kind = this->Kind;
   view.BlockBits = this->BlockBits;
   view.SuperBits = this->SuperBits;
   return view;
+}
+
+mt::f64::mtTreeView mtMatrixTree::View() const
+{
+  return this->MakeView<mt::f64::mtTreeView>(this->Levels.data());
+}
+
+mt::f32::mtTreeView mtMatrixTree::ViewFloat() const
+{
+  return this->MakeView<mt::f32::mtTreeView>(this->FloatLevels.data());
+}
+
+//------------------------------------------------------------------------------
+void mtMatrixTree::SetDeviceCopy(std::shared_ptr<mtMatrixTreeDevice> copy, bool hostIsCurrent)
+{
+  std::lock_guard<std::mutex> lock(this->Sync.Mutex);
+  this->DeviceCopy = std::move(copy);
+  this->Sync.HostIsCurrent = hostIsCurrent || !this->DeviceCopy;
+}
+
+void mtMatrixTree::EnsureOnHost() const
+{
+  if (this->Sync.HostIsCurrent.load())
+  {
+    return;
+  }
+  std::lock_guard<std::mutex> lock(this->Sync.Mutex);
+  if (!this->Sync.HostIsCurrent.load())
+  {
+    // The host arrays are a cache of the device copy: filling them changes no observable state.
+    this->DeviceCopy->Download(const_cast<mtMatrixTree&>(*this));
+    ++this->Sync.Transfers;
+    this->Sync.HostIsCurrent = true;
+  }
+}
+
+//------------------------------------------------------------------------------
+std::size_t mtMatrixTree::GetNumberOfLeaves() const
+{
+  this->EnsureOnHost();
+  return this->LeafStart.empty() ? 0 : this->LeafStart.size() - 1;
+}
+
+std::size_t mtMatrixTree::GetNumberOfLeafItems() const
+{
+  this->EnsureOnHost();
+  return this->LeafItems.size();
+}
+
+std::size_t mtMatrixTree::GetNumberOfBlocks() const
+{
+  this->EnsureOnHost();
+  return this->Nodes.size() >> (3 * this->BlockBits);
 }
 
 //------------------------------------------------------------------------------
@@ -189,26 +244,9 @@ void mtMatrixTree::UpdateFloatCopies()
 }
 
 //------------------------------------------------------------------------------
-mt::f32::mtTreeView mtMatrixTree::ViewFloat() const
-{
-  mt::f32::mtTreeView view;
-  view.Levels = this->FloatLevels.data();
-  view.Directory = this->Directory.data();
-  view.Tables = this->Tables.data();
-  view.Nodes = this->Nodes.data();
-  view.Splits = this->Splits.data();
-  view.LeafStart = this->LeafStart.data();
-  view.LeafItems = this->LeafItems.data();
-  view.NumberOfLevels = this->GetNumberOfLevels();
-  view.Kind = this->Kind;
-  view.BlockBits = this->BlockBits;
-  view.SuperBits = this->SuperBits;
-  return view;
-}
-
-//------------------------------------------------------------------------------
 std::size_t mtMatrixTree::GetNumberOfNodes() const
 {
+  this->EnsureOnHost();
   return static_cast<std::size_t>(std::count_if(
     this->Nodes.begin(), this->Nodes.end(), [](mt_i32 e) { return e != MT_NODE_ABSENT; }));
 }
@@ -216,15 +254,18 @@ std::size_t mtMatrixTree::GetNumberOfNodes() const
 //------------------------------------------------------------------------------
 std::size_t mtMatrixTree::GetMemorySize() const
 {
-  return sizeof(Level) * this->Levels.size() + sizeof(mt_i32) * this->Directory.size() +
-    sizeof(mt_i32) * this->Tables.size() + sizeof(mt_i32) * this->Nodes.size() +
-    sizeof(float) * this->Splits.size() + sizeof(mt_i32) * this->LeafStart.size() +
-    sizeof(mt_i32) * this->LeafItems.size();
+  this->EnsureOnHost();
+  std::size_t bytes = 0;
+#define MT_HOST_BUFFER_BYTES(Name, Type, argument) bytes += sizeof(Type) * this->Name.size();
+  MT_TREE_BUFFERS(MT_HOST_BUFFER_BYTES, MT_HOST_BUFFER_BYTES)
+#undef MT_HOST_BUFFER_BYTES
+  return bytes;
 }
 
 //------------------------------------------------------------------------------
 std::size_t mtMatrixTree::GetDenseIndirectionMemorySize() const
 {
+  this->EnsureOnHost();
   std::size_t dense = 0;
   for (const Level& level : this->Levels)
   {
@@ -241,13 +282,14 @@ std::size_t mtMatrixTree::GetPointerTreeMemorySize() const
   // A conventional node: child pointers (8 for octrees, 2 for kd-trees), an item offset and
   // count (two 32-bit ints), a split (one float) for kd-trees; 64-bit pointers.
   const std::size_t node = this->Kind == MT_OCTREE ? 8 * 8 + 8 : 2 * 8 + 8 + 4;
-  return node * this->GetNumberOfNodes() + sizeof(mt_i32) * this->LeafItems.size();
+  return node * this->GetNumberOfNodes() + sizeof(mt_i32) * this->GetNumberOfLeafItems();
 }
 
 //------------------------------------------------------------------------------
 void mtMatrixTree::VisitNodes(
   int level, const std::function<void(int, const mt_i32[3], mt_i32, mt_i32)>& visit) const
 {
+  this->EnsureOnHost();
   const Level& L = this->Levels[level];
   const int b = this->BlockBits;
   const int s = this->SuperBits;
@@ -353,14 +395,12 @@ mt::f64::mtBounds mtMatrixTree::NodeBounds(int level, const mt_i32 ijk[3]) const
 //------------------------------------------------------------------------------
 void mtMatrixTree::Clear()
 {
-  this->Levels.clear();
-  this->Directory.clear();
-  this->Tables.clear();
-  this->Nodes.clear();
-  this->Splits.clear();
-  this->LeafStart.clear();
-  this->LeafItems.clear();
+#define MT_CLEAR_HOST_BUFFER(Name, Type, argument) this->Name.clear();
+  MT_TREE_BUFFERS(MT_CLEAR_HOST_BUFFER, MT_CLEAR_HOST_BUFFER)
+#undef MT_CLEAR_HOST_BUFFER
   this->FloatLevels.clear();
+  this->SetDeviceCopy(nullptr, true);
+  this->Sync.Transfers = 0;
   this->NumberOfPrimitives = 0;
   this->Times = mtBuildTimes();
 }
@@ -372,7 +412,7 @@ std::string mtMatrixTree::Describe() const
   std::ostringstream os;
   os << kinds[std::max(0, std::min(2, this->Kind))] << ", height " << this->GetHeight() << ", "
      << this->GetNumberOfNodes() << " nodes, " << this->GetNumberOfLeaves() << " leaves, "
-     << this->GetNumberOfBlocks() << " blocks, " << this->LeafItems.size() << " leaf items, "
+     << this->GetNumberOfBlocks() << " blocks, " << this->GetNumberOfLeafItems() << " leaf items, "
      << this->GetMemorySize() << " bytes";
   return os.str();
 }

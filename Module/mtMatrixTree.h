@@ -20,10 +20,15 @@
 #include "vtkMatrixTreeCoreModule.h" // for export macro
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
+
+class mtMatrixTreeDevice;
 
 /** How a tree is built. Zero for LeafBudget, MaxHeight or Margin means "choose from the input". */
 struct mtMatrixTreeSettings
@@ -36,6 +41,9 @@ struct mtMatrixTreeSettings
   int MaxTopDirectoryEntries = 1 << 15; // a larger top directory becomes sparse in turn
   double Margin = 0.0;      // triangles: node boxes are enlarged by this many cells (0: automatic)
   bool FloatQueries = true; // triangles: the margin also covers float local coordinates of rays
+  // An OpenCL build leaves the tree on the device (no download; mtMatrixTree::GetDeviceCopy).
+  // Its buffers are the builder's working memory: the builder's next build reuses them.
+  bool LeaveOnDevice = false;
 };
 
 /** Seconds per build step (the poster's breakdown), summed over levels. */
@@ -69,34 +77,66 @@ public:
   //@}
 
   //@{
-  /** The buffers (see mtSharedTree.h). */
-  std::vector<Level> Levels;
-  std::vector<mt_i32> Directory;
-  std::vector<mt_i32> Tables;
-  std::vector<mt_i32> Nodes;
-  std::vector<float> Splits; // general kd-trees: parallel to Nodes
-  std::vector<mt_i32> LeafStart;
-  std::vector<mt_i32> LeafItems;
+  /** The buffers, one std::vector per entry of MT_TREE_BUFFERS (mtSharedTree.h): Levels,
+   * Directory, Tables, Nodes, Splits (general kd-trees: parallel to Nodes), LeafStart,
+   * LeafItems. Levels is always on the host; the others may be on the device only (after an
+   * OpenCL build with LeaveOnDevice) until EnsureOnHost() brings them here. */
+  using mtTreeLevel = Level;
+#define MT_HOST_BUFFER(Name, Type, argument) std::vector<Type> Name;
+  MT_TREE_BUFFERS(MT_HOST_BUFFER, MT_HOST_BUFFER)
+#undef MT_HOST_BUFFER
   //@}
 
   mtBuildTimes Times;
 
   /** The host view of the buffers, in double or in float (levels and splits converted by
-   * UpdateFloatCopies, which the builder calls; views are read-only and thread safe). */
+   * UpdateFloatCopies, which the builder calls; views are read-only and thread safe). Both make
+   * sure the buffers are on the host first. */
   mt::f64::mtTreeView View() const;
   mt::f32::mtTreeView ViewFloat() const;
   void UpdateFloatCopies();
-  const std::vector<mt::f32::mtTreeLevel>& GetFloatLevels() const { return this->FloatLevels; }
-
-  int GetNumberOfLevels() const { return static_cast<int>(this->Levels.size()); }
-  int GetHeight() const { return this->GetNumberOfLevels() - 1; }
-  std::size_t GetNumberOfLeaves() const
+  const std::vector<mt::f32::mtTreeLevel>& GetFloatLevels() const
   {
-    return this->LeafStart.empty() ? 0 : this->LeafStart.size() - 1;
+    return this->FloatLevels;
   }
+
+  //@{
+  /** The copy of the tree on an OpenCL device, if there is one: left there by an OpenCL build
+   * (then the host arrays stay empty until EnsureOnHost), or uploaded for device queries
+   * (SetDeviceCopy). Cleared with the tree. */
+  const std::shared_ptr<mtMatrixTreeDevice>& GetDeviceCopy() const
+  {
+    return this->DeviceCopy;
+  }
+  void SetDeviceCopy(std::shared_ptr<mtMatrixTreeDevice> copy, bool hostIsCurrent);
+  /** Downloads the buffers from the device copy if the host has not got them yet (once; thread
+   * safe). Every host reader of the buffers calls it, through View() or directly. */
+  void EnsureOnHost() const;
+  /** Whole-tree copies between host and device since the tree was built (or cleared): uploads
+   * for device queries and downloads for host ones. */
+  int GetNumberOfTransfers() const
+  {
+    return this->Sync.Transfers.load();
+  }
+  void CountTransfer()
+  {
+    ++this->Sync.Transfers;
+  }
+  //@}
+
+  int GetNumberOfLevels() const
+  {
+    return static_cast<int>(this->Levels.size());
+  }
+  int GetHeight() const
+  {
+    return this->GetNumberOfLevels() - 1;
+  }
+  std::size_t GetNumberOfLeaves() const;
+  std::size_t GetNumberOfLeafItems() const;
   /** Existing nodes (inner and leaves), counted from the node blocks. */
   std::size_t GetNumberOfNodes() const;
-  std::size_t GetNumberOfBlocks() const { return this->Nodes.size() >> (3 * this->BlockBits); }
+  std::size_t GetNumberOfBlocks() const;
 
   /** Bytes of the structure's buffers, exactly. */
   std::size_t GetMemorySize() const;
@@ -132,7 +172,32 @@ public:
   std::string Describe() const;
 
 private:
+  template <class View, class LevelTable>
+  View MakeView(const LevelTable* levels) const;
+
   std::vector<mt::f32::mtTreeLevel> FloatLevels; // for ViewFloat()
+  std::shared_ptr<mtMatrixTreeDevice> DeviceCopy;
+  // Whether the host arrays hold the tree (else only DeviceCopy does), under its own lock; a
+  // copy of the tree gets a lock of its own.
+  struct SyncState
+  {
+    std::mutex Mutex;
+    std::atomic<bool> HostIsCurrent{ true };
+    std::atomic<int> Transfers{ 0 };
+    SyncState() = default;
+    SyncState(const SyncState& other)
+      : HostIsCurrent(other.HostIsCurrent.load())
+      , Transfers(other.Transfers.load())
+    {
+    }
+    SyncState& operator=(const SyncState& other)
+    {
+      this->HostIsCurrent = other.HostIsCurrent.load();
+      this->Transfers = other.Transfers.load();
+      return *this;
+    }
+  };
+  mutable SyncState Sync;
 };
 
 //------------------------------------------------------------------------------

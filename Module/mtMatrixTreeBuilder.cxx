@@ -46,6 +46,7 @@
 
 #include "mtBuildSource.h"
 #include "mtHostPrimitives.h"
+#include "mtMatrixTreeDevice.h"
 #include "mtOpenCL.h"
 #include "mtOpenCLPrimitives.h"
 
@@ -430,6 +431,18 @@ public:
   }
 
   void Finish() { this->Device.Queue().finish(); }
+
+  // The first n items of `from` into `to` from item `offset` on, on the device.
+  template <typename T>
+  void CopyInto(const Array<T>& from, std::size_t n, const cl::Buffer& to, std::size_t offset)
+  {
+    if (n > 0)
+    {
+      this->Device.Queue().enqueueCopyBuffer(from.Buffer, to, 0, sizeof(T) * offset, sizeof(T) * n);
+    }
+  }
+
+  mtOpenCLDevice& GetDevice() { return this->Device; }
 
   int Allocations = 0;
 
@@ -908,7 +921,34 @@ private:
     this->TotalTables += tables;
   }
 
-  // The per-level arrays, one after the other, into the tree.
+  // How many items of tree buffer `buffer` (its MT_TREE_BUFFERS argument name: the passes write
+  // level l's part as "out.<buffer>" l) level l has.
+  std::size_t LevelPart(const std::string& buffer, int l) const
+  {
+    const std::size_t entries = this->LevelBlocks[l] << (3 * this->Tree.BlockBits);
+    if (buffer == "directory")
+    {
+      return this->LevelTop[l];
+    }
+    if (buffer == "tables")
+    {
+      return this->LevelTables[l] << (3 * this->Tree.SuperBits);
+    }
+    if (buffer == "nodes")
+    {
+      return entries;
+    }
+    if (buffer == "splits")
+    {
+      return this->Tree.Kind == MT_GENERAL_KD_TREE ? entries : 0;
+    }
+    return buffer == "leafStart" ? this->LevelLeaves[l] : this->LevelItems[l];
+  }
+
+  // The per-level parts of every tree buffer, one after the other: downloaded into the tree's
+  // host arrays, or (LeaveOnDevice) copied on the device into the buffers of a device copy of
+  // the tree, which the tree keeps (its host arrays stay empty until a host query needs them:
+  // mtMatrixTree::EnsureOnHost). LeafStart ends with the total of leaf items.
   void Finalize(int levels)
   {
     const auto t0 = Clock::now();
@@ -918,38 +958,72 @@ private:
     {
       this->Tree.Levels.back().SplitAxis = -1;
     }
-    std::vector<mt_i32> buffer;
-    std::vector<float> floats;
+    this->Tree.UpdateFloatCopies();
+    const mt_i32 items = static_cast<mt_i32>(this->TotalItems);
+    if constexpr (std::is_same<Executor, DeviceExecutor>::value)
+    {
+      if (this->Settings.LeaveOnDevice)
+      {
+        auto copy = std::make_shared<mtMatrixTreeDevice>();
+        copy->Device = &this->X.GetDevice();
+#define MT_GATHER_ON_DEVICE(Name, Type, argument)                                                  \
+  copy->Name = this->GatherOnDevice<Type>(#argument, levels, copy->Name##Count);
+        MT_TREE_BUFFERS(MT_TREE_SKIP, MT_GATHER_ON_DEVICE)
+#undef MT_GATHER_ON_DEVICE
+        this->X.GetDevice().Queue().enqueueWriteBuffer(copy->LeafStart, CL_TRUE,
+          sizeof(mt_i32) * (copy->LeafStartCount - 1), sizeof(mt_i32), &items);
+        copy->WriteLevels(this->Tree);
+        this->Tree.SetDeviceCopy(std::move(copy), false);
+        this->Tree.Times.Download = 0.0;
+        return;
+      }
+    }
+#define MT_GATHER_ON_HOST(Name, Type, argument)                                                    \
+  this->GatherOnHost(#argument, levels, this->Tree.Name);
+    MT_TREE_BUFFERS(MT_TREE_SKIP, MT_GATHER_ON_HOST)
+#undef MT_GATHER_ON_HOST
+    this->Tree.LeafStart.push_back(items);
+    this->Tree.Times.Download = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
+  template <typename T>
+  void GatherOnHost(const std::string& buffer, int levels, std::vector<T>& out)
+  {
+    std::vector<T> part;
     for (int l = 0; l < levels; ++l)
     {
-      const int b = this->Tree.BlockBits;
-      const int s = this->Tree.SuperBits;
-      this->X.Download(this->X.template Get<mt_i32>(Name("out.directory", l), this->LevelTop[l]),
-        this->LevelTop[l], buffer);
-      this->Tree.Directory.insert(this->Tree.Directory.end(), buffer.begin(), buffer.end());
-      const std::size_t tables = this->LevelTables[l] << (3 * s);
-      this->X.Download(this->X.template Get<mt_i32>(Name("out.tables", l), tables), tables, buffer);
-      this->Tree.Tables.insert(this->Tree.Tables.end(), buffer.begin(), buffer.end());
-      const std::size_t entries = this->LevelBlocks[l] << (3 * b);
-      this->X.Download(
-        this->X.template Get<mt_i32>(Name("out.nodes", l), entries), entries, buffer);
-      this->Tree.Nodes.insert(this->Tree.Nodes.end(), buffer.begin(), buffer.end());
-      if (this->Tree.Kind == MT_GENERAL_KD_TREE)
+      const std::size_t n = this->LevelPart(buffer, l);
+      if (n > 0)
       {
-        this->X.Download(
-          this->X.template Get<float>(Name("out.splits", l), entries), entries, floats);
-        this->Tree.Splits.insert(this->Tree.Splits.end(), floats.begin(), floats.end());
+        this->X.Download(this->X.template Get<T>(Name(("out." + buffer).c_str(), l), n), n, part);
+        out.insert(out.end(), part.begin(), part.end());
       }
-      this->X.Download(this->X.template Get<mt_i32>(Name("out.leafStart", l), this->LevelLeaves[l]),
-        this->LevelLeaves[l], buffer);
-      this->Tree.LeafStart.insert(this->Tree.LeafStart.end(), buffer.begin(), buffer.end());
-      this->X.Download(this->X.template Get<mt_i32>(Name("out.leafItems", l), this->LevelItems[l]),
-        this->LevelItems[l], buffer);
-      this->Tree.LeafItems.insert(this->Tree.LeafItems.end(), buffer.begin(), buffer.end());
     }
-    this->Tree.LeafStart.push_back(static_cast<mt_i32>(this->Tree.LeafItems.size()));
-    this->Tree.UpdateFloatCopies();
-    this->Tree.Times.Download = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
+  template <typename T>
+  cl::Buffer GatherOnDevice(const std::string& buffer, int levels, std::size_t& count)
+  {
+    count = buffer == "leafStart" ? 1 : 0;
+    for (int l = 0; l < levels; ++l)
+    {
+      count += this->LevelPart(buffer, l);
+    }
+    // In the builder's working memory, so that a rebuild (a deforming mesh) allocates nothing.
+    const cl::Buffer out =
+      this->X.template Get<T>("tree." + buffer, std::max<std::size_t>(count, 1)).Buffer;
+    std::size_t at = 0;
+    for (int l = 0; l < levels; ++l)
+    {
+      const std::size_t n = this->LevelPart(buffer, l);
+      if (n > 0)
+      {
+        this->X.CopyInto(
+          this->X.template Get<T>(Name(("out." + buffer).c_str(), l), n), n, out, at);
+        at += n;
+      }
+    }
+    return out;
   }
 
   Executor& X;

@@ -25,6 +25,7 @@
 #include "mtLocateSource.h"
 #include "mtMatrixTree.h"
 #include "mtMatrixTreeBuilder.h"
+#include "mtMatrixTreeDevice.h"
 #include "mtMeshCheck.h"
 #include "mtOpenCL.h"
 
@@ -239,15 +240,16 @@ struct vtkMatrixTreeLocatorInternals
   bool FloatCertifies = true; // by the domain's extent (Build)
   bool WarnedOpenCL = false;
 
-  // Device copies for batches, made on the first batch after a build.
+  // What batches read on the device besides the tree (Tree.GetDeviceCopy(): left there by an
+  // OpenCL build, or uploaded by the first batch after a host build): the geometry and the
+  // programs, made on the first batch after a build.
   struct Device
   {
     mtOpenCLDevice* CL = nullptr;
     bool HasDouble = false;
-    cl::Buffer Levels[2], Geometry[2];
-    cl::Buffer Splits; // float in both precisions
+    std::shared_ptr<mtMatrixTreeDevice> Tree;
+    cl::Buffer Geometry[2];
     cl::Buffer Planes; // float face planes of tetrahedra
-    cl::Buffer Directory, Tables, Nodes, LeafStart, LeafItems;
     cl::Program Programs[2];
   };
   std::unique_ptr<Device> OnDevice;
@@ -1079,6 +1081,7 @@ bool vtkMatrixTreeLocator::Build()
     this->MaxHeight > 0 ? this->MaxHeight : (this->Automatic ? 0 : this->MaxLevel);
   settings.BlockBits = this->BlockBits;
   settings.FloatQueries = this->Precision != FLOAT64;
+  settings.LeaveOnDevice = true; // batches read it there; host queries download it (once)
   vtkMatrixTreeOpenCLContext* context = vtkMatrixTreeOpenCLContext::GetDefault();
   bool useOpenCL = this->UseOpenCL();
   const std::string problem = GetBackendProblem(this->Backend);
@@ -1705,47 +1708,23 @@ static vtkMatrixTreeLocatorInternals::Device* PrepareDevice(vtkMatrixTreeLocator
   device->CL = context->GetDevice();
   mtOpenCLDevice& cl = *device->CL;
   device->HasDouble = cl.Info().SupportsFloat64;
-  const mt::f32::mtTreeView floatView = in.Tree.ViewFloat();
-  std::vector<mt::f32::mtTreeLevel> floatLevels(
-    floatView.Levels, floatView.Levels + in.Tree.GetNumberOfLevels());
-  device->Levels[0] = UploadOrDummy(cl, floatLevels);
-  device->Splits = UploadOrDummy(cl, in.Tree.Splits);
+  device->Tree = in.Tree.GetDeviceCopy();
+  if (!device->Tree || device->Tree->Device != device->CL)
+  {
+    device->Tree = mtMatrixTreeDevice::Upload(in.Tree, cl);
+    in.Tree.SetDeviceCopy(device->Tree, true);
+    in.Tree.CountTransfer();
+  }
   device->Geometry[0] = UploadOrDummy(cl, in.LocalFloat);
   device->Planes = UploadOrDummy(cl, in.Planes);
   device->Programs[0] = cl.GetSharedProgram("mtLocate", mtLocateSource, false);
   if (device->HasDouble)
   {
-    device->Levels[1] = UploadOrDummy(cl, in.Tree.Levels);
     device->Geometry[1] = UploadOrDummy(cl, in.Local);
     device->Programs[1] = cl.GetSharedProgram("mtLocate", mtLocateSource, true);
   }
-  device->Directory = UploadOrDummy(cl, in.Tree.Directory);
-  device->Tables = UploadOrDummy(cl, in.Tree.Tables);
-  device->Nodes = UploadOrDummy(cl, in.Tree.Nodes);
-  device->LeafStart = UploadOrDummy(cl, in.Tree.LeafStart);
-  device->LeafItems = UploadOrDummy(cl, in.Tree.LeafItems);
   in.OnDevice = std::move(device);
   return in.OnDevice.get();
-}
-
-// Sets the tree arguments of a locate kernel (MT_TREE_ARGUMENTS) for precision p (0 float).
-static cl_uint SetTreeArguments(cl::Kernel& kernel, const vtkMatrixTreeLocatorInternals& in, int p)
-{
-  const auto& d = *in.OnDevice;
-  cl_uint arg = 0;
-  kernel.setArg(arg++, d.Levels[p]);
-  kernel.setArg(arg++, d.Directory);
-  kernel.setArg(arg++, d.Tables);
-  kernel.setArg(arg++, d.Nodes);
-  kernel.setArg(arg++, d.Splits);
-  kernel.setArg(arg++, d.LeafStart);
-  kernel.setArg(arg++, d.LeafItems);
-  kernel.setArg(arg++, in.Tree.GetNumberOfLevels());
-  kernel.setArg(arg++, in.Tree.Kind);
-  kernel.setArg(arg++, in.Tree.BlockBits);
-  kernel.setArg(arg++, in.Tree.SuperBits);
-  kernel.setArg(arg++, d.Geometry[p]);
-  return arg;
 }
 
 //------------------------------------------------------------------------------
@@ -1890,7 +1869,8 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
         : cl::Buffer(cl.Context(), CL_MEM_READ_ONLY, sizeof(cl_int));
       cl::Buffer resultBuffer(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * items);
       cl::Kernel kernel(d.Programs[1], "mtLocatePointsKernel");
-      cl_uint arg = SetTreeArguments(kernel, in, 1);
+      cl_uint arg = d.Tree->SetArguments(kernel, 1);
+      kernel.setArg(arg++, d.Geometry[1]);
       kernel.setArg(arg++, pointsBuffer);
       kernel.setArg(arg++, indexBuffer);
       kernel.setArg(arg++, index ? 1 : 0);
@@ -1921,18 +1901,7 @@ void vtkMatrixTreeLocator::FindCellsForPoints(
         sizeof(float) * chunkFloat.size(), chunkFloat.data());
       cl::Buffer resultBuffer(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * count);
       cl::Kernel kernel(d.Programs[0], "mtLocatePointsPlanesKernel");
-      cl_uint arg = 0;
-      kernel.setArg(arg++, d.Levels[0]);
-      kernel.setArg(arg++, d.Directory);
-      kernel.setArg(arg++, d.Tables);
-      kernel.setArg(arg++, d.Nodes);
-      kernel.setArg(arg++, d.Splits);
-      kernel.setArg(arg++, d.LeafStart);
-      kernel.setArg(arg++, d.LeafItems);
-      kernel.setArg(arg++, in.Tree.GetNumberOfLevels());
-      kernel.setArg(arg++, in.Tree.Kind);
-      kernel.setArg(arg++, in.Tree.BlockBits);
-      kernel.setArg(arg++, in.Tree.SuperBits);
+      cl_uint arg = d.Tree->SetArguments(kernel, 0);
       kernel.setArg(arg++, d.Planes);
       kernel.setArg(arg++, pointsBuffer);
       kernel.setArg(arg++, certify ? static_cast<float>(in.PlaneBound) : 0.0f);
@@ -2203,7 +2172,8 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
         : cl::Buffer(cl.Context(), CL_MEM_READ_ONLY, sizeof(cl_int));
       cl::Buffer resultBuffer(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * outResult.size());
       cl::Kernel kernel(dev.Programs[p], "mtIntersectRaysKernel");
-      cl_uint a = SetTreeArguments(kernel, in, p);
+      cl_uint a = dev.Tree->SetArguments(kernel, p);
+      kernel.setArg(a++, dev.Geometry[p]);
       kernel.setArg(a++, rayBuffer);
       kernel.setArg(a++, indexBuffer);
       kernel.setArg(a++, index ? 1 : 0);
@@ -2450,7 +2420,7 @@ vtkIdType vtkMatrixTreeLocator::GetNumberOfLeaves()
 
 vtkIdType vtkMatrixTreeLocator::GetNumberOfLeafItems()
 {
-  return static_cast<vtkIdType>(this->Internals->Tree.LeafItems.size());
+  return static_cast<vtkIdType>(this->Internals->Tree.GetNumberOfLeafItems());
 }
 
 int vtkMatrixTreeLocator::GetTreeHeight()
@@ -2513,6 +2483,11 @@ const char* vtkMatrixTreeLocator::GetLastBackendUsed() const
 bool vtkMatrixTreeLocator::GetBuiltWithOpenCL() const
 {
   return this->Internals->BuiltWithOpenCL;
+}
+
+int vtkMatrixTreeLocator::GetNumberOfTreeTransfers() const
+{
+  return this->Internals->Tree.GetNumberOfTransfers();
 }
 
 //------------------------------------------------------------------------------

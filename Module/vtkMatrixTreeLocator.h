@@ -250,6 +250,12 @@ public:
   /** Whether the last build ran in OpenCL. */
   bool GetBuiltWithOpenCL() const;
 
+  /** Copies of the whole tree between host and device since the last build. An OpenCL build
+   * leaves its tree on the device, where OPENCL batches read it: 0 until a host query (FindCell,
+   * say) needs the tree on the host and downloads it, once. A host build is uploaded, once, by
+   * the first OPENCL batch. */
+  int GetNumberOfTreeTransfers() const;
+
   /** Why `backend` cannot run here, as an error message; empty when it can (OPENCL needs a
    * usable OpenCL device; AUTO and HOST always run). The locator and the mappers report it. */
   static std::string GetBackendProblem(int backend);

@@ -50,42 +50,59 @@ typedef struct mtTreeLevel
   mt_i32 Pad0;
 } mtTreeLevel;
 
+/*
+ * The tree's buffers, declared once: everything that lists them (mtTreeView, the kernel
+ * arguments, the host arrays of mtMatrixTree and its views, the device copies of
+ * mtMatrixTreeDevice, memory sizes) expands this list. LEVEL(Name, Type, argument) is the level
+ * table, whose type depends on the precision (mt_real cell sizes); BUFFER(...) the others, which
+ * are the same bytes in every precision. Order matters: it is the kernels' argument order.
+ */
+#define MT_TREE_BUFFERS(LEVEL, BUFFER)                                                             \
+  LEVEL(Levels, mtTreeLevel, levels)                                                               \
+  BUFFER(Directory, mt_i32, directory)                                                             \
+  BUFFER(Tables, mt_i32, tables) /* directory tables of S^3 slots each */                          \
+  BUFFER(Nodes, mt_i32, nodes)                                                                     \
+  BUFFER(Splits, float, splits) /* general kd-trees only (float in every precision) */             \
+  BUFFER(LeafStart, mt_i32, leafStart)                                                             \
+  BUFFER(LeafItems, mt_i32, leafItems)
+
+/* A hook that expands to nothing, for lists that skip the level table or the other buffers. */
+#define MT_TREE_SKIP(Name, Type, argument)
+
+/* The tree's scalars, declared once as well: SCALAR(Name). */
+#define MT_TREE_SCALARS(SCALAR)                                                                    \
+  SCALAR(NumberOfLevels) SCALAR(Kind) SCALAR(BlockBits) SCALAR(SuperBits)
+
+#define MT_TREE_VIEW_POINTER(Name, Type, argument) MT_GLOBAL const Type* Name;
+#define MT_TREE_INT_FIELD(Name) mt_i32 Name;
+
 /* mtTreeView Definition: the flat buffers of a tree (host arrays or kernel arguments). */
 typedef struct mtTreeView
 {
-  MT_GLOBAL const mtTreeLevel* Levels;
-  MT_GLOBAL const mt_i32* Directory;
-  MT_GLOBAL const mt_i32* Tables; /* directory tables of S^3 slots each */
-  MT_GLOBAL const mt_i32* Nodes;
-  MT_GLOBAL const float* Splits; /* general kd-trees only (float in every precision); else unused */
-  MT_GLOBAL const mt_i32* LeafStart;
-  MT_GLOBAL const mt_i32* LeafItems;
-  mt_i32 NumberOfLevels;
-  mt_i32 Kind;
-  mt_i32 BlockBits;
-  mt_i32 SuperBits;
+  MT_TREE_BUFFERS(MT_TREE_VIEW_POINTER, MT_TREE_VIEW_POINTER)
+  MT_TREE_SCALARS(MT_TREE_INT_FIELD)
 } mtTreeView;
 
-#if defined(__OPENCL_C_VERSION__)
-/* A tree as kernel arguments, and the mtTreeView over them (every kernel that walks a tree). */
-#define MT_TREE_ARGUMENTS                                                                          \
-  __global const mtTreeLevel *levels, __global const int *directory, __global const int *tables,   \
-    __global const int *nodes, __global const float *splits, __global const int *leafStart,        \
-    __global const int *leafItems, int numberOfLevels, int kind, int blockBits, int superBits
+/* mtTreeShape Definition: the scalars, as one kernel argument (the same layout on host and
+ * device: four 32-bit integers). */
+typedef struct mtTreeShape
+{
+  MT_TREE_SCALARS(MT_TREE_INT_FIELD)
+} mtTreeShape;
 
+#if defined(__OPENCL_C_VERSION__)
+/* A tree as kernel arguments, and the mtTreeView over them (every kernel that walks a tree):
+ * the buffers in MT_TREE_BUFFERS order, then the shape. */
+#define MT_TREE_KERNEL_ARGUMENT(Name, Type, argument) __global const Type *argument,
+#define MT_TREE_ARGUMENTS                                                                          \
+  MT_TREE_BUFFERS(MT_TREE_KERNEL_ARGUMENT, MT_TREE_KERNEL_ARGUMENT) mtTreeShape treeShape
+
+#define MT_TREE_VIEW_FROM_ARGUMENT(Name, Type, argument) tree.Name = argument;
+#define MT_TREE_VIEW_FROM_SHAPE(Name) tree.Name = treeShape.Name;
 #define MT_TREE_VIEW                                                                               \
   mtTreeView tree;                                                                                 \
-  tree.Levels = levels;                                                                            \
-  tree.Directory = directory;                                                                      \
-  tree.Tables = tables;                                                                            \
-  tree.Nodes = nodes;                                                                              \
-  tree.Splits = splits;                                                                            \
-  tree.LeafStart = leafStart;                                                                      \
-  tree.LeafItems = leafItems;                                                                      \
-  tree.NumberOfLevels = numberOfLevels;                                                            \
-  tree.Kind = kind;                                                                                \
-  tree.BlockBits = blockBits;                                                                      \
-  tree.SuperBits = superBits;
+  MT_TREE_BUFFERS(MT_TREE_VIEW_FROM_ARGUMENT, MT_TREE_VIEW_FROM_ARGUMENT)                          \
+  MT_TREE_SCALARS(MT_TREE_VIEW_FROM_SHAPE)
 #endif
 
 /* mtNodeRef Definition: a node found by a search. */

@@ -14,6 +14,7 @@
 //  - rebuilding moved points reuses every allocation.
 #include "mtMatrixTree.h"
 #include "mtMatrixTreeBuilder.h"
+#include "mtMatrixTreeDevice.h"
 #include "mtOpenCL.h"
 #include "mtReferenceTree.h"
 #include "mtTestSupport.h"
@@ -242,14 +243,24 @@ TEST_P(MatrixTreeScenes, OpenCLAndHostBuildsEqualTheReference)
     }
     EXPECT_EQ(0u, different) << (tree == &host ? "host" : "OpenCL");
   }
-  // The same buffers, byte for byte (the builds are deterministic and identical).
-  EXPECT_EQ(host.Directory, device.Directory);
-  EXPECT_EQ(host.Tables, device.Tables);
-  EXPECT_EQ(host.Nodes, device.Nodes);
-  EXPECT_EQ(host.Splits, device.Splits);
-  EXPECT_EQ(host.LeafStart, device.LeafStart);
-  EXPECT_EQ(host.LeafItems, device.LeafItems);
+  // The same buffers, byte for byte (the builds are deterministic and identical); and the same
+  // from a build that leaves its tree on the device, once it is downloaded.
+  mtMatrixTreeSettings leave = settings;
+  leave.LeaveOnDevice = true;
+  const mtMatrixTree left = Build(scene, leave, mtMatrixTreeBuilder::Backend::OpenCL);
+  ASSERT_TRUE(left.GetDeviceCopy());
+  EXPECT_TRUE(left.Nodes.empty() && left.LeafItems.empty()) << "nothing downloaded yet";
+  EXPECT_EQ(left.GetDeviceCopy()->GetMemorySize(), host.GetMemorySize());
+  left.EnsureOnHost();
+  EXPECT_EQ(1, left.GetNumberOfTransfers());
+#define MT_EXPECT_SAME_BUFFER(Name, Type, argument)                                                \
+  EXPECT_EQ(host.Name, device.Name) << #Name;                                                      \
+  EXPECT_EQ(host.Name, left.Name) << #Name " (left on the device)";
+  MT_TREE_BUFFERS(MT_TREE_SKIP, MT_EXPECT_SAME_BUFFER)
+#undef MT_EXPECT_SAME_BUFFER
   EXPECT_EQ(host.GetMemorySize(), device.GetMemorySize());
+  EXPECT_EQ(host.GetMemorySize(), left.GetMemorySize());
+  EXPECT_EQ(0, device.GetNumberOfTransfers()) << "downloaded by the build, as asked";
 }
 
 TEST_P(MatrixTreeScenes, LeavesListExactlyThePrimitivesTheyTouch)
@@ -531,21 +542,10 @@ TEST_P(MatrixTreeScenes, LeafFindingEqualsBruteForceOnHostAndDevice)
     return cl::Buffer(device->Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
       std::max<std::size_t>(sizeof(T), sizeof(T) * v.size()), const_cast<T*>(v.data()));
   };
-  std::vector<float> splits = tree.Splits.empty() ? std::vector<float>(1, 0.0f) : tree.Splits;
-  std::vector<mt_i32> tables = tree.Tables.empty() ? std::vector<mt_i32>(1, -1) : tree.Tables;
-  cl::Buffer bl = buffer(tree.Levels), bd = buffer(tree.Directory), bt = buffer(tables),
-             bn = buffer(tree.Nodes), bs = buffer(splits), bls = buffer(tree.LeafStart),
-             bli = buffer(tree.LeafItems), bp = buffer(points);
+  const auto onDevice = mtMatrixTreeDevice::Upload(tree, *device);
+  cl::Buffer bp = buffer(points);
   cl::Buffer out(device->Context(), CL_MEM_WRITE_ONLY, sizeof(int) * host.size());
-  int arg = 0;
-  for (cl::Buffer* b : { &bl, &bd, &bt, &bn, &bs, &bls, &bli })
-  {
-    kernel.setArg(arg++, *b);
-  }
-  kernel.setArg(arg++, tree.GetNumberOfLevels());
-  kernel.setArg(arg++, tree.Kind);
-  kernel.setArg(arg++, tree.BlockBits);
-  kernel.setArg(arg++, tree.SuperBits);
+  cl_uint arg = onDevice->SetArguments(kernel, 1);
   kernel.setArg(arg++, bp);
   kernel.setArg(arg++, out);
   kernel.setArg(arg++, count);
@@ -766,11 +766,8 @@ TEST_P(MatrixTreeScenes, RayTraversalVisitsExactlyTheLeavesItCrossesInOrder)
     return cl::Buffer(device->Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
       std::max<std::size_t>(sizeof(T), sizeof(T) * v.size()), const_cast<T*>(v.data()));
   };
-  std::vector<float> splits = tree.Splits.empty() ? std::vector<float>(1, 0.0f) : tree.Splits;
-  std::vector<mt_i32> tables = tree.Tables.empty() ? std::vector<mt_i32>(1, -1) : tree.Tables;
-  cl::Buffer bl = buffer(tree.Levels), bd = buffer(tree.Directory), bt = buffer(tables),
-             bn = buffer(tree.Nodes), bs = buffer(splits), bls = buffer(tree.LeafStart),
-             bli = buffer(tree.LeafItems), br = buffer(rayData);
+  const auto onDevice = mtMatrixTreeDevice::Upload(tree, *device);
+  cl::Buffer br = buffer(rayData);
   std::size_t capacity = 1;
   for (const auto& steps : hostSteps)
   {
@@ -778,15 +775,7 @@ TEST_P(MatrixTreeScenes, RayTraversalVisitsExactlyTheLeavesItCrossesInOrder)
   }
   cl::Buffer out(device->Context(), CL_MEM_WRITE_ONLY, sizeof(int) * 6 * capacity * rays);
   cl::Buffer counts(device->Context(), CL_MEM_WRITE_ONLY, sizeof(int) * rays);
-  int arg = 0;
-  for (cl::Buffer* b : { &bl, &bd, &bt, &bn, &bs, &bls, &bli })
-  {
-    kernel.setArg(arg++, *b);
-  }
-  kernel.setArg(arg++, tree.GetNumberOfLevels());
-  kernel.setArg(arg++, tree.Kind);
-  kernel.setArg(arg++, tree.BlockBits);
-  kernel.setArg(arg++, tree.SuperBits);
+  cl_uint arg = onDevice->SetArguments(kernel, 1);
   kernel.setArg(arg++, br);
   kernel.setArg(arg++, static_cast<int>(capacity));
   kernel.setArg(arg++, out);

@@ -302,6 +302,89 @@ TEST(MatrixTreeLocator, PrecisionModesAreFastPathsOfTheSameAnswers)
 }
 
 //------------------------------------------------------------------------------
+// The tree crosses between host and device only when a query on the other side needs it: an
+// OpenCL build is queried on the device as it was left there, and downloaded once for the first
+// host query; a host build is uploaded once for the first device batch. Answers are the same.
+TEST(MatrixTreeLocator, TheTreeCrossesToTheHostOrDeviceOnlyWhenAQueryNeedsIt)
+{
+  if (!vtkMatrixTreeOpenCLContext::GetDefault()->IsUsable())
+  {
+    GTEST_SKIP() << "no OpenCL device";
+  }
+  for (int kind : { vtkMatrixTreeLocator::OCTREE, vtkMatrixTreeLocator::GENERAL_KD_TREE })
+  {
+    auto mesh = TetScene(vtkMatrixTreeTetSceneSource::CHANNEL, 6000);
+    const std::vector<double> points = HardPoints(mesh, 2000, 11);
+    auto array = AsArray(points);
+    const vtkIdType n = array->GetNumberOfTuples();
+    vtkNew<vtkMatrixTreeLocator> onHost, onDevice;
+    vtkNew<vtkIdTypeArray> hostIds, deviceIds;
+    for (vtkMatrixTreeLocator* locator : { onHost.Get(), onDevice.Get() })
+    {
+      locator->SetDataSet(mesh);
+      locator->SetTreeType(kind);
+    }
+    onHost->SetBackend(vtkMatrixTreeLocator::HOST);
+    onHost->BuildLocator();
+    onHost->FindCellsForPoints(array, hostIds);
+    EXPECT_EQ(0, onHost->GetNumberOfTreeTransfers());
+
+    onDevice->SetBackend(vtkMatrixTreeLocator::OPENCL);
+    onDevice->BuildLocator();
+    ASSERT_TRUE(onDevice->GetBuiltWithOpenCL());
+    EXPECT_EQ(0, onDevice->GetNumberOfTreeTransfers()) << "the build left the tree on the device";
+    // Random points (the first 2000): decided on the device, in float or double.
+    vtkNew<vtkDoubleArray> random;
+    random->DeepCopy(array);
+    random->SetNumberOfTuples(2000);
+    onDevice->FindCellsForPoints(random, deviceIds);
+    EXPECT_STREQ("OpenCL", onDevice->GetLastBackendUsed());
+    EXPECT_EQ(0, onDevice->GetLastDecidedExactly());
+    EXPECT_EQ(0, onDevice->GetNumberOfTreeTransfers()) << "the batch read it there";
+    // The hard points: those decided exactly (on the host) need the tree there, once.
+    onDevice->FindCellsForPoints(array, deviceIds);
+    EXPECT_GT(onDevice->GetLastDecidedExactly(), 0);
+    EXPECT_EQ(1, onDevice->GetNumberOfTreeTransfers());
+    vtkIdType differ = 0;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      differ += hostIds->GetValue(i) != deviceIds->GetValue(i);
+    }
+    EXPECT_EQ(0, differ);
+    // Host queries: no more transfers, the same answers as the host-built tree's.
+    double pcoords[3], weights[8];
+    vtkNew<vtkGenericCell> cell;
+    differ = 0;
+    for (vtkIdType i = 0; i < n; i += 13)
+    {
+      double x[3] = { points[3 * i], points[3 * i + 1], points[3 * i + 2] };
+      differ += onDevice->FindCell(x, 0.0, cell, pcoords, weights) != hostIds->GetValue(i);
+    }
+    EXPECT_EQ(0, differ);
+    EXPECT_EQ(1, onDevice->GetNumberOfTreeTransfers());
+    EXPECT_EQ(onDevice->GetNumberOfNodes(), onHost->GetNumberOfNodes());
+    EXPECT_EQ(onDevice->GetMemorySize(), onHost->GetMemorySize());
+    onDevice->FindCellsForPoints(array, deviceIds);
+    EXPECT_EQ(1, onDevice->GetNumberOfTreeTransfers());
+
+    // A host build queried on the device: one upload.
+    onHost->SetBackend(vtkMatrixTreeLocator::OPENCL); // a query setting: no rebuild
+    onHost->FindCellsForPoints(array, deviceIds);
+    EXPECT_EQ(1, onHost->GetNumberOfBuilds());
+    EXPECT_STREQ("OpenCL", onHost->GetLastBackendUsed());
+    EXPECT_EQ(1, onHost->GetNumberOfTreeTransfers());
+    onHost->FindCellsForPoints(array, deviceIds);
+    EXPECT_EQ(1, onHost->GetNumberOfTreeTransfers());
+    differ = 0;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      differ += hostIds->GetValue(i) != deviceIds->GetValue(i);
+    }
+    EXPECT_EQ(0, differ);
+  }
+}
+
+//------------------------------------------------------------------------------
 // VTK's TestCellLocator: rays from every point of a sphere of radius 1 inward, 0.200001 long,
 // all hit a sphere of radius 0.8.
 TEST(MatrixTreeLocator, RaysFromTheOuterSphereAllHitTheInnerOne)

@@ -29,6 +29,8 @@ constexpr int NumberOfCases = 100000;
     using Real = REAL;                                                                             \
     using Level = NS::mtLevel;                                                                     \
     using Bounds = NS::mtBounds;                                                                   \
+    using TreeLevel = NS::mtTreeLevel;                                                             \
+    using TreeShape = NS::mtTreeShape;                                                             \
     static constexpr bool IsDouble = sizeof(REAL) == 8;                                            \
     static constexpr auto CellIndex = &NS::mtLevelCellIndex;                                       \
     static constexpr auto NodeBounds = &NS::mtLevelNodeBounds;                                     \
@@ -502,13 +504,16 @@ template <typename Api>
 void CompareStructLayouts()
 {
   cl::Kernel kernel(Program<Api>(), "mtTestStructSizes");
-  cl::Buffer out = Output<int>(3);
+  cl::Buffer out = Output<int>(5);
   kernel.setArg(0, out);
   Device().Queue().enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(1));
-  const std::vector<int> sizes = Download<int>(out, 3);
+  const std::vector<int> sizes = Download<int>(out, 5);
   EXPECT_EQ(static_cast<int>(sizeof(typename Api::Level)), sizes[0]);
   EXPECT_EQ(static_cast<int>(sizeof(typename Api::Bounds)), sizes[1]);
   EXPECT_EQ(static_cast<int>(sizeof(typename Api::Real)), sizes[2]);
+  // Passed to kernels as they are: the level table (a buffer) and the shape (an argument).
+  EXPECT_EQ(static_cast<int>(sizeof(typename Api::TreeLevel)), sizes[3]);
+  EXPECT_EQ(static_cast<int>(sizeof(typename Api::TreeShape)), sizes[4]);
 }
 } // namespace
 

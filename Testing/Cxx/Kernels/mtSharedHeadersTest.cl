@@ -10,6 +10,8 @@ __kernel void mtTestStructSizes(__global int* out)
   out[0] = (int)sizeof(mtLevel);
   out[1] = (int)sizeof(mtBounds);
   out[2] = (int)sizeof(mt_real);
+  out[3] = (int)sizeof(mtTreeLevel);
+  out[4] = (int)sizeof(mtTreeShape);
 }
 
 /*
