@@ -36,11 +36,13 @@ matrixtree_embed_sources(embedded_sources embedded_headers ${shared_kernel_heade
 vtk_module_add_module(MatrixTree::Core
   CLASSES ${classes}
   SOURCES mtOpenCL.cxx mtOpenCLPrimitives.cxx mtExactPredicates.cxx mtMatrixTree.cxx
-    mtMatrixTreeBuilder.cxx mtMatrixTreeDevice.cxx mtHostPrimitives.cxx mtMeshCheck.cxx mtTetGenTerminate.cxx
+    mtMatrixTreeBuilder.cxx mtMatrixTreeDevice.cxx mtLocatorGeometry.cxx mtLocatorSearch.cxx
+    mtLocatorBatch.cxx vtkMatrixTreeLocatorQueries.cxx mtHostPrimitives.cxx mtMeshCheck.cxx mtTetGenTerminate.cxx
     ${embedded_sources}
   # Internal headers: no public header includes them, so none is installed.
   PRIVATE_HEADERS mtOpenCL.h mtOpenCLPrimitives.h mtShared.h mtExactPredicates.h mtMatrixTree.h
-    mtMatrixTreeBuilder.h mtMatrixTreeDevice.h mtHostPrimitives.h mtMeshCheck.h
+    mtMatrixTreeBuilder.h mtMatrixTreeDevice.h mtLocatorInternals.h mtLocatorLadder.h
+    mtLocatorBatch.h mtPrecision.h mtHostPrimitives.h mtMeshCheck.h
     ${shared_kernel_headers} ${embedded_headers})
 vtk_module_link(MatrixTree::Core
   PUBLIC OpenCL::OpenCL

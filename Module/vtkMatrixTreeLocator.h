@@ -49,6 +49,7 @@ class vtkDataArray;
 class vtkDoubleArray;
 class vtkIdTypeArray;
 struct vtkMatrixTreeLocatorInternals;
+struct mtBatchSettings;
 
 class VTKMATRIXTREECORE_EXPORT vtkMatrixTreeLocator : public vtkAbstractCellLocator
 {
@@ -282,6 +283,8 @@ private:
   std::array<int, 8> StructureSettings() const;
   // Whether builds and batches run in OpenCL (Backend, and AUTO's choice).
   bool UseOpenCL() const;
+  // What a batch takes from the settings (and the structure, built if needed).
+  mtBatchSettings GetBatchSettings();
   // Sets a query-only setting (Precision, Backend, ChunkSize): Modified(), but no rebuild.
   template <class T>
   void SetQuerySetting(T& setting, T value);

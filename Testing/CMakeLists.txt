@@ -186,8 +186,10 @@ endif ()
 # A downstream project: install into a scratch prefix, then configure, build and run a project
 # that only does find_package(MatrixTree) and links MatrixTree::Core.
 set(downstream_prefix "${CMAKE_BINARY_DIR}/Testing/downstream-install")
+# Into an emptied prefix: files an earlier install left would hide what this one installs.
 add_test(NAME Downstream.Install
-  COMMAND "${CMAKE_COMMAND}" --install "${CMAKE_BINARY_DIR}" --prefix "${downstream_prefix}")
+  COMMAND sh -c "rm -rf \"$0\" && \"$1\" --install \"$2\" --prefix \"$0\""
+    "${downstream_prefix}" "${CMAKE_COMMAND}" "${CMAKE_BINARY_DIR}")
 add_test(NAME Downstream.Configure
   COMMAND "${CMAKE_COMMAND}" -S "${CMAKE_CURRENT_SOURCE_DIR}/Downstream"
     -B "${CMAKE_BINARY_DIR}/Testing/downstream-build"

@@ -75,7 +75,7 @@ __kernel void mtIntersectRaysKernel(MT_TREE_ARGUMENTS, __global const mt_real* g
   if (certify &&
     (hit.NearMiss || (primitive >= 0 && mtRayHitNeedsDouble(geometry, org, &hit, edgeMargin))))
   {
-    primitive = -2;
+    primitive = MT_LOCATE_UNCERTAIN;
   }
   result[i] = primitive;
   t[i] = hit.T;

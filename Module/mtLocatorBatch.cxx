@@ -1,0 +1,642 @@
+// vtkMatrixTreeLocator's batches, and its single point query: point location in tetrahedra and
+// first hits of rays on triangles as query kinds of the one certification ladder
+// (mtLocatorLadder.h), each stage on the host (the shared functions of Kernels/mtShared*.h) or
+// on the device (Kernels/mtLocate.cl, the same functions), plus the device copies they read.
+#include "mtLocatorBatch.h"
+
+#include "mtHostPrimitives.h"
+#include "mtLocateSource.h"
+#include "mtLocatorLadder.h"
+
+#include "vtkDataArray.h"
+#include "vtkDataSet.h"
+#include "vtkDoubleArray.h"
+#include "vtkIdList.h"
+#include "vtkIdTypeArray.h"
+#include "vtkMatrixTreeOpenCLContext.h"
+#include "vtkNew.h"
+#include "vtkObject.h"
+#include "vtkSMPTools.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+using namespace mt::locator;
+
+namespace
+{
+template <typename T>
+cl::Buffer UploadOrDummy(mtOpenCLDevice& device, const std::vector<T>& data)
+{
+  if (data.empty())
+  {
+    const T zero{};
+    return cl::Buffer(
+      device.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(T), const_cast<T*>(&zero));
+  }
+  return cl::Buffer(device.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+    sizeof(T) * data.size(), const_cast<T*>(data.data()));
+}
+
+// A read-only device copy of n items (a one-item placeholder when n is 0).
+template <typename T>
+cl::Buffer Input(mtOpenCLDevice& device, const T* data, std::size_t n)
+{
+  static const T zero{};
+  return cl::Buffer(device.Context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+    sizeof(T) * std::max<std::size_t>(n, 1), const_cast<T*>(n > 0 ? data : &zero));
+}
+
+// One launch of a locate kernel: its tree arguments set, then the caller's; the batch's
+// counters (lookups, primitive tests) summed on the device and added to the counts.
+class Launch
+{
+public:
+  Launch(vtkMatrixTreeLocatorInternals::Device& d, int precision, const char* name)
+    : Kernel(d.Programs[precision], name)
+    , CL(*d.CL)
+    , Totals(d.CL->Context(), CL_MEM_READ_WRITE, 2 * sizeof(cl_int))
+  {
+    const cl_int zeros[2] = { 0, 0 };
+    this->CL.Queue().enqueueWriteBuffer(this->Totals, CL_TRUE, 0, sizeof(zeros), zeros);
+    this->Next = d.Tree->SetArguments(this->Kernel, precision);
+  }
+  template <typename T>
+  void Add(const T& value)
+  {
+    this->Kernel.setArg(this->Next++, value);
+  }
+  // A kernel does not hold its buffer arguments: the launch keeps them until it is done.
+  void Add(const cl::Buffer& buffer)
+  {
+    this->Kept.push_back(buffer);
+    this->Kernel.setArg(this->Next++, buffer);
+  }
+  // The totals buffer and the item count are the last arguments of every locate kernel.
+  void Run(std::size_t items, BatchCounts& counts)
+  {
+    this->Add(this->Totals);
+    this->Add(static_cast<cl_long>(items));
+    this->CL.Launch(this->Kernel, items);
+    cl_int sums[2];
+    this->CL.Queue().enqueueReadBuffer(this->Totals, CL_TRUE, 0, sizeof(sums), sums);
+    counts.Lookups += sums[0];
+    counts.PrimitiveTests += sums[1];
+  }
+  mtOpenCLDevice& Device() { return this->CL; }
+
+private:
+  cl::Kernel Kernel;
+  mtOpenCLDevice& CL;
+  cl::Buffer Totals;
+  cl_uint Next = 0;
+  std::vector<cl::Buffer> Kept;
+};
+
+//------------------------------------------------------------------------------
+// Point location in tetrahedra: Result[i] is a primitive, MT_LOCATE_NONE, or (undecided)
+// MT_LOCATE_UNCERTAIN.
+struct PointQuery
+{
+  const vtkMatrixTreeLocatorInternals& In;
+  const double* Global; // 3 per point
+  const double* Local;
+  mt_i32* Result;
+  vtkMatrixTreeLocatorInternals::Device* D = nullptr;
+  mt::f64::mtTreeView View;
+  mt::f32::mtTreeView FloatView;
+
+  PointQuery(const vtkMatrixTreeLocatorInternals& in, const double* global, const double* local,
+    mt_i32* result, vtkMatrixTreeLocatorInternals::Device* device)
+    : In(in)
+    , Global(global)
+    , Local(local)
+    , Result(result)
+    , D(device)
+  {
+  }
+  // Before the first host stage: the host views of the tree (a batch decided on the device
+  // needs none, and an OpenCL-built tree is then never downloaded).
+  void PrepareHost()
+  {
+    this->View = this->In.Tree.View();
+    this->FloatView = this->In.Tree.ViewFloat();
+  }
+
+  bool Decided(vtkIdType i) const { return this->Result[i] != MT_LOCATE_UNCERTAIN; }
+  bool Confirm(vtkIdType) const { return true; }
+
+  bool Fast(vtkIdType i, bool certify, HostCounters& counters)
+  {
+    const double* p = this->Local + 3 * i;
+    const float pf[3] = { static_cast<float>(p[0]), static_cast<float>(p[1]),
+      static_cast<float>(p[2]) };
+    mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
+    this->Result[i] = mt::f32::mtLocatePointPlanes(&this->FloatView, this->In.Planes.data(), pf,
+      certify ? static_cast<float>(this->In.PlaneBound) : 0.0f,
+      static_cast<float>(this->In.InputErrorFloat), &c);
+    counters.Lookups += c.Lookups;
+    counters.PrimitiveTests += c.PrimitiveTests;
+    return this->Decided(i);
+  }
+  bool Double(vtkIdType i, bool certify, HostCounters& counters)
+  {
+    mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+    this->Result[i] = mt::f64::mtLocatePoint(&this->View, this->In.Local.data(),
+      this->Local + 3 * i, certify ? this->In.InputErrorDouble : 0.0, certify ? 1 : 0, &c);
+    counters.Lookups += c.Lookups;
+    counters.PrimitiveTests += c.PrimitiveTests;
+    return this->Decided(i);
+  }
+  void Exact(vtkIdType i)
+  {
+    this->Result[i] = static_cast<mt_i32>(this->In.ExactLocate(this->Global + 3 * i));
+  }
+
+  void FastOnDevice(vtkIdType begin, vtkIdType count, bool certify, BatchCounts& counts)
+  {
+    Launch run(*this->D, 0, "mtLocatePointsPlanesKernel");
+    std::vector<float> points(this->Local + 3 * begin, this->Local + 3 * (begin + count));
+    cl::Buffer result(run.Device().Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * count);
+    run.Add(this->D->Planes);
+    run.Add(Input(run.Device(), points.data(), points.size()));
+    run.Add(certify ? static_cast<float>(this->In.PlaneBound) : 0.0f);
+    run.Add(static_cast<float>(this->In.InputErrorFloat));
+    run.Add(result);
+    run.Run(static_cast<std::size_t>(count), counts);
+    run.Device().Queue().enqueueReadBuffer(
+      result, CL_TRUE, 0, sizeof(cl_int) * count, this->Result + begin);
+  }
+  void DoubleOnDevice(vtkIdType begin, vtkIdType count, const std::vector<cl_int>* index,
+    bool certify, BatchCounts& counts)
+  {
+    Launch run(*this->D, 1, "mtLocatePointsKernel");
+    const std::size_t items = index ? index->size() : static_cast<std::size_t>(count);
+    std::vector<cl_int> out(items);
+    cl::Buffer result(run.Device().Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * items);
+    run.Add(this->D->Geometry[1]);
+    run.Add(Input(run.Device(), this->Local + 3 * begin, 3 * static_cast<std::size_t>(count)));
+    run.Add(Input(run.Device(), index ? index->data() : nullptr, index ? index->size() : 0));
+    run.Add(index ? 1 : 0);
+    run.Add(certify ? this->In.InputErrorDouble : 0.0);
+    run.Add(certify ? 1 : 0);
+    run.Add(result);
+    run.Run(items, counts);
+    run.Device().Queue().enqueueReadBuffer(result, CL_TRUE, 0, sizeof(cl_int) * items, out.data());
+    for (std::size_t k = 0; k < items; ++k)
+    {
+      this->Result[begin + (index ? (*index)[k] : static_cast<cl_int>(k))] = out[k];
+    }
+  }
+};
+
+//------------------------------------------------------------------------------
+// First hits of rays on triangles: Result[i] a primitive, -1 (no hit before TMax), or
+// (undecided) MT_LOCATE_UNCERTAIN; T[i] the hit's distance. Rays are 9 local doubles each:
+// origin, direction, reciprocal direction. The double stage decides.
+struct RayQuery
+{
+  const vtkMatrixTreeLocatorInternals& In;
+  const double* Rays;
+  double TMax;
+  mt_i32* Result;
+  double* T;
+  vtkMatrixTreeLocatorInternals::Device* D = nullptr;
+  mt::f64::mtTreeView View;
+  mt::f32::mtTreeView FloatView;
+
+  RayQuery(const vtkMatrixTreeLocatorInternals& in, const double* rays, double tMax, mt_i32* result,
+    double* t, vtkMatrixTreeLocatorInternals::Device* device)
+    : In(in)
+    , Rays(rays)
+    , TMax(tMax)
+    , Result(result)
+    , T(t)
+    , D(device)
+  {
+  }
+  // Before the first host stage: the host views of the tree (a batch decided on the device
+  // needs none, and an OpenCL-built tree is then never downloaded).
+  void PrepareHost()
+  {
+    this->View = this->In.Tree.View();
+    this->FloatView = this->In.Tree.ViewFloat();
+  }
+
+  bool Decided(vtkIdType i) const { return this->Result[i] != MT_LOCATE_UNCERTAIN; }
+
+  // A certified float hit stands if double finds the same triangle hit (its distance then in
+  // double); should it not (float rounding beyond the margin), the ray is decided in double.
+  bool Confirm(vtkIdType i)
+  {
+    if (this->Result[i] < 0)
+    {
+      return true;
+    }
+    const double* r = this->Rays + 9 * i;
+    mt::f64::mtWatertightRay ray;
+    mt::f64::mtWatertightSetup(r, r + 3, &ray);
+    double v[4][3];
+    mt::f64::mtLoadPrimitive(this->In.Local.data(), 3, this->Result[i], v);
+    double t, u, w;
+    if (!mt::f64::mtIntersectTriangle(&ray, v[0], v[1], v[2], 0.0, this->TMax, &t, &u, &w))
+    {
+      this->Result[i] = MT_LOCATE_UNCERTAIN;
+      return false;
+    }
+    this->T[i] = t;
+    return true;
+  }
+
+  bool Fast(vtkIdType i, bool certify, HostCounters& counters)
+  {
+    const double* r = this->Rays + 9 * i;
+    float rf[9];
+    std::copy(r, r + 9, rf);
+    mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
+    mt::f32::mtRayHit hit;
+    mt::f32::mtRayFirstHit(&this->FloatView, this->In.LocalFloat.data(), rf, rf + 3, rf + 6, 0.0f,
+      static_cast<float>(this->TMax), certify ? 1 : 0, &hit, &c);
+    counters.Lookups += c.Lookups;
+    counters.PrimitiveTests += c.PrimitiveTests;
+    this->Result[i] = hit.Primitive;
+    this->T[i] = hit.T;
+    if (certify &&
+      (hit.NearMiss ||
+        (hit.Primitive >= 0 &&
+          mt::f32::mtRayHitNeedsDouble(
+            this->In.LocalFloat.data(), rf, &hit, static_cast<float>(mt::RayEdgeMargin)))))
+    {
+      this->Result[i] = MT_LOCATE_UNCERTAIN;
+      return false;
+    }
+    return !certify || this->Confirm(i);
+  }
+  bool Double(vtkIdType i, bool, HostCounters& counters)
+  {
+    const double* r = this->Rays + 9 * i;
+    mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
+    mt::f64::mtRayHit hit;
+    mt::f64::mtRayFirstHit(
+      &this->View, this->In.Local.data(), r, r + 3, r + 6, 0.0, this->TMax, 0, &hit, &c);
+    counters.Lookups += c.Lookups;
+    counters.PrimitiveTests += c.PrimitiveTests;
+    this->Result[i] = hit.Primitive;
+    this->T[i] = hit.T;
+    return true;
+  }
+  void Exact(vtkIdType i)
+  {
+    HostCounters unused;
+    this->Double(i, false, unused); // never reached: the double stage decides
+  }
+
+  void FastOnDevice(vtkIdType begin, vtkIdType count, bool certify, BatchCounts& counts)
+  {
+    this->RunOnDevice(0, begin, count, nullptr, certify, counts);
+  }
+  void DoubleOnDevice(
+    vtkIdType begin, vtkIdType count, const std::vector<cl_int>* index, bool, BatchCounts& counts)
+  {
+    this->RunOnDevice(1, begin, count, index, false, counts);
+  }
+  void RunOnDevice(int p, vtkIdType begin, vtkIdType count, const std::vector<cl_int>* index,
+    bool certify, BatchCounts& counts)
+  {
+    Launch run(*this->D, p, "mtIntersectRaysKernel");
+    mtOpenCLDevice& cl = run.Device();
+    const std::size_t items = index ? index->size() : static_cast<std::size_t>(count);
+    const double* rays = this->Rays + 9 * begin;
+    const std::size_t values = 9 * static_cast<std::size_t>(count);
+    std::vector<float> raysFloat;
+    if (p == 0)
+    {
+      raysFloat.assign(rays, rays + values);
+    }
+    std::vector<cl_int> result(items);
+    cl::Buffer resultBuffer(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * items);
+    cl::Buffer tBuffer(cl.Context(), CL_MEM_WRITE_ONLY, (p == 0 ? 4 : 8) * items);
+    run.Add(this->D->Geometry[p]);
+    run.Add(p == 0 ? Input(cl, raysFloat.data(), values) : Input(cl, rays, values));
+    run.Add(Input(cl, index ? index->data() : nullptr, index ? index->size() : 0));
+    run.Add(index ? 1 : 0);
+    if (p == 0)
+    {
+      run.Add(static_cast<float>(this->TMax));
+      run.Add(certify ? 1 : 0);
+      run.Add(static_cast<float>(mt::RayEdgeMargin));
+    }
+    else
+    {
+      run.Add(this->TMax);
+      run.Add(certify ? 1 : 0);
+      run.Add(mt::RayEdgeMargin);
+    }
+    run.Add(resultBuffer);
+    run.Add(tBuffer);
+    run.Run(items, counts);
+    cl.Queue().enqueueReadBuffer(resultBuffer, CL_TRUE, 0, sizeof(cl_int) * items, result.data());
+    std::vector<double> t(items);
+    if (p == 0)
+    {
+      std::vector<float> tf(items);
+      cl.Queue().enqueueReadBuffer(tBuffer, CL_TRUE, 0, sizeof(float) * items, tf.data());
+      std::copy(tf.begin(), tf.end(), t.begin());
+    }
+    else
+    {
+      cl.Queue().enqueueReadBuffer(tBuffer, CL_TRUE, 0, sizeof(double) * items, t.data());
+    }
+    for (std::size_t k = 0; k < items; ++k)
+    {
+      const vtkIdType i = begin + (index ? (*index)[k] : static_cast<cl_int>(k));
+      this->Result[i] = result[k];
+      this->T[i] = t[k];
+    }
+  }
+};
+
+// Reads N x 3 tuples of any real array into global coordinates.
+bool ReadTuples(vtkDataArray* array, const char* what, vtkObject* self, std::vector<double>& out)
+{
+  if (!array || array->GetNumberOfComponents() != 3)
+  {
+    vtkErrorWithObjectMacro(
+      self, << what << " must be an array of 3 components" << (array ? "" : " (got none)") << ".");
+    return false;
+  }
+  const vtkIdType n = array->GetNumberOfTuples();
+  out.resize(3 * static_cast<std::size_t>(n));
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        array->GetTuple(i, &out[3 * i]);
+      }
+    });
+  return true;
+}
+
+// A batch's plan from the locator's precision, the domain and the device.
+LadderPlan MakePlan(const vtkMatrixTreeLocatorInternals& in, const mtBatchSettings& s,
+  vtkMatrixTreeLocatorInternals::Device* device)
+{
+  LadderPlan plan;
+  // Float arithmetic over- or underflows over some domains: no answer from it there, not even
+  // an uncertified one (FLOAT32); the ladder starts certified in double.
+  plan.FirstStage =
+    s.Precision == mtBatchSettings::Float64 || !in.FloatCertifies ? DoubleStage : FastStage;
+  plan.CertifyFast = s.Precision == mtBatchSettings::Adaptive;
+  plan.CertifyDouble = s.Precision != mtBatchSettings::Float64;
+  plan.OnDevice = device != nullptr;
+  plan.DeviceDouble = device && device->HasDouble;
+  plan.ChunkSize = s.ChunkSize;
+  return plan;
+}
+
+} // namespace
+
+//------------------------------------------------------------------------------
+vtkMatrixTreeLocatorInternals::Device* vtkMatrixTreeLocatorInternals::PrepareDevice()
+{
+  std::lock_guard<std::mutex> lock(this->DeviceMutex);
+  if (this->OnDevice)
+  {
+    return this->OnDevice.get();
+  }
+  vtkMatrixTreeOpenCLContext* context = vtkMatrixTreeOpenCLContext::GetDefault();
+  if (!context->IsUsable())
+  {
+    return nullptr;
+  }
+  auto device = std::make_unique<Device>();
+  device->CL = context->GetDevice();
+  mtOpenCLDevice& cl = *device->CL;
+  device->HasDouble = cl.Info().SupportsFloat64;
+  device->Tree = this->Tree.GetDeviceCopy();
+  if (!device->Tree || device->Tree->Device != device->CL)
+  {
+    device->Tree = mtMatrixTreeDevice::Upload(this->Tree, cl);
+    this->Tree.SetDeviceCopy(device->Tree, true);
+    this->Tree.CountTransfer();
+  }
+  device->Geometry[0] = UploadOrDummy(cl, this->LocalFloat);
+  device->Planes = UploadOrDummy(cl, this->Planes);
+  device->Programs[0] = cl.GetSharedProgram("mtLocate", mtLocateSource, false);
+  if (device->HasDouble)
+  {
+    device->Geometry[1] = UploadOrDummy(cl, this->Local);
+    device->Programs[1] = cl.GetSharedProgram("mtLocate", mtLocateSource, true);
+  }
+  this->OnDevice = std::move(device);
+  return this->OnDevice.get();
+}
+
+//------------------------------------------------------------------------------
+vtkIdType mt::locator::LocatePoint(const vtkMatrixTreeLocatorInternals& in, const double x[3])
+{
+  double local[3];
+  in.ToLocal(x, local);
+  mt_i32 result = MT_LOCATE_NONE;
+  PointQuery q(in, x, local, &result, nullptr);
+  q.PrepareHost();
+  const LadderPlan plan = MakePlan(in, mtBatchSettings(), nullptr); // single queries: ADAPTIVE
+  HostCounters unused;
+  DecideOnHost(q, 0, plan.FirstStage, plan, unused);
+  return result >= 0 ? result : -1;
+}
+
+//------------------------------------------------------------------------------
+void mt::locator::FindCellsForPoints(vtkObject* self, vtkMatrixTreeLocatorInternals& in,
+  vtkDataSet* data, const mtBatchSettings& settings, vtkDataArray* points, vtkIdTypeArray* cellIds,
+  vtkDoubleArray* pcoords, BatchCounts& counts)
+{
+  std::vector<double> x;
+  if (!ReadTuples(points, "FindCellsForPoints: the points", self, x))
+  {
+    cellIds->SetNumberOfTuples(0);
+    return;
+  }
+  const vtkIdType n = points->GetNumberOfTuples();
+  cellIds->SetNumberOfComponents(1);
+  cellIds->SetNumberOfTuples(n);
+  if (pcoords)
+  {
+    pcoords->SetNumberOfComponents(3);
+    pcoords->SetNumberOfTuples(n);
+    pcoords->Fill(0.0);
+  }
+  if (!settings.Built)
+  {
+    cellIds->Fill(-1);
+    return;
+  }
+  if (in.N != 4)
+  {
+    vtkErrorWithObjectMacro(self,
+      "FindCellsForPoints locates points in tetrahedra; this data set is a surface (use "
+      "FindClosestPoint or IntersectRays).");
+    cellIds->Fill(-1);
+    return;
+  }
+  vtkIdType nonFinite = 0, firstNonFinite = -1;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    if (!AllFinite(&x[3 * i], 3))
+    {
+      firstNonFinite = nonFinite++ == 0 ? i : firstNonFinite;
+    }
+  }
+  if (nonFinite > 0)
+  {
+    vtkWarningWithObjectMacro(self, << nonFinite
+                                    << " query point(s) have non-finite coordinates (the first is "
+                                    << firstNonFinite << "); their cell id is -1.");
+  }
+
+  // Queries in Morton order of their position: neighbouring queries then read the same leaves
+  // and cells, which stay in cache; random points otherwise pay a cache miss for every lookup.
+  // The answers do not depend on the order; they are put back below.
+  std::vector<std::uint32_t> order(n);
+  {
+    std::vector<std::uint64_t> codes(n);
+    const double* extent = in.Tree.Extent;
+    vtkSMPTools::For(0, n,
+      [&](vtkIdType b, vtkIdType e)
+      {
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          double p[3];
+          in.ToLocal(&x[3 * i], p);
+          const double f[3] = { p[0] / extent[0], p[1] / extent[1], p[2] / extent[2] };
+          codes[i] = MortonCode(f);
+          order[i] = static_cast<std::uint32_t>(i);
+        }
+      });
+    std::vector<std::uint64_t> scratchKeys(n);
+    std::vector<std::uint32_t> scratchValues(n);
+    mtHostRadixSort(codes.data(), order.data(), scratchKeys.data(), scratchValues.data(),
+      static_cast<std::size_t>(n), 30);
+  }
+  // The points in that order, global and local (in double; the float ones are rounded from
+  // them).
+  std::vector<double> sorted(x.size()), local(x.size());
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType s = b; s < e; ++s)
+      {
+        std::copy(&x[3 * order[s]], &x[3 * order[s]] + 3, &sorted[3 * s]);
+        in.ToLocal(&sorted[3 * s], &local[3 * s]);
+      }
+    });
+  std::vector<mt_i32> result(n, MT_LOCATE_NONE);
+  vtkMatrixTreeLocatorInternals::Device* device = settings.UseOpenCL ? in.PrepareDevice() : nullptr;
+  const LadderPlan plan = MakePlan(in, settings, device);
+  PointQuery q(in, sorted.data(), local.data(), result.data(), device);
+  RunLadder(q, n, plan, counts);
+
+  // Cell ids, and parametric coordinates (Eigen, in double, in the cell's own point order).
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      vtkNew<vtkIdList> ids;
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        const mt_i32 primitive = result[i];
+        const vtkIdType cell = primitive >= 0 ? in.PrimitiveCell[primitive] : -1;
+        cellIds->SetValue(order[i], cell);
+        if (pcoords && cell >= 0)
+        {
+          data->GetCellPoints(cell, ids);
+          double p[4][3];
+          for (int k = 0; k < 4; ++k)
+          {
+            data->GetPoint(ids->GetId(k), p[k]);
+          }
+          Eigen::Matrix3d m;
+          Eigen::Vector3d r;
+          for (int a = 0; a < 3; ++a)
+          {
+            m(a, 0) = p[1][a] - p[0][a];
+            m(a, 1) = p[2][a] - p[0][a];
+            m(a, 2) = p[3][a] - p[0][a];
+            r(a) = sorted[3 * i + a] - p[0][a];
+          }
+          const Eigen::Vector3d s = m.partialPivLu().solve(r);
+          pcoords->SetTypedTuple(order[i], s.data());
+        }
+      }
+    });
+  cellIds->Modified();
+}
+
+//------------------------------------------------------------------------------
+void mt::locator::IntersectRays(vtkObject* self, vtkMatrixTreeLocatorInternals& in,
+  const mtBatchSettings& settings, vtkDataArray* origins, vtkDataArray* directions, double tMax,
+  vtkIdTypeArray* cellIds, vtkDoubleArray* t, BatchCounts& counts)
+{
+  std::vector<double> o, d;
+  if (!ReadTuples(origins, "IntersectRays: the origins", self, o) ||
+    !ReadTuples(directions, "IntersectRays: the directions", self, d))
+  {
+    cellIds->SetNumberOfTuples(0);
+    t->SetNumberOfTuples(0);
+    return;
+  }
+  const vtkIdType n = origins->GetNumberOfTuples();
+  if (directions->GetNumberOfTuples() != n)
+  {
+    vtkErrorWithObjectMacro(self,
+      "IntersectRays: " << n << " origins but " << directions->GetNumberOfTuples()
+                        << " directions.");
+    cellIds->SetNumberOfTuples(0);
+    t->SetNumberOfTuples(0);
+    return;
+  }
+  cellIds->SetNumberOfComponents(1);
+  cellIds->SetNumberOfTuples(n);
+  t->SetNumberOfComponents(1);
+  t->SetNumberOfTuples(n);
+  cellIds->Fill(-1);
+  t->Fill(tMax);
+  if (!settings.Built)
+  {
+    return;
+  }
+  if (in.N != 3)
+  {
+    vtkErrorWithObjectMacro(self,
+      "IntersectRays casts rays against triangles; this data set is a tetrahedral mesh (use "
+      "IntersectWithLine).");
+    return;
+  }
+  // Rays in local coordinates with their reciprocal directions.
+  std::vector<double> rays(9 * static_cast<std::size_t>(n));
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        in.ToLocal(&o[3 * i], &rays[9 * i]);
+        for (int a = 0; a < 3; ++a)
+        {
+          rays[9 * i + 3 + a] = d[3 * i + a];
+          rays[9 * i + 6 + a] = d[3 * i + a] != 0.0 ? 1.0 / d[3 * i + a] : 0.0;
+        }
+      }
+    });
+  std::vector<mt_i32> result(n, -1);
+  std::vector<double> hitT(n, tMax);
+  vtkMatrixTreeLocatorInternals::Device* device = settings.UseOpenCL ? in.PrepareDevice() : nullptr;
+  const LadderPlan plan = MakePlan(in, settings, device);
+  RayQuery q(in, rays.data(), tMax, result.data(), hitT.data(), device);
+  RunLadder(q, n, plan, counts);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    cellIds->SetValue(i, result[i] >= 0 ? in.PrimitiveCell[result[i]] : -1);
+    t->SetValue(i, result[i] >= 0 ? hitT[i] : tMax);
+  }
+}

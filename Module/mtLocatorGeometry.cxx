@@ -1,0 +1,346 @@
+// The primitives of a data set for vtkMatrixTreeLocator: tetrahedra (checked, oriented, in
+// Morton order of their centroids, leaves listing them in cell order) or triangles (of
+// triangles, polygons and strips, in cell order), in parallel where the cells are uniform.
+#include "mtExactPredicates.h"
+#include "mtHostPrimitives.h"
+#include "mtLocatorInternals.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellType.h"
+#include "vtkCellTypes.h"
+#include "vtkGenericCell.h"
+#include "vtkIdList.h"
+#include "vtkNew.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSMPThreadLocalObject.h"
+#include "vtkSMPTools.h"
+#include "vtkUnstructuredGrid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+//------------------------------------------------------------------------------
+std::uint64_t mt::locator::MortonCode(const double f[3])
+{
+  std::uint64_t code = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const std::uint64_t q = f[a] >= 0.0 && f[a] < 1.0 ? static_cast<std::uint64_t>(f[a] * 1024.0)
+                                                      : (f[a] >= 1.0 ? 1023 : 0);
+    for (int bit = 0; bit < 10; ++bit)
+    {
+      code |= ((q >> bit) & 1u) << (3 * bit + a);
+    }
+  }
+  return code;
+}
+
+namespace
+{
+using Vec3 = mt::locator::Vec3;
+using mt::locator::MortonCode;
+
+// The four points of tetrahedron c (mtCheckMesh has checked its ids).
+void TetrahedronPoints(
+  vtkCellArray* cells, vtkPoints* points, vtkIdType c, vtkIdList* ids, double p[4][3])
+{
+  cells->GetCellAtId(c, ids);
+  for (int k = 0; k < 4; ++k)
+  {
+    points->GetPoint(ids->GetId(k), p[k]);
+  }
+}
+
+// What is wrong with cell c of a tetrahedral mesh (ExtractTetrahedra rejected it).
+std::string DescribeBadTetrahedron(vtkUnstructuredGrid* grid, vtkIdType c)
+{
+  std::ostringstream os;
+  const int type = grid->GetCellType(c);
+  os << "Cell " << c;
+  if (type != VTK_TETRA)
+  {
+    os << " is a " << vtkCellTypes::GetClassNameFromTypeId(type) << " (type " << type
+       << "); a vtkUnstructuredGrid must hold tetrahedra only.";
+    return os.str();
+  }
+  os << " is a degenerate tetrahedron (zero volume, exactly); no search structure was built.";
+  return os.str();
+}
+
+// Whether a triangle is flat: its three points collinear, exactly (every projection has zero
+// area).
+bool TriangleIsFlat(const double p[3][3])
+{
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const double a[2] = { p[0][(axis + 1) % 3], p[0][(axis + 2) % 3] };
+    const double b[2] = { p[1][(axis + 1) % 3], p[1][(axis + 2) % 3] };
+    const double d[2] = { p[2][(axis + 1) % 3], p[2][(axis + 2) % 3] };
+    if (mtOrient2d(a, b, d) != 0.0)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Extraction of a tetrahedral mesh (mtCheckMesh has passed it), in parallel: every cell
+// checked (a tetrahedron, not flat), its points stored positively oriented, the tetrahedra in Morton
+// order of their centroids (a leaf's tetrahedra then lie close together in memory, and the
+// build reads them in order) while leaves keep listing them in cell order (LeafRank), which is
+// the tie order. Returns an empty string, or what is wrong with the first offending cell.
+std::string ExtractTetrahedra(vtkMatrixTreeLocatorInternals& in, vtkUnstructuredGrid* grid)
+{
+  const vtkIdType numCells = grid->GetNumberOfCells();
+  vtkCellArray* cells = grid->GetCells();
+  vtkPoints* points = grid->GetPoints();
+  double bounds[6];
+  points->GetBounds(bounds);
+  double scale = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    scale = std::max(scale, bounds[2 * a + 1] - bounds[2 * a]);
+  }
+  scale = scale > 0.0 ? 1.0 / scale : 0.0;
+  // Per cell: its Morton code, and its orientation (0: rejected).
+  std::vector<std::uint64_t>& codes = in.Fit(in.Scratch.Codes, numCells);
+  std::vector<std::uint32_t>& order = in.Fit(in.Scratch.Order, numCells);
+  std::vector<signed char>& orientation = in.Fit(in.Scratch.Flags, numCells);
+  vtkSMPThreadLocalObject<vtkIdList> lists;
+  vtkSMPTools::For(0, numCells,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      vtkIdList* ids = lists.Local();
+      for (vtkIdType c = begin; c < end; ++c)
+      {
+        double p[4][3];
+        orientation[c] = 0;
+        codes[c] = 0;
+        order[c] = static_cast<std::uint32_t>(c);
+        if (grid->GetCellType(c) != VTK_TETRA)
+        {
+          continue;
+        }
+        TetrahedronPoints(cells, points, c, ids, p);
+        orientation[c] = static_cast<signed char>(mtTetrahedronOrientation(p[0], p[1], p[2], p[3]));
+        double f[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          f[a] = (0.25 * (p[0][a] + p[1][a] + p[2][a] + p[3][a]) - bounds[2 * a]) * scale;
+        }
+        codes[c] = MortonCode(f);
+      }
+    });
+  const auto bad = std::find(orientation.begin(), orientation.end(), 0);
+  if (bad != orientation.end())
+  {
+    return DescribeBadTetrahedron(grid, bad - orientation.begin());
+  }
+  mtHostRadixSort(codes.data(), order.data(), in.Fit(in.Scratch.Keys, numCells).data(),
+    in.Fit(in.Scratch.Values, numCells).data(), static_cast<std::size_t>(numCells), 30);
+  // The tetrahedra in that order, each ranked by its cell in leaf order.
+  in.Fit(in.Global, 12 * static_cast<std::size_t>(numCells));
+  in.Fit(in.PrimitiveCell, numCells);
+  in.Fit(in.LeafRank, numCells);
+  vtkSMPTools::For(0, numCells,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      vtkIdList* ids = lists.Local();
+      for (vtkIdType m = begin; m < end; ++m)
+      {
+        const vtkIdType c = order[m];
+        double p[4][3];
+        TetrahedronPoints(cells, points, c, ids, p);
+        if (orientation[c] < 0)
+        {
+          std::swap(p[0], p[1]); // every tetrahedron positively oriented
+        }
+        std::copy(&p[0][0], &p[0][0] + 12, in.Global.data() + 12 * m);
+        in.PrimitiveCell[m] = c;
+        in.LeafRank[m] = static_cast<mt_u32>(c);
+      }
+    });
+  return std::string();
+}
+
+// Extraction of a surface made of triangles only (what VTK's sources and filters mostly
+// give), in parallel and in cell order. Returns false when the surface holds other cells (the
+// general path triangulates polygons and strips); `problem` names the first cell with no
+// area (mtCheckMesh has checked the ids).
+bool ExtractTriangles(vtkMatrixTreeLocatorInternals& in, vtkPolyData* surface, std::string& problem)
+{
+  const vtkIdType numCells = surface->GetNumberOfCells();
+  if (surface->GetNumberOfPolys() != numCells || surface->GetPolys()->IsHomogeneous() != 3)
+  {
+    return false;
+  }
+  vtkCellArray* polys = surface->GetPolys();
+  vtkPoints* points = surface->GetPoints();
+  in.Fit(in.Global, 9 * static_cast<std::size_t>(numCells));
+  in.Fit(in.PrimitiveCell, numCells);
+  std::vector<signed char>& bad = in.Fit(in.Scratch.Flags, numCells);
+  vtkSMPThreadLocalObject<vtkIdList> lists;
+  vtkSMPTools::For(0, numCells,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      vtkIdList* ids = lists.Local();
+      for (vtkIdType c = begin; c < end; ++c)
+      {
+        polys->GetCellAtId(c, ids);
+        double p[3][3];
+        for (int k = 0; k < 3; ++k)
+        {
+          points->GetPoint(ids->GetId(k), p[k]);
+        }
+        bad[c] = TriangleIsFlat(p) ? 1 : 0;
+        std::copy(&p[0][0], &p[0][0] + 9, in.Global.data() + 9 * c);
+        in.PrimitiveCell[c] = c;
+      }
+    });
+  const auto first = std::find_if(bad.begin(), bad.end(), [](signed char b) { return b != 0; });
+  if (first != bad.end())
+  {
+    std::ostringstream os;
+    const vtkIdType c = first - bad.begin();
+    os << "Cell " << c << " is degenerate (zero area, exactly); no search structure was built.";
+    problem = os.str();
+  }
+  return true;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+std::string vtkMatrixTreeLocatorInternals::ExtractPrimitives(vtkDataSet* data)
+{
+  auto& in = *this;
+  vtkPolyData* surface = vtkPolyData::SafeDownCast(data);
+  vtkUnstructuredGrid* volume = vtkUnstructuredGrid::SafeDownCast(data);
+  const vtkIdType numCells = data->GetNumberOfCells();
+  in.N = surface ? 3 : 4;
+  if (volume)
+  {
+    return ExtractTetrahedra(in, volume);
+  }
+  vtkNew<vtkGenericCell> cell;
+  vtkNew<vtkIdList> ids;
+  vtkNew<vtkPoints> triangles;
+  bool triangulate = surface != nullptr;
+  if (surface)
+  {
+    // vtkPolyData builds its cell table lazily on first access, which is not thread safe: build
+    // it here, so that queries on several threads (GetCell of the cells they find) may follow.
+    if (surface->NeedToBuildCells())
+    {
+      surface->BuildCells();
+    }
+    std::string problem;
+    triangulate = !ExtractTriangles(in, surface, problem);
+    if (!problem.empty())
+    {
+      return problem;
+    }
+    if (triangulate)
+    {
+      in.Global.clear();
+      in.PrimitiveCell.clear();
+      in.Global.reserve(static_cast<std::size_t>(numCells) * 9);
+    }
+  }
+  for (vtkIdType c = 0; triangulate && c < numCells; ++c)
+  {
+    const int type = data->GetCellType(c);
+    if (type != VTK_TRIANGLE && type != VTK_POLYGON && type != VTK_QUAD &&
+      type != VTK_TRIANGLE_STRIP)
+    {
+      std::ostringstream os;
+      os << "Cell " << c << " is a " << vtkCellTypes::GetClassNameFromTypeId(type) << " (type "
+         << type << "); a vtkPolyData must hold triangles, polygons or strips.";
+      return os.str();
+    }
+    data->GetCell(c, cell);
+    ids->Reset();
+    triangles->Reset();
+    if (type == VTK_TRIANGLE)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        ids->InsertNextId(cell->GetPointId(k));
+      }
+    }
+    else
+    {
+      cell->Triangulate(0, ids, triangles);
+    }
+    if (ids->GetNumberOfIds() == 0 || ids->GetNumberOfIds() % 3 != 0)
+    {
+      std::ostringstream os;
+      os << "Cell " << c << " (a " << vtkCellTypes::GetClassNameFromTypeId(type)
+         << ") could not be triangulated; it is degenerate.";
+      return os.str();
+    }
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); k += 3)
+    {
+      double p[3][3];
+      for (int j = 0; j < 3; ++j)
+      {
+        data->GetPoint(ids->GetId(k + j), p[j]);
+      }
+      if (TriangleIsFlat(p))
+      {
+        std::ostringstream os;
+        os << "Cell " << c
+           << " is degenerate (zero area, exactly); no search structure was "
+              "built.";
+        return os.str();
+      }
+      for (int j = 0; j < 3; ++j)
+      {
+        in.Global.insert(in.Global.end(), p[j], p[j] + 3);
+      }
+      in.PrimitiveCell.push_back(c);
+    }
+  }
+  return std::string();
+}
+
+//------------------------------------------------------------------------------
+// The face planes of the tetrahedra (local coordinates, double, rounded to float).
+void vtkMatrixTreeLocatorInternals::ComputePlanes()
+{
+  const std::size_t n = this->PrimitiveCell.size();
+  this->Fit(this->Planes, 16 * n);
+  static const int faces[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+  vtkSMPTools::For(0, static_cast<vtkIdType>(n),
+    [&](vtkIdType b, vtkIdType e)
+    {
+      for (vtkIdType t = b; t < e; ++t)
+      {
+        for (int f = 0; f < 4; ++f)
+        {
+          const Vec3 a = this->LocalPoint(t, faces[f][0]), u = this->LocalPoint(t, faces[f][1]),
+                     w = this->LocalPoint(t, faces[f][2]), opposite = this->LocalPoint(t, f);
+          Vec3 normal = (u - a).cross(w - a).normalized();
+          double d = -normal.dot(a);
+          if (normal.dot(opposite) + d > 0.0)
+          {
+            normal = -normal;
+            d = -d;
+          }
+          float* q = this->Planes.data() + 16 * t + 4 * f;
+          q[0] = static_cast<float>(normal[0]);
+          q[1] = static_cast<float>(normal[1]);
+          q[2] = static_cast<float>(normal[2]);
+          q[3] = static_cast<float>(d);
+        }
+      }
+    });
+  // |n| = 1 and |p|, |d| <= sqrt(3) E in the domain [0, E]^3: the stored coefficients, the
+  // query's float coordinates and the four float operations each err by a few ulps of
+  // sqrt(3) E (10 sqrt(3) in all, see mtTetrahedronContainsPlanes); twice that for safety,
+  // and the double plane's own error.
+  const double extent =
+    std::max({ this->Tree.Extent[0], this->Tree.Extent[1], this->Tree.Extent[2] });
+  this->PlaneBound = 20.0 * std::sqrt(3.0) * mt::UnitFloat * extent + 1e-12 * extent;
+}
