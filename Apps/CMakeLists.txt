@@ -1,7 +1,7 @@
 # What the command-line programs share: readers and writers by extension (VTK's readers in a
 # child process), a PNG writer, argument parsing. A static library, so that `matrixtree` and the
 # benchmark report `matrixtree-bench` (Testing/Benchmarks) read files alike; not installed.
-add_library(mtCliSupport STATIC mtCliSupport.cxx mtChildProcessRead.cxx)
+add_library(mtCliSupport STATIC mtCliSupport.cxx mtChildProcessRead.cxx mtPlyReader.cxx)
 target_include_directories(mtCliSupport PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(mtCliSupport
   PUBLIC VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel

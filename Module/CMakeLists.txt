@@ -41,7 +41,7 @@ vtk_module_add_module(MatrixTree::Core
     ${embedded_sources}
   # Internal headers: no public header includes them, so none is installed.
   PRIVATE_HEADERS mtOpenCL.h mtOpenCLPrimitives.h mtShared.h mtExactPredicates.h mtMatrixTree.h
-    mtMatrixTreeBuilder.h mtMatrixTreeDevice.h mtLocatorInternals.h mtLocatorLadder.h
+    mtMatrixTreeBuilder.h mtMatrixTreeDevice.h mtBuildExecutors.h mtBuildPipeline.h mtLocatorInternals.h mtLocatorLadder.h
     mtLocatorBatch.h mtPrecision.h mtHostPrimitives.h mtMeshCheck.h
     ${shared_kernel_headers} ${embedded_headers})
 vtk_module_link(MatrixTree::Core

@@ -2,7 +2,7 @@
  * @file mtMatrixTreeBuilder.h
  * @brief Builds a matrix tree over triangles or tetrahedra, in OpenCL or on the host.
  *
- * The build is the poster's pipeline (DESIGN.md section 3) run at a start level chosen from
+ * The build is the poster's pipeline (docs/design.md section 3) run at a start level chosen from
  * the input's density and then level by level below it for adaptive depth; see
  * mtMatrixTreeBuilder.cxx for the passes. The same passes run as OpenCL kernels or as
  * vtkSMPTools loops on the host: both call the per-item functions of mtSharedBuild.h, so the

@@ -3,7 +3,7 @@
  * @brief Exclusive scan, stream compaction and stable radix sort of (key, value) pairs on
  * OpenCL buffers, on the device or on the host, whichever is faster for the device.
  *
- * The matrix-tree build (DESIGN.md section 3, steps 3, 4 and 7) needs three data-parallel
+ * The matrix-tree build (docs/design.md section 3, steps 3, 4 and 7) needs three data-parallel
  * primitives; Debian has no maintained OpenCL library for them, so they live here, small and
  * tested against std::exclusive_scan and std::stable_sort up to 16M elements.
  *
@@ -55,7 +55,7 @@
  * 1.4-1.7x faster at 1M, level at 4M (the kernels up to 11% ahead with 32-bit keys, behind with
  * 64-bit keys; within the noise of this shared machine) and 7-18% faster at 16M (32-bit keys by
  * 24 or 32 bits, 64-bit keys by 40 bits: 40-170M pairs/s either way, 5-14x std::stable_sort).
- * DESIGN.md's 2-5x thus holds for scan and compaction, not for the sort once its kernels use
+ * docs/design.md's 2-5x thus holds for scan and compaction, not for the sort once its kernels use
  * small work-groups with long runs (8 x 128, measured best; 256 x 16 was 2-4x slower). The host
  * also needs no kernel compilation, about 2 s on a cold PoCL cache (0.7 s build, 1.3 s first
  * launch). On a GPU the kernels avoid the transfers that mapping costs there (not measured

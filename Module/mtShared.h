@@ -1,6 +1,6 @@
 /**
  * @file mtShared.h
- * @brief Host view of the shared host/device headers (DESIGN.md section 4).
+ * @brief Host view of the shared host/device headers (docs/design.md section 4).
  *
  * The headers in Kernels/ are written in the common subset of C++ and OpenCL C. OpenCL programs
  * get them concatenated, prelude first, and pick float or double with -DMT_USE_DOUBLE. The host

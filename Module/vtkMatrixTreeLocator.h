@@ -9,7 +9,7 @@
  * locator interface; batches of points (FindCellsForPoints) or rays (IntersectRays) run as
  * OpenCL kernels, in chunks of ChunkSize so that device memory stays bounded.
  *
- * Exactness (DESIGN.md section 5). In ADAPTIVE precision (the default) a point in the closure of
+ * Exactness (docs/design.md section 5). In ADAPTIVE precision (the default) a point in the closure of
  * the mesh is never reported outside, and every returned cell contains its point: the fast path
  * (float in OpenCL, double on the host) only accepts answers it can certify; the others are
  * decided again in double, and exact ties with exact predicates (Shewchuk's orient3d, from

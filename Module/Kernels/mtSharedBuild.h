@@ -1,5 +1,5 @@
 /*
- * mtSharedBuild.h — the per-item work of the matrix tree build (DESIGN.md section 3, "Build").
+ * mtSharedBuild.h — the per-item work of the matrix tree build (docs/design.md section 3, "Build").
  *
  * Precision-dependent shared code (see mtSharedLevel.h for how it is included). Every function
  * here does the work of one item (a primitive, a pair, a node) of one build pass, so that the

@@ -1,5 +1,5 @@
 /*
- * mtSharedLevel.h — index arithmetic of one level of a matrix tree (DESIGN.md section 3).
+ * mtSharedLevel.h — index arithmetic of one level of a matrix tree (docs/design.md section 3).
  *
  * Precision-dependent shared code: included once per precision by mtShared.h on the host
  * (inside mt::f32 and mt::f64) and concatenated after mtSharedReal.h in OpenCL programs. It

@@ -1,5 +1,5 @@
 /*
- * mtSharedPrelude.h — the common ground of host C++ and OpenCL C (DESIGN.md section 4).
+ * mtSharedPrelude.h — the common ground of host C++ and OpenCL C (docs/design.md section 4).
  *
  * Geometry and traversal are written once, in headers that compile both as C++ (on the host)
  * and as OpenCL C 1.2 (in kernels). This prelude gives them what differs between the two:

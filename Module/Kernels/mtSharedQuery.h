@@ -3,7 +3,7 @@
  *
  * Precision-dependent shared code (see mtSharedLevel.h for how it is included).
  *
- * Certified predicates (DESIGN.md section 5). Inputs are local coordinates, themselves rounded
+ * Certified predicates (docs/design.md section 5). Inputs are local coordinates, themselves rounded
  * from the global ones by at most `inputError` per coordinate. An orientation determinant is
  * computed the plain way together with a bound on its error: Shewchuk's first-stage bound for
  * the rounding of the computation, (7 + 56 u) u * permanent, plus the effect of the input

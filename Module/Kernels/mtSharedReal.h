@@ -1,6 +1,6 @@
 /*
  * mtSharedReal.h — the real type of an OpenCL program, chosen at program build time by
- * -DMT_USE_DOUBLE=0|1 (DESIGN.md section 4: the same kernel source is compiled for float and
+ * -DMT_USE_DOUBLE=0|1 (docs/design.md section 4: the same kernel source is compiled for float and
  * for double). The host does not include this file: mtShared.h gives each precision its own
  * namespace and its own mt_real instead.
  */

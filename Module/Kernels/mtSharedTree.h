@@ -1,5 +1,5 @@
 /*
- * mtSharedTree.h — the matrix tree as host code and kernels read it (DESIGN.md section 3).
+ * mtSharedTree.h — the matrix tree as host code and kernels read it (docs/design.md section 3).
  *
  * Precision-dependent shared code (see mtSharedLevel.h for how it is included).
  *

@@ -1,4 +1,4 @@
-// The shared host/device headers (DESIGN.md section 4) give the same answers on the host and in
+// The shared host/device headers (docs/design.md section 4) give the same answers on the host and in
 // OpenCL, bit for bit, in float and in double; and the overlap tests are right (checked against
 // an independent clipping oracle where the answer is clear).
 #include "mtOpenCL.h"
