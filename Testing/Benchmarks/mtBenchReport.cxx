@@ -409,11 +409,13 @@ bool BuildsAtFirstQuery(const std::string& name)
 }
 
 // VTK 9.1's locators whose queries may not be shared across threads: vtkModifiedBSPTree's
-// FindCell and IntersectWithLine crash (measured: segfault in FindCell under vtkSMPTools).
-// Their SMP rows are left out and the report says why.
-bool SharedQueriesCrash(const std::string& name)
+// FindCell and IntersectWithLine crash (measured: segfault in FindCell under vtkSMPTools), and
+// so does vtkCellTreeLocator's IntersectWithLine (a segfault in CI's `bench --quick`, incoherent
+// rays; its point queries give wrong answers instead, which the report shows). Their SMP rows
+// are left out and the report says why.
+bool SharedQueriesCrash(const std::string& name, bool rays)
 {
-  return name == "vtkModifiedBSPTree";
+  return name == "vtkModifiedBSPTree" || (rays && name == "vtkCellTreeLocator");
 }
 
 // The error of point-location answers against the exact reference.
@@ -908,7 +910,7 @@ struct Report
       {
         for (bool smp : { false, true })
         {
-          if (!smp || !SharedQueriesCrash(peer))
+          if (!smp || !SharedQueriesCrash(peer, false))
           {
             this->Add(this->PeerPoints(s, w.Name, peer, smp, w.Points, w.Expected, reference));
           }
@@ -981,7 +983,7 @@ struct Report
       {
         for (bool smp : { false, true })
         {
-          if (smp && SharedQueriesCrash(peer))
+          if (smp && SharedQueriesCrash(peer, true))
           {
             continue;
           }
@@ -1667,7 +1669,8 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
         "vtkCellLocator, "
         "vtkModifiedBSPTree (and vtkOBBTree for rays), serially and over all cores (vtkSMPTools, "
         "one "
-        "vtkGenericCell per thread). Our batches take "
+        "vtkGenericCell per thread; not vtkModifiedBSPTree over all cores, nor "
+        "vtkCellTreeLocator's rays: their shared queries crash in VTK 9.1). Our batches take "
      << options.Points << " queries per scene, each VTK "
      << "peer " << options.PeerPoints << " points (" << options.PeerPoints / 4
      << " rays); rates are per query. "

@@ -248,9 +248,10 @@ TEST(ChildProcessRead, TheReadersErrorIsTheMessage)
 
 TEST(ChildProcessRead, ACrashingReaderIsAnError)
 {
-  // Under ASan the child's SEGV handler exits with status 1 instead of dying of the signal.
+  // Under ASan or TSan the child's SEGV handler exits (with status 1 or 66) instead of dying of
+  // the signal.
   const std::regex crashed("cannot read bad.obj: VTK's vtkOBJReader failed on it, it "
-                           "(crashed \\(Segmentation fault\\)|stopped with status 1); the "
+                           "(crashed \\(Segmentation fault\\)|stopped with status [0-9]+); the "
                            "file is malformed");
   const std::string segv = FailureOf(
     []() -> vtkSmartPointer<vtkDataSet>
