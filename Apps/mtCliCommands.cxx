@@ -128,8 +128,8 @@ vtkSmartPointer<vtkDataSet> Probe(vtkDataSet* points, vtkUnstructuredGrid* mesh,
   }
   probe->SetInputData(points);
   probe->SetSourceData(mesh);
-  probe->SetBackend(backend);
-  probe->SetPrecision(precision);
+  probe->GetLocatorPrototype()->SetBackend(backend);
+  probe->GetLocatorPrototype()->SetPrecision(precision);
   probe->SetOutputCellIds(cellIds);
   vtkNew<mtProgressBar> bar;
   bar->Watch(probe, "probing");

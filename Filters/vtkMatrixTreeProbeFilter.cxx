@@ -21,6 +21,7 @@
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnstructuredGrid.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <type_traits>
@@ -151,10 +152,33 @@ struct vtkMatrixTreeProbeFilter::Internals
 
 //------------------------------------------------------------------------------
 vtkMatrixTreeProbeFilter::vtkMatrixTreeProbeFilter()
-  : Internal(new Internals)
+  : LocatorPrototype(vtkSmartPointer<vtkMatrixTreeLocator>::New())
+  , Internal(new Internals)
 {
   this->SetNumberOfInputPorts(2);
   this->SetValidPointMaskArrayName("vtkValidPointMask");
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeProbeFilter::SetLocatorPrototype(vtkMatrixTreeLocator* prototype)
+{
+  if (prototype && prototype == this->LocatorPrototype)
+  {
+    return;
+  }
+  this->LocatorPrototype =
+    prototype ? prototype : vtkSmartPointer<vtkMatrixTreeLocator>::New().GetPointer();
+  this->Modified();
+}
+
+vtkMatrixTreeLocator* vtkMatrixTreeProbeFilter::GetLocatorPrototype()
+{
+  return this->LocatorPrototype;
+}
+
+vtkMTimeType vtkMatrixTreeProbeFilter::GetMTime()
+{
+  return std::max(this->Superclass::GetMTime(), this->LocatorPrototype->GetMTime());
 }
 
 vtkMatrixTreeProbeFilter::~vtkMatrixTreeProbeFilter()
@@ -307,9 +331,7 @@ int vtkMatrixTreeProbeFilter::RequestData(
     }
     vtkMatrixTreeLocator* locator = in.Locators[b];
     locator->SetDataSet(blocks[b]);
-    locator->SetBackend(this->Backend);
-    locator->SetTreeType(this->TreeType);
-    locator->SetPrecision(this->Precision);
+    locator->CopySettings(this->LocatorPrototype);
     locator->BuildLocator();
     if (locator->GetNumberOfNodes() == 0)
     {
@@ -514,7 +536,8 @@ void vtkMatrixTreeProbeFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PassFieldArrays: " << this->PassFieldArrays << "\n";
   os << indent << "ValidPointMaskArrayName: "
      << (this->ValidPointMaskArrayName ? this->ValidPointMaskArrayName : "(none)") << "\n";
-  os << indent << "Backend: " << this->Backend << ", TreeType: " << this->TreeType
-     << ", Precision: " << this->Precision << "\n";
+  os << indent << "LocatorPrototype: " << this->LocatorPrototype->GetTreeTypeAsString() << ", "
+     << this->LocatorPrototype->GetPrecisionAsString() << ", "
+     << this->LocatorPrototype->GetBackendAsString() << "\n";
   os << indent << "NumberOfLocatorBuilds: " << this->NumberOfLocatorBuilds << "\n";
 }

@@ -22,10 +22,12 @@
 
 #include "vtkDataSetAlgorithm.h"
 #include "vtkMatrixTreeFiltersModule.h" // export
+#include "vtkSmartPointer.h"            // for LocatorPrototype
 
 #include <memory>
 
 class vtkIdTypeArray;
+class vtkMatrixTreeLocator;
 
 class VTKMATRIXTREEFILTERS_EXPORT vtkMatrixTreeProbeFilter : public vtkDataSetAlgorithm
 {
@@ -71,13 +73,14 @@ public:
   ///@}
 
   ///@{
-  /** The locator's settings (vtkMatrixTreeLocator's values): backend, tree kind, precision. */
-  vtkSetClampMacro(Backend, int, 0, 2);
-  vtkGetMacro(Backend, int);
-  vtkSetClampMacro(TreeType, int, 0, 2);
-  vtkGetMacro(TreeType, int);
-  vtkSetClampMacro(Precision, int, 0, 2);
-  vtkGetMacro(Precision, int);
+  /** The settings of the locators it builds (tree type, precision, backend, leaf budget, height,
+   * chunk size; vtkMatrixTreeLocator::CopySettings): a prototype whose settings are copied, as
+   * vtkProbeFilter takes a cell locator prototype. Never null: a default locator to begin with,
+   * and setting null restores one. Changing the prototype's settings is a change of this filter
+   * (GetMTime). */
+  void SetLocatorPrototype(vtkMatrixTreeLocator* prototype);
+  vtkMatrixTreeLocator* GetLocatorPrototype();
+  vtkMTimeType GetMTime() override;
   ///@}
 
   /** The ids of the points that found a cell in the last update (as vtkProbeFilter). */
@@ -107,9 +110,7 @@ protected:
   bool PassFieldArrays = false;
   bool OutputCellIds = false;
   char* ValidPointMaskArrayName = nullptr;
-  int Backend = 0;
-  int TreeType = 0;
-  int Precision = 2;
+  vtkSmartPointer<vtkMatrixTreeLocator> LocatorPrototype;
 
   int NumberOfLocatorBuilds = 0;
   double LastBuildSeconds = 0.0;

@@ -10,8 +10,31 @@
 vtkStandardNewMacro(vtkMatrixTreeRepresentation);
 
 vtkMatrixTreeRepresentation::vtkMatrixTreeRepresentation()
-  : Locator(vtkMatrixTreeLocator::New())
+  : LocatorPrototype(vtkSmartPointer<vtkMatrixTreeLocator>::New())
+  , Locator(vtkMatrixTreeLocator::New())
 {
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeRepresentation::SetLocatorPrototype(vtkMatrixTreeLocator* prototype)
+{
+  if (prototype && prototype == this->LocatorPrototype)
+  {
+    return;
+  }
+  this->LocatorPrototype =
+    prototype ? prototype : vtkSmartPointer<vtkMatrixTreeLocator>::New().GetPointer();
+  this->Modified();
+}
+
+vtkMatrixTreeLocator* vtkMatrixTreeRepresentation::GetLocatorPrototype()
+{
+  return this->LocatorPrototype;
+}
+
+vtkMTimeType vtkMatrixTreeRepresentation::GetMTime()
+{
+  return std::max(this->Superclass::GetMTime(), this->LocatorPrototype->GetMTime());
 }
 
 vtkMatrixTreeRepresentation::~vtkMatrixTreeRepresentation()
@@ -46,9 +69,7 @@ int vtkMatrixTreeRepresentation::RequestData(
     return 0;
   }
   this->Locator->SetDataSet(input);
-  this->Locator->SetTreeType(this->TreeType);
-  this->Locator->SetLeafBudget(this->LeafBudget);
-  this->Locator->SetMaxHeight(this->MaxHeight);
+  this->Locator->CopySettings(this->LocatorPrototype);
   this->Locator->BuildLocator();
   if (this->Locator->GetNumberOfNodes() == 0)
   {
@@ -70,7 +91,7 @@ void vtkMatrixTreeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Level: " << this->Level << "\n";
-  os << indent << "TreeType: " << this->TreeType << "\n";
-  os << indent << "LeafBudget: " << this->LeafBudget << "\n";
-  os << indent << "MaxHeight: " << this->MaxHeight << "\n";
+  os << indent << "LocatorPrototype: " << this->LocatorPrototype->GetTreeTypeAsString()
+     << ", leaf budget " << this->LocatorPrototype->GetLeafBudget() << ", max height "
+     << this->LocatorPrototype->GetMaxHeight() << "\n";
 }

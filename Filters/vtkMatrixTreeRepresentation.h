@@ -14,6 +14,7 @@
 
 #include "vtkMatrixTreeFiltersModule.h" // export
 #include "vtkPolyDataAlgorithm.h"
+#include "vtkSmartPointer.h" // for LocatorPrototype
 
 class vtkMatrixTreeLocator;
 
@@ -31,13 +32,14 @@ public:
   ///@}
 
   ///@{
-  /** The tree: kind, leaf budget and maximum height (vtkMatrixTreeLocator's meanings). */
-  vtkSetClampMacro(TreeType, int, 0, 2);
-  vtkGetMacro(TreeType, int);
-  vtkSetClampMacro(LeafBudget, int, 0, VTK_INT_MAX);
-  vtkGetMacro(LeafBudget, int);
-  vtkSetClampMacro(MaxHeight, int, 0, 48);
-  vtkGetMacro(MaxHeight, int);
+  /** The settings of the locator it shows builds (tree type, precision, backend, leaf budget, height,
+   * chunk size; vtkMatrixTreeLocator::CopySettings): a prototype whose settings are copied, as
+   * vtkProbeFilter takes a cell locator prototype. Never null: a default locator to begin with,
+   * and setting null restores one. Changing the prototype's settings is a change of this filter
+   * (GetMTime). */
+  void SetLocatorPrototype(vtkMatrixTreeLocator* prototype);
+  vtkMatrixTreeLocator* GetLocatorPrototype();
+  vtkMTimeType GetMTime() override;
   ///@}
 
   /** The locator built on the last input. */
@@ -54,9 +56,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int Level = -1;
-  int TreeType = 0;
-  int LeafBudget = 0;
-  int MaxHeight = 0;
+  vtkSmartPointer<vtkMatrixTreeLocator> LocatorPrototype;
   vtkMatrixTreeLocator* Locator;
 
 private:

@@ -24,6 +24,13 @@ const char* mtBuildTimes::StepName(int step)
 }
 
 //------------------------------------------------------------------------------
+const char* mtTreeKindName(int kind)
+{
+  static const char* names[] = { "octree", "kd-tree", "general kd-tree" };
+  return kind >= MT_OCTREE && kind <= MT_GENERAL_KD_TREE ? names[kind] : "?";
+}
+
+//------------------------------------------------------------------------------
 int mtMatrixTreeMaxHeight(int kind)
 {
   // Keys hold about 3 * (3 + depth + 1) bits for a root grid of up to 8 cells per axis.
@@ -408,9 +415,8 @@ void mtMatrixTree::Clear()
 //------------------------------------------------------------------------------
 std::string mtMatrixTree::Describe() const
 {
-  static const char* kinds[] = { "octree", "kd-tree", "general kd-tree" };
   std::ostringstream os;
-  os << kinds[std::max(0, std::min(2, this->Kind))] << ", height " << this->GetHeight() << ", "
+  os << mtTreeKindName(this->Kind) << ", height " << this->GetHeight() << ", "
      << this->GetNumberOfNodes() << " nodes, " << this->GetNumberOfLeaves() << " leaves, "
      << this->GetNumberOfBlocks() << " blocks, " << this->GetNumberOfLeafItems() << " leaf items, "
      << this->GetMemorySize() << " bytes";

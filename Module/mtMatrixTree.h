@@ -215,6 +215,10 @@ private:
 VTKMATRIXTREECORE_EXPORT void mtMatrixTreeLayout(
   const double bounds[6], int kind, int height, int blockBits, int superBits, mtMatrixTree& tree);
 
+/** The name of a kind of tree (MT_OCTREE "octree", MT_KD_TREE "kd-tree", MT_GENERAL_KD_TREE
+ * "general kd-tree"; "?" otherwise): the one place kinds are named. */
+VTKMATRIXTREECORE_EXPORT const char* mtTreeKindName(int kind);
+
 /** The largest height a tree may have for `kind` over a root grid (node keys fit 62 bits). */
 VTKMATRIXTREECORE_EXPORT int mtMatrixTreeMaxHeight(int kind);
 

@@ -74,6 +74,43 @@ void vtkMatrixTreeLocator::SetChunkSize(vtkIdType value)
 }
 
 //------------------------------------------------------------------------------
+const char* vtkMatrixTreeLocator::GetTreeTypeAsString(int type)
+{
+  return mtTreeKindName(type);
+}
+
+const char* vtkMatrixTreeLocator::GetPrecisionAsString(int precision)
+{
+  static const char* names[] = { "float32", "float64", "adaptive" };
+  return precision >= FLOAT32 && precision <= ADAPTIVE ? names[precision] : "?";
+}
+
+const char* vtkMatrixTreeLocator::GetBackendAsString(int backend)
+{
+  static const char* names[] = { "auto", "opencl", "host" };
+  return backend >= AUTO && backend <= HOST ? names[backend] : "?";
+}
+
+void vtkMatrixTreeLocator::CopySettings(vtkMatrixTreeLocator* other)
+{
+  if (!other || other == this)
+  {
+    return;
+  }
+  this->SetTreeType(other->TreeType);
+  this->SetLeafBudget(other->LeafBudget);
+  this->SetMaxHeight(other->MaxHeight);
+  this->SetBlockBits(other->BlockBits);
+  this->SetPrecision(other->Precision);
+  this->SetBackend(other->Backend);
+  this->SetChunkSize(other->ChunkSize);
+  this->SetAutomatic(other->Automatic);
+  this->SetMaxLevel(other->MaxLevel);
+  this->SetTolerance(other->Tolerance);
+  this->SetCacheCellBounds(other->CacheCellBounds);
+}
+
+//------------------------------------------------------------------------------
 void vtkMatrixTreeLocator::FreeSearchStructure()
 {
   auto& in = *this->Internals;
@@ -470,12 +507,9 @@ int vtkMatrixTreeLocator::GetNumberOfTreeTransfers() const
 void vtkMatrixTreeLocator::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  static const char* types[] = { "OCTREE", "KD_TREE", "GENERAL_KD_TREE" };
-  static const char* precisions[] = { "FLOAT32", "FLOAT64", "ADAPTIVE" };
-  static const char* backends[] = { "AUTO", "OPENCL", "HOST" };
-  os << indent << "Tree Type: " << types[this->TreeType] << "\n";
-  os << indent << "Precision: " << precisions[this->Precision] << "\n";
-  os << indent << "Backend: " << backends[this->Backend] << "\n";
+  os << indent << "Tree Type: " << this->GetTreeTypeAsString() << "\n";
+  os << indent << "Precision: " << this->GetPrecisionAsString() << "\n";
+  os << indent << "Backend: " << this->GetBackendAsString() << "\n";
   os << indent << "Leaf Budget: " << this->LeafBudget << (this->LeafBudget ? "" : " (automatic)")
      << "\n";
   os << indent << "Max Height: " << this->MaxHeight << (this->MaxHeight ? "" : " (automatic)")

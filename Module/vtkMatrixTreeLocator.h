@@ -139,6 +139,23 @@ public:
   vtkGetMacro(ChunkSize, vtkIdType);
   ///@}
 
+  ///@{
+  /** The settings' names, as PrintSelf shows them: "octree", "kd-tree", "general kd-tree";
+   * "float32", "float64", "adaptive"; "auto", "opencl", "host" ("?" for a value out of range). */
+  static const char* GetTreeTypeAsString(int type);
+  static const char* GetPrecisionAsString(int precision);
+  static const char* GetBackendAsString(int backend);
+  const char* GetTreeTypeAsString() { return GetTreeTypeAsString(this->TreeType); }
+  const char* GetPrecisionAsString() { return GetPrecisionAsString(this->Precision); }
+  const char* GetBackendAsString() { return GetBackendAsString(this->Backend); }
+  ///@}
+
+  /** Every setting of `other` (tree type, leaf budget, height, blocks, precision, backend, chunk
+   * size, and vtkLocator's Automatic, MaxLevel, Tolerance, CacheCellBounds), not its data set:
+   * how the filters and mappers that build locators of their own take a prototype's settings.
+   * A setting that is already equal is not set again, so a built structure stays. */
+  void CopySettings(vtkMatrixTreeLocator* other);
+
   using vtkAbstractCellLocator::FindCell;
   using vtkAbstractCellLocator::FindClosestPoint;
   using vtkAbstractCellLocator::FindClosestPointWithinRadius;

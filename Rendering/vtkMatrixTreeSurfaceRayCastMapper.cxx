@@ -67,10 +67,33 @@ inline double Hash01(std::uint64_t x)
 
 //------------------------------------------------------------------------------
 vtkMatrixTreeSurfaceRayCastMapper::vtkMatrixTreeSurfaceRayCastMapper()
-  : Internal(new Internals)
+  : LocatorPrototype(vtkSmartPointer<vtkMatrixTreeLocator>::New())
+  , Internal(new Internals)
 {
   this->Internal->Triangulate->PassVertsOff();
   this->Internal->Triangulate->PassLinesOff();
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeSurfaceRayCastMapper::SetLocatorPrototype(vtkMatrixTreeLocator* prototype)
+{
+  if (prototype && prototype == this->LocatorPrototype)
+  {
+    return;
+  }
+  this->LocatorPrototype =
+    prototype ? prototype : vtkSmartPointer<vtkMatrixTreeLocator>::New().GetPointer();
+  this->Modified();
+}
+
+vtkMatrixTreeLocator* vtkMatrixTreeSurfaceRayCastMapper::GetLocatorPrototype()
+{
+  return this->LocatorPrototype;
+}
+
+vtkMTimeType vtkMatrixTreeSurfaceRayCastMapper::GetMTime()
+{
+  return std::max(this->Superclass::GetMTime(), this->LocatorPrototype->GetMTime());
 }
 
 vtkMatrixTreeSurfaceRayCastMapper::~vtkMatrixTreeSurfaceRayCastMapper() = default;
@@ -139,9 +162,7 @@ bool vtkMatrixTreeSurfaceRayCastMapper::UpdateTriangles()
     return false;
   }
   in.Locator->SetDataSet(in.Triangles);
-  in.Locator->SetBackend(this->Backend);
-  in.Locator->SetTreeType(this->TreeType);
-  in.Locator->SetPrecision(this->Precision);
+  in.Locator->CopySettings(this->LocatorPrototype);
   const auto start = Clock::now();
   in.Locator->BuildLocator(); // rebuilds only when the triangles or the structure changed
   if (in.Locator->GetBuildTime() != in.LastBuildStamp)
@@ -166,7 +187,8 @@ bool vtkMatrixTreeSurfaceRayCastMapper::UpdateTriangles()
 bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkActor* actor,
   std::vector<float>& rgba, std::vector<float>& depth, int& width, int& height)
 {
-  const std::string problem = vtkMatrixTreeLocator::GetBackendProblem(this->Backend);
+  const std::string problem =
+    vtkMatrixTreeLocator::GetBackendProblem(this->LocatorPrototype->GetBackend());
   if (!problem.empty())
   {
     vtkErrorMacro(<< problem); // the mapper's own error: its locator is not built at all
@@ -419,9 +441,9 @@ void vtkMatrixTreeSurfaceRayCastMapper::ReleaseGraphicsResources(vtkWindow* wind
 void vtkMatrixTreeSurfaceRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Backend: " << this->Backend << "\n";
-  os << indent << "TreeType: " << this->TreeType << "\n";
-  os << indent << "Precision: " << this->Precision << "\n";
+  os << indent << "LocatorPrototype: " << this->LocatorPrototype->GetTreeTypeAsString() << ", "
+     << this->LocatorPrototype->GetPrecisionAsString() << ", "
+     << this->LocatorPrototype->GetBackendAsString() << "\n";
   os << indent << "Shadows: " << this->Shadows << "\n";
   os << indent << "AmbientOcclusion: " << this->AmbientOcclusion << " ("
      << this->AmbientOcclusionSamples << " samples, radius " << this->AmbientOcclusionRadius

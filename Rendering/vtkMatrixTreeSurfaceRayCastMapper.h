@@ -22,6 +22,7 @@
 
 #include "vtkMatrixTreeRenderingModule.h" // export
 #include "vtkPolyDataMapper.h"
+#include "vtkSmartPointer.h" // for LocatorPrototype
 
 #include <memory>
 #include <string>
@@ -38,18 +39,15 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /** Where the rays are traced: vtkMatrixTreeLocator::AUTO (default), OPENCL or HOST. Under
-   * OPENCL without a usable device the frame is not drawn and an error says why. */
-  vtkSetClampMacro(Backend, int, 0, 2);
-  vtkGetMacro(Backend, int);
-  ///@}
-
-  ///@{
-  /** The tree kind and precision of the locator (vtkMatrixTreeLocator's values). */
-  vtkSetClampMacro(TreeType, int, 0, 2);
-  vtkGetMacro(TreeType, int);
-  vtkSetClampMacro(Precision, int, 0, 2);
-  vtkGetMacro(Precision, int);
+  /** The settings of the locator it traces rays with (where rays are traced: its Backend; under OPENCL without a
+   * usable device the frame is not drawn and an error says why; builds (tree type, precision, backend, leaf budget, height,
+   * chunk size; vtkMatrixTreeLocator::CopySettings): a prototype whose settings are copied, as
+   * vtkProbeFilter takes a cell locator prototype. Never null: a default locator to begin with,
+   * and setting null restores one. Changing the prototype's settings is a change of this mapper
+   * (GetMTime). */
+  void SetLocatorPrototype(vtkMatrixTreeLocator* prototype);
+  vtkMatrixTreeLocator* GetLocatorPrototype();
+  vtkMTimeType GetMTime() override;
   ///@}
 
   ///@{
@@ -105,9 +103,7 @@ protected:
    * connectivity); uninitialized bounds for an input it refuses. */
   void ComputeBounds() override;
 
-  int Backend = 0;
-  int TreeType = 0;
-  int Precision = 2;
+  vtkSmartPointer<vtkMatrixTreeLocator> LocatorPrototype;
   bool Shadows = false;
   bool AmbientOcclusion = false;
   int AmbientOcclusionSamples = 8;

@@ -161,8 +161,31 @@ struct vtkMatrixTreeVolumeRayCastMapper::Internals
 
 //------------------------------------------------------------------------------
 vtkMatrixTreeVolumeRayCastMapper::vtkMatrixTreeVolumeRayCastMapper()
-  : Internal(new Internals)
+  : LocatorPrototype(vtkSmartPointer<vtkMatrixTreeLocator>::New())
+  , Internal(new Internals)
 {
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeVolumeRayCastMapper::SetLocatorPrototype(vtkMatrixTreeLocator* prototype)
+{
+  if (prototype && prototype == this->LocatorPrototype)
+  {
+    return;
+  }
+  this->LocatorPrototype =
+    prototype ? prototype : vtkSmartPointer<vtkMatrixTreeLocator>::New().GetPointer();
+  this->Modified();
+}
+
+vtkMatrixTreeLocator* vtkMatrixTreeVolumeRayCastMapper::GetLocatorPrototype()
+{
+  return this->LocatorPrototype;
+}
+
+vtkMTimeType vtkMatrixTreeVolumeRayCastMapper::GetMTime()
+{
+  return std::max(this->Superclass::GetMTime(), this->LocatorPrototype->GetMTime());
 }
 
 vtkMatrixTreeVolumeRayCastMapper::~vtkMatrixTreeVolumeRayCastMapper() = default;
@@ -210,7 +233,7 @@ bool vtkMatrixTreeVolumeRayCastMapper::UpdateStructure()
     in.PointsStamp = pointsStamp;
   }
   in.Locator->SetDataSet(in.Mesh.GetBoundary());
-  in.Locator->SetBackend(this->Backend);
+  in.Locator->CopySettings(this->LocatorPrototype);
   in.Locator->BuildLocator();
   if (in.Locator->GetNumberOfNodes() == 0)
   {
@@ -235,7 +258,8 @@ bool vtkMatrixTreeVolumeRayCastMapper::UpdateStructure()
 bool vtkMatrixTreeVolumeRayCastMapper::TraceImage(vtkRenderer* renderer, vtkVolume* volume,
   const std::vector<float>& depth, std::vector<float>& rgba, int& width, int& height)
 {
-  const std::string problem = vtkMatrixTreeLocator::GetBackendProblem(this->Backend);
+  const std::string problem =
+    vtkMatrixTreeLocator::GetBackendProblem(this->LocatorPrototype->GetBackend());
   if (!problem.empty())
   {
     vtkErrorMacro(<< problem); // the mapper's own error: its locator is not built at all
@@ -559,7 +583,9 @@ void vtkMatrixTreeVolumeRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
      << (this->IntegrationMode == EXACT_SEGMENTS ? "EXACT_SEGMENTS" : "FIXED_STEP") << "\n";
   os << indent << "StepSize: " << this->StepSize << "\n";
   os << indent << "BlendMode: " << this->BlendMode << "\n";
-  os << indent << "Backend: " << this->Backend << "\n";
+  os << indent << "LocatorPrototype: " << this->LocatorPrototype->GetTreeTypeAsString() << ", "
+     << this->LocatorPrototype->GetPrecisionAsString() << ", "
+     << this->LocatorPrototype->GetBackendAsString() << "\n";
   os << indent << "NumberOfBuilds: " << this->NumberOfBuilds << " (topology "
      << this->NumberOfTopologyBuilds << ")\n";
   os << indent << "LastBuildSeconds: " << this->LastBuildSeconds << "\n";

@@ -30,6 +30,7 @@
 #define vtkMatrixTreeVolumeRayCastMapper_h
 
 #include "vtkMatrixTreeRenderingModule.h" // export
+#include "vtkSmartPointer.h"              // for LocatorPrototype
 #include "vtkUnstructuredGridVolumeMapper.h"
 
 #include <memory>
@@ -74,10 +75,15 @@ public:
   ///@}
 
   ///@{
-  /** Where the boundary first hits run: vtkMatrixTreeLocator::AUTO (default), OPENCL, HOST.
-   * Under OPENCL without a usable device the frame is not drawn and an error says why. */
-  vtkSetClampMacro(Backend, int, 0, 2);
-  vtkGetMacro(Backend, int);
+  /** The settings of the locator over the boundary triangles (the first hits run where its Backend says; under
+   * OPENCL without a usable device the frame is not drawn and an error says why; builds (tree type, precision, backend, leaf budget, height,
+   * chunk size; vtkMatrixTreeLocator::CopySettings): a prototype whose settings are copied, as
+   * vtkProbeFilter takes a cell locator prototype. Never null: a default locator to begin with,
+   * and setting null restores one. Changing the prototype's settings is a change of this mapper
+   * (GetMTime). */
+  void SetLocatorPrototype(vtkMatrixTreeLocator* prototype);
+  vtkMatrixTreeLocator* GetLocatorPrototype();
+  vtkMTimeType GetMTime() override;
   ///@}
 
   /** The locator over the boundary triangles. */
@@ -111,7 +117,7 @@ protected:
   int IntegrationMode = EXACT_SEGMENTS;
   double StepSize = 0.0;
   int BlendMode = 0;
-  int Backend = 0;
+  vtkSmartPointer<vtkMatrixTreeLocator> LocatorPrototype;
 
   double LastBuildSeconds = 0.0;
   double LastTraceSeconds = 0.0;

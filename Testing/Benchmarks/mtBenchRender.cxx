@@ -269,7 +269,7 @@ void SurfaceSection(const mtBenchOptions& options, std::ostream& log, std::ostre
       }
       vtkNew<vtkMatrixTreeSurfaceRayCastMapper> ours;
       ours->SetInputData(surface);
-      ours->SetBackend(backend);
+      ours->GetLocatorPrototype()->SetBackend(backend);
       actor->SetMapper(ours);
       const double first = window.Frame();
       double warm = 0, trace = 0;

@@ -463,6 +463,60 @@ TEST(ProbeFilter, PipelineReusesTheLocatorWhenOnlyTheInputChanges)
   EXPECT_EQ(2, probe->GetNumberOfLocatorBuilds());
 }
 
+// The locators the filters build take the prototype's settings; a change of them is a change of
+// the filter: it re-executes, and rebuilds only when the structure's settings changed.
+TEST(ProbeFilter, LocatorPrototypeSettingsReachTheLocatorsItBuilds)
+{
+  auto grid = Channel(20000);
+  auto cloud = RandomCloud(grid, 5000, 7);
+  vtkNew<vtkMatrixTreeProbeFilter> probe;
+  probe->SetInputData(cloud);
+  probe->SetSourceData(grid);
+  probe->OutputCellIdsOn();
+  probe->Update();
+  ASSERT_EQ(1, probe->GetNumberOfLocatorBuilds());
+  vtkNew<vtkIdTypeArray> octreeIds;
+  octreeIds->DeepCopy(probe->GetOutput()->GetPointData()->GetArray("vtkCellId"));
+  // A query setting: re-executes, no rebuild.
+  const vtkMTimeType before = probe->GetOutput()->GetMTime();
+  probe->GetLocatorPrototype()->SetChunkSize(4096);
+  probe->Update();
+  EXPECT_GT(probe->GetOutput()->GetMTime(), before) << "the filter re-executed";
+  EXPECT_EQ(1, probe->GetNumberOfLocatorBuilds());
+  // A structure setting: rebuilt; the same answers (every tree gives the exact cells).
+  probe->GetLocatorPrototype()->SetTreeTypeToGeneralKdTree();
+  probe->GetLocatorPrototype()->SetLeafBudget(16);
+  probe->Update();
+  EXPECT_EQ(2, probe->GetNumberOfLocatorBuilds());
+  vtkDataArray* ids = probe->GetOutput()->GetPointData()->GetArray("vtkCellId");
+  vtkIdType differ = 0;
+  for (vtkIdType i = 0; i < ids->GetNumberOfTuples(); ++i)
+  {
+    differ += ids->GetTuple1(i) != octreeIds->GetTuple1(i);
+  }
+  EXPECT_EQ(0, differ);
+  // A prototype of one's own; null restores a default one.
+  vtkNew<vtkMatrixTreeLocator> mine;
+  mine->SetTreeTypeToKdTree();
+  probe->SetLocatorPrototype(mine);
+  EXPECT_EQ(mine.Get(), probe->GetLocatorPrototype());
+  probe->Update();
+  EXPECT_EQ(3, probe->GetNumberOfLocatorBuilds());
+  probe->SetLocatorPrototype(nullptr);
+  ASSERT_NE(nullptr, probe->GetLocatorPrototype());
+  EXPECT_EQ(vtkMatrixTreeLocator::OCTREE, probe->GetLocatorPrototype()->GetTreeType());
+
+  // The tree representation the same way.
+  vtkNew<vtkMatrixTreeRepresentation> representation;
+  representation->SetInputData(grid);
+  representation->GetLocatorPrototype()->SetTreeTypeToKdTree();
+  representation->GetLocatorPrototype()->SetMaxHeight(3);
+  representation->Update();
+  EXPECT_EQ(vtkMatrixTreeLocator::KD_TREE, representation->GetLocator()->GetTreeType());
+  EXPECT_LE(representation->GetTreeHeight(), 3);
+  EXPECT_STREQ("kd-tree", representation->GetLocator()->GetTreeTypeAsString());
+}
+
 TEST(ProbeFilter, ReportsProgressAndClearErrors)
 {
   auto grid = Channel(5000);

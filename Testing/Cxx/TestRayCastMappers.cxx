@@ -531,6 +531,42 @@ struct VolumeScene
 // --gtest_repeat), VTK 9.1's Bunyk mapper sometimes draws its image about 1.3x larger (mean pixel
 // 0.068 instead of 0.051) while our image still matches its baseline. ctest runs every test in
 // its own process, where this test has always measured RMSE 0.00217.
+// Both mappers' locators take the prototype's settings (the volume mapper took only the backend
+// before); a structure setting rebuilds at the next frame, the same picture.
+TEST(RayCastMappers, LocatorPrototypeSettingsReachTheirLocators)
+{
+  auto torus = Torus(5000);
+  Window window;
+  vtkNew<vtkMatrixTreeSurfaceRayCastMapper> surface;
+  surface->SetInputData(torus);
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(surface);
+  window.Renderer->AddActor(actor);
+  ObliqueView(window.Renderer, false);
+  window.RenderWindow->Render();
+  const vtkIdType hits = surface->GetLastNumberOfHits();
+  ASSERT_GT(hits, 0);
+  EXPECT_EQ(1, surface->GetNumberOfBuilds());
+  surface->GetLocatorPrototype()->SetTreeTypeToGeneralKdTree();
+  surface->GetLocatorPrototype()->SetPrecisionToFloat64();
+  window.RenderWindow->Render();
+  EXPECT_EQ(2, surface->GetNumberOfBuilds());
+  EXPECT_EQ(vtkMatrixTreeLocator::GENERAL_KD_TREE, surface->GetLocator()->GetTreeType());
+  EXPECT_EQ(vtkMatrixTreeLocator::FLOAT64, surface->GetLocator()->GetPrecision());
+  EXPECT_EQ(hits, surface->GetLastNumberOfHits());
+
+  VolumeScene scene(5000);
+  vtkNew<vtkMatrixTreeVolumeRayCastMapper> volume;
+  volume->SetInputData(scene.Grid);
+  volume->GetLocatorPrototype()->SetTreeTypeToKdTree();
+  volume->GetLocatorPrototype()->SetLeafBudget(8);
+  scene.Volume->SetMapper(volume);
+  scene.Look();
+  scene.View.RenderWindow->Render();
+  EXPECT_EQ(vtkMatrixTreeLocator::KD_TREE, volume->GetLocator()->GetTreeType());
+  EXPECT_EQ(8, volume->GetLocator()->GetLeafBudget());
+}
+
 TEST(VolumeRayCastMapper, ExactModeAgreesWithBunykAndFixedStepConverges)
 {
   VolumeScene scene(20000);
@@ -817,7 +853,7 @@ TEST(RayCastMappers, OpenCLBackendWithoutADeviceIsAClearError)
   Window window;
   vtkNew<vtkMatrixTreeSurfaceRayCastMapper> ours;
   ours->SetInputData(torus);
-  ours->SetBackend(vtkMatrixTreeLocator::OPENCL);
+  ours->GetLocatorPrototype()->SetBackend(vtkMatrixTreeLocator::OPENCL);
   ErrorCounter errors(ours);
   vtkNew<vtkActor> actor;
   actor->SetMapper(ours);
@@ -826,7 +862,7 @@ TEST(RayCastMappers, OpenCLBackendWithoutADeviceIsAClearError)
   window.RenderWindow->Render();
   EXPECT_GE(errors.Count, 1);
   // AUTO falls back to the host and draws.
-  ours->SetBackend(vtkMatrixTreeLocator::AUTO);
+  ours->GetLocatorPrototype()->SetBackend(vtkMatrixTreeLocator::AUTO);
   window.RenderWindow->Render();
   EXPECT_GT(ours->GetLastNumberOfHits(), 0);
   EXPECT_STREQ("host", ours->GetLastBackendUsed());
