@@ -369,8 +369,7 @@ public:
     }
     cl::Kernel& kernel = it->second;
     cl_uint index = 0;
-    int unused[] = { (this->SetArgument(kernel, index++, args), 0)... };
-    (void)unused;
+    (this->SetArgument(kernel, index++, args), ...);
     kernel.setArg(index, static_cast<cl_long>(n));
     this->Device.Launch(kernel, n);
   }

@@ -38,8 +38,8 @@ int mtMatrixTreeMaxHeight(int kind)
 }
 
 //------------------------------------------------------------------------------
-void mtMatrixTreeLayout(
-  const double bounds[6], int kind, int height, int blockBits, int superBits, mtMatrixTree& tree)
+void mtMatrixTreeLayout(const double bounds[6], int kind, int height, int blockBits, int superBits,
+  int maxTopEntries, mtMatrixTree& tree)
 {
   tree.Clear();
   tree.Kind = kind;
@@ -93,7 +93,6 @@ void mtMatrixTreeLayout(
 
   // Levels.
   int depth[3] = { 0, 0, 0 };
-  const int superEdge = 1 << superBits;
   for (int l = 0; l <= height; ++l)
   {
     mtMatrixTree::Level level = {};
@@ -116,14 +115,13 @@ void mtMatrixTreeLayout(
         level.TopDims[a] = (level.BlockDims[a] + (1 << shift) - 1) >> shift;
         entries *= level.TopDims[a];
       }
-      if (entries <= 4096.0 ||
+      if (entries <= maxTopEntries ||
         (level.TopDims[0] == 1 && level.TopDims[1] == 1 && level.TopDims[2] == 1))
       {
         break;
       }
       ++directoryDepth;
     }
-    (void)superEdge;
     level.DirectoryDepth = directoryDepth;
     level.TopOffset = 0; // set by the builder
     level.SplitAxis = -1;

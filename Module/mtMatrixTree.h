@@ -33,12 +33,12 @@ class mtMatrixTreeDevice;
 /** How a tree is built. Zero for LeafBudget, MaxHeight or Margin means "choose from the input". */
 struct mtMatrixTreeSettings
 {
-  int Kind = MT_OCTREE;                 // MT_OCTREE, MT_KD_TREE or MT_GENERAL_KD_TREE
-  int LeafBudget = 0;                   // a node is split while it holds more primitives than this
-  int MaxHeight = 0;                    // levels below the root, at most
-  int BlockBits = 3;                    // blocks of (1 << BlockBits)^3 entries (8^3)
-  int SuperBits = 3;                    // directory tables of (1 << SuperBits)^3 slots
-  int MaxTopDirectoryEntries = 1 << 15; // a larger top directory becomes sparse in turn
+  int Kind = MT_OCTREE;              // MT_OCTREE, MT_KD_TREE or MT_GENERAL_KD_TREE
+  int LeafBudget = 0;                // a node is split while it holds more primitives than this
+  int MaxHeight = 0;                 // levels below the root, at most
+  int BlockBits = 3;                 // blocks of (1 << BlockBits)^3 entries (8^3)
+  int SuperBits = 3;                 // directory tables of (1 << SuperBits)^3 slots
+  int MaxTopDirectoryEntries = 4096; // a larger top directory becomes sparse in turn
   double Margin = 0.0;      // triangles: node boxes are enlarged by this many cells (0: automatic)
   bool FloatQueries = true; // triangles: the margin also covers float local coordinates of rays
   // An OpenCL build leaves the tree on the device (no download; mtMatrixTree::GetDeviceCopy).
@@ -209,11 +209,12 @@ private:
  * a root grid of cubic cells whose size is a power of two (at most 8 along the longest axis, so
  * that a long thin domain starts from several root cells), and `height` levels below it: every
  * axis halves per level for octrees, one axis per level (the one whose cells are the largest,
- * lowest axis first on ties) for kd-trees. Fills Origin, Extent, Levels (with no directories
- * yet) and Kind, BlockBits, SuperBits of `tree`.
+ * lowest axis first on ties) for kd-trees. A level's top directory becomes sparse in turn (a
+ * table level more) until it has at most `maxTopEntries` entries. Fills Origin, Extent, Levels
+ * (with no directories yet) and Kind, BlockBits, SuperBits of `tree`.
  */
-VTKMATRIXTREECORE_EXPORT void mtMatrixTreeLayout(
-  const double bounds[6], int kind, int height, int blockBits, int superBits, mtMatrixTree& tree);
+VTKMATRIXTREECORE_EXPORT void mtMatrixTreeLayout(const double bounds[6], int kind, int height,
+  int blockBits, int superBits, int maxTopEntries, mtMatrixTree& tree);
 
 /** The name of a kind of tree (MT_OCTREE "octree", MT_KD_TREE "kd-tree", MT_GENERAL_KD_TREE
  * "general kd-tree"; "?" otherwise): the one place kinds are named. */

@@ -141,7 +141,9 @@ int mtMatrixTreeBuilder::AutomaticHeight(const double* vertices, std::size_t num
   std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
   const double median = sizes[sizes.size() / 2];
   mtMatrixTree layout;
-  mtMatrixTreeLayout(bounds, MT_OCTREE, 0, 3, 3, layout);
+  const mtMatrixTreeSettings defaults;
+  mtMatrixTreeLayout(bounds, MT_OCTREE, 0, defaults.BlockBits, defaults.SuperBits,
+    defaults.MaxTopDirectoryEntries, layout);
   const double rootCell = layout.Levels[0].Grid.CellSize[0];
   const double finest = std::max(median, 1e-12 * rootCell) / 4.0;
   const int octreeHeight = std::max(1, static_cast<int>(std::ceil(std::log2(rootCell / finest))));
@@ -280,7 +282,8 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
   const int height = settings.MaxHeight > 0
     ? std::min(settings.MaxHeight, mtMatrixTreeMaxHeight(settings.Kind))
     : AutomaticHeight(vertices, numberOfPrimitives, verticesPerPrimitive, settings.Kind, bounds);
-  mtMatrixTreeLayout(bounds, settings.Kind, height, settings.BlockBits, settings.SuperBits, tree);
+  mtMatrixTreeLayout(bounds, settings.Kind, height, settings.BlockBits, settings.SuperBits,
+    settings.MaxTopDirectoryEntries, tree);
   tree.VerticesPerPrimitive = verticesPerPrimitive;
   tree.NumberOfPrimitives = numberOfPrimitives;
   tree.MaxHeight = height;

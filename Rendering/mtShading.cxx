@@ -167,8 +167,7 @@ void mtHitColor(
 }
 
 void mtShade(const mtSurfaceMaterial& m, const double* scalar, const std::vector<mtLight>& lights,
-  const unsigned char* lit, double visibility, const mtSurfaceHit& hit, const mtCameraRays& camera,
-  double rgb[3])
+  const unsigned char* lit, double visibility, const mtSurfaceHit& hit, double rgb[3])
 {
   const double* ambientColor = scalar ? scalar : m.AmbientColor;
   const double* diffuseColor = scalar ? scalar : m.DiffuseColor;
@@ -181,7 +180,6 @@ void mtShade(const mtSurfaceMaterial& m, const double* scalar, const std::vector
     return;
   }
   double diffuse[3] = { 0, 0, 0 }, specular[3] = { 0, 0, 0 };
-  (void)camera;
   for (std::size_t l = 0; l < lights.size(); ++l)
   {
     if (lit && !lit[l])

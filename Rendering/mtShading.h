@@ -66,7 +66,7 @@ void mtHitColor(
  * flags (null: all lit), and the ambient-occlusion visibility scaling ambient and diffuse. */
 void mtShade(const mtSurfaceMaterial& material, const double* scalar,
   const std::vector<mtLight>& lights, const unsigned char* lit, double visibility,
-  const mtSurfaceHit& hit, const mtCameraRays& camera, double rgb[3]);
+  const mtSurfaceHit& hit, double rgb[3]);
 
 /** A cosine-distributed direction about the unit normal from two uniform numbers. */
 void mtCosineHemisphere(const double normal[3], double u1, double u2, double out[3]);

@@ -231,7 +231,7 @@ bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkAct
   camera.AllRays(origins, directions);
   std::vector<vtkIdType> hitCell(pixels, -1);
   std::vector<double> hitT(pixels, 1.0);
-  const int bands = std::max(1, std::min(height, 8));
+  const int bands = std::max(1, std::min(height, 8)); // 8: progress in steps of an eighth
   vtkNew<vtkIdTypeArray> ids;
   vtkNew<vtkDoubleArray> ts;
   for (int b = 0; b < bands; ++b)
@@ -389,7 +389,7 @@ bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkAct
         }
         double color[3];
         mtShade(material, colored ? base : nullptr, lights,
-          lightCount ? &lit[k * lightCount] : nullptr, visibility[k], h, camera, color);
+          lightCount ? &lit[k * lightCount] : nullptr, visibility[k], h, color);
         for (int a = 0; a < 3; ++a)
         {
           rgba[4 * k + a] = static_cast<float>(std::min(1.0, std::max(0.0, color[a])));

@@ -33,6 +33,9 @@ vtkStandardNewMacro(vtkMatrixTreeVolumeRayCastMapper);
 namespace
 {
 using Clock = std::chrono::steady_clock;
+
+// Where a walk that left the mesh resumes: this far past the face it left, in ray fractions.
+constexpr double ResumeOffset = 1e-7;
 double Since(Clock::time_point start)
 {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -123,13 +126,14 @@ void IntegratePiece(
   {
     return;
   }
+  // Pieces of at most a quarter of an optical depth each (the quadrature's error then stays far
+  // below a color step), 64 at most: a segment that opaque is black after a few of them anyway.
   const int pieces =
     std::min(64, std::max(1, static_cast<int>(std::ceil(4.0 * std::max(tau0, tau1) * length))));
   const double h = 1.0 / pieces;
   for (int p = 0; p < pieces; ++p)
   {
     const double a = p * h;
-    const double depthAt = [&] { return length * (tau0 * a + 0.5 * (tau1 - tau0) * a * a); }();
     for (int q = 0; q < 3; ++q)
     {
       const double x = a + nodes[q] * h; // fraction along the piece
@@ -141,7 +145,6 @@ void IntegratePiece(
         ray.Color[c] += w * (c0[c] + (c1[c] - c0[c]) * x);
       }
     }
-    (void)depthAt;
   }
   ray.Transmittance *= std::exp(-depth);
 }
@@ -306,6 +309,8 @@ bool vtkMatrixTreeVolumeRayCastMapper::TraceImage(vtkRenderer* renderer, vtkVolu
   const double diagonal = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
     (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
     (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+  // The default step: 500 samples across the mesh's diagonal, as VTK's volume mappers' default
+  // sample distances are a fraction of the bounds.
   const double step = this->StepSize > 0.0 ? this->StepSize : diagonal / 500.0;
   const bool sampled = this->IntegrationMode == FIXED_STEP;
   const bool mip = this->BlendMode == 1;
@@ -474,12 +479,14 @@ bool vtkMatrixTreeVolumeRayCastMapper::TraceImage(vtkRenderer* renderer, vtkVolu
                 });
             if (left && stopped < tMax[k] && (mip || ray.Transmittance > Opaque))
             {
-              again[q] = std::max(stopped, from[q]) + 1e-7; // past the face it left
+              // past the face it left (t is a fraction of the ray: 1e-7 of it, far below a cell
+              // and far above the rounding of t)
+              again[q] = std::max(stopped, from[q]) + ResumeOffset;
             }
             else if (!left && stopped < tMax[k] && (mip || ray.Transmittance > Opaque))
             {
               ++lost; // a degenerate crossing: search on from where the walk stopped
-              again[q] = std::max(stopped, from[q]) + 1e-7;
+              again[q] = std::max(stopped, from[q]) + ResumeOffset;
             }
           }
           segments += localSegments;

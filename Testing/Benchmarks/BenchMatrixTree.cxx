@@ -220,7 +220,6 @@ int main(int argc, char* argv[])
         << " s\n\n";
   }
 
-  static const char* kinds[] = { "octree", "kd-tree", "general kd" };
   out << "| scene | cells | tree | height | nodes | leaves | ";
   for (int s = 0; s < mtBuildTimes::NumberOfSteps; ++s)
   {
@@ -268,7 +267,7 @@ int main(int argc, char* argv[])
         const RayFigures figures = TraceRays(tree, rays);
 
         std::ostringstream row;
-        row << "| " << input.Name << " | " << cells << " | " << kinds[kind] << " | "
+        row << "| " << input.Name << " | " << cells << " | " << mtTreeKindName(kind) << " | "
             << tree.GetHeight() << " | " << tree.GetNumberOfNodes() << " | "
             << tree.GetNumberOfLeaves() << " | ";
         char buffer[64];

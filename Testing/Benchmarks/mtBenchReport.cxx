@@ -485,9 +485,8 @@ struct Report
 
   static std::string OurName(int kind, int precision, int backend)
   {
-    static const char* kinds[] = { "octree", "kd-tree", "general kd" };
-    static const char* precisions[] = { "float32", "float64", "adaptive" };
-    return std::string("matrix ") + kinds[kind] + " " + precisions[precision] + " " +
+    return std::string("matrix ") + vtkMatrixTreeLocator::GetTreeTypeAsString(kind) + " " +
+      vtkMatrixTreeLocator::GetPrecisionAsString(precision) + " " +
       (backend == vtkMatrixTreeLocator::OPENCL ? "OpenCL" : "host");
   }
 
