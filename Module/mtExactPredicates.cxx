@@ -1,5 +1,7 @@
 #include "mtExactPredicates.h"
 
+#include "mtPrecision.h"
+
 #include <gmp.h>
 
 #include <algorithm>
@@ -24,7 +26,7 @@ void EnsureExactInit()
   std::call_once(once, [] { exactinit(0, 0, 1, 1.0, 1.0, 1.0); });
 }
 
-constexpr double Epsilon = std::numeric_limits<double>::epsilon() * 0.5; // 2^-53
+constexpr double Epsilon = mt::UnitDouble; // Shewchuk's epsilon
 // Shewchuk's first-stage error bounds for the plain floating-point determinants.
 constexpr double Orient3dBound = (7.0 + 56.0 * Epsilon) * Epsilon;
 constexpr double Orient2dBound = (3.0 + 16.0 * Epsilon) * Epsilon;

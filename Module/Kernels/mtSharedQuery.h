@@ -28,7 +28,8 @@
 #define MT_LOCATE_NONE (-1)      /* no cell holds the point (certified) */
 #define MT_LOCATE_UNCERTAIN (-2) /* decide again at a higher precision */
 
-/* The unit roundoff of mt_real. */
+/* The unit roundoff of mt_real (the host constants are mt::UnitDouble and mt::UnitFloat,
+ * mtPrecision.h). */
 MT_FN mt_real mtUnitRoundoff(void)
 {
   return sizeof(mt_real) == 8 ? (mt_real)1.1102230246251565e-16 : (mt_real)5.9604644775390625e-8;
