@@ -13,7 +13,13 @@
 #include "vtkSmartPointer.h"
 #include "vtkType.h"
 
+#include <array>
+#include <map>
+#include <string>
 #include <vector>
+
+class vtkPolyData;
+class vtkTetGenMesher;
 
 /** Scale about a center, then move the center to (Target, Target, Target). */
 struct mtFarTransform
@@ -56,5 +62,31 @@ struct mtSceneMesh
   vtkSmartPointer<vtkPoints> NewPoints() const;
   vtkSmartPointer<vtkCellArray> NewCells() const;
 };
+
+//------------------------------------------------------------------------------
+/** A triangle surface whose points are merged by exact coordinates (pieces that share points
+ * computed from the same numbers then conform without a tolerance). */
+class mtSurfaceBuilder
+{
+public:
+  vtkIdType AddPoint(double x, double y, double z);
+  vtkIdType AddPoint(const std::array<double, 3>& p) { return this->AddPoint(p[0], p[1], p[2]); }
+  /** The triangle (a, b, c), wound so that its normal points along `outward`. */
+  void AddTriangle(vtkIdType a, vtkIdType b, vtkIdType c, const double outward[3]);
+  /** The quad (a, b, c, d), split along its shorter diagonal. */
+  void AddQuad(vtkIdType a, vtkIdType b, vtkIdType c, vtkIdType d, const double outward[3]);
+  vtkIdType GetId(const std::array<double, 3>& p) const { return this->Ids.at(p); }
+  vtkSmartPointer<vtkPolyData> GetPolyData() const;
+
+private:
+  std::map<std::array<double, 3>, vtkIdType> Ids;
+  std::vector<double> Points;
+  std::vector<vtkIdType> Triangles;
+};
+
+/** Runs `mesher` on `surface` (and the points `inserted`, or null) into `mesh` (tetrahedra);
+ * on failure returns false and the mesher's error. */
+bool mtRunTetGen(vtkTetGenMesher* mesher, vtkPolyData* surface, vtkPolyData* inserted,
+  mtSceneMesh& mesh, std::string& error);
 
 #endif

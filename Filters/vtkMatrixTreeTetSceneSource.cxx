@@ -92,92 +92,6 @@ struct TetMesh : mtSceneMesh
 };
 
 //------------------------------------------------------------------------------
-// A triangle surface whose points are merged by exact coordinates.
-class SurfaceBuilder
-{
-public:
-  vtkIdType AddPoint(double x, double y, double z)
-  {
-    const std::array<double, 3> key{ x, y, z };
-    auto inserted = this->Ids.emplace(key, static_cast<vtkIdType>(this->Points.size() / 3));
-    if (inserted.second)
-    {
-      this->Points.insert(this->Points.end(), key.begin(), key.end());
-    }
-    return inserted.first->second;
-  }
-  vtkIdType AddPoint(const std::array<double, 3>& p) { return this->AddPoint(p[0], p[1], p[2]); }
-
-  // The triangle (a, b, c), wound so that its normal points along `outward`.
-  void AddTriangle(vtkIdType a, vtkIdType b, vtkIdType c, const double outward[3])
-  {
-    const double* pa = this->Points.data() + 3 * a;
-    const double* pb = this->Points.data() + 3 * b;
-    const double* pc = this->Points.data() + 3 * c;
-    const double u[3] = { pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2] };
-    const double v[3] = { pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2] };
-    const double n[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
-      u[0] * v[1] - u[1] * v[0] };
-    if (n[0] * outward[0] + n[1] * outward[1] + n[2] * outward[2] < 0.0)
-    {
-      std::swap(b, c);
-    }
-    this->Triangles.insert(this->Triangles.end(), { a, b, c });
-  }
-
-  // The quad (a, b, c, d), split along its shorter diagonal.
-  void AddQuad(vtkIdType a, vtkIdType b, vtkIdType c, vtkIdType d, const double outward[3])
-  {
-    const double* p[4] = { this->Points.data() + 3 * a, this->Points.data() + 3 * b,
-      this->Points.data() + 3 * c, this->Points.data() + 3 * d };
-    double ac = 0.0;
-    double bd = 0.0;
-    for (int k = 0; k < 3; ++k)
-    {
-      ac += (p[2][k] - p[0][k]) * (p[2][k] - p[0][k]);
-      bd += (p[3][k] - p[1][k]) * (p[3][k] - p[1][k]);
-    }
-    if (ac <= bd)
-    {
-      this->AddTriangle(a, b, c, outward);
-      this->AddTriangle(a, c, d, outward);
-    }
-    else
-    {
-      this->AddTriangle(a, b, d, outward);
-      this->AddTriangle(b, c, d, outward);
-    }
-  }
-
-  vtkIdType GetId(const std::array<double, 3>& p) const { return this->Ids.at(p); }
-
-  vtkSmartPointer<vtkPolyData> GetPolyData() const
-  {
-    vtkNew<vtkPoints> points;
-    points->SetDataTypeToDouble();
-    points->SetNumberOfPoints(static_cast<vtkIdType>(this->Points.size() / 3));
-    for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
-    {
-      points->SetPoint(i, this->Points.data() + 3 * i);
-    }
-    vtkNew<vtkCellArray> polys;
-    for (std::size_t t = 0; t < this->Triangles.size(); t += 3)
-    {
-      polys->InsertNextCell(3, this->Triangles.data() + t);
-    }
-    auto surface = vtkSmartPointer<vtkPolyData>::New();
-    surface->SetPoints(points);
-    surface->SetPolys(polys);
-    return surface;
-  }
-
-private:
-  std::map<std::array<double, 3>, vtkIdType> Ids;
-  std::vector<double> Points;
-  std::vector<vtkIdType> Triangles;
-};
-
-//------------------------------------------------------------------------------
 // `count` equal segments from a to b, both ends exact.
 void AppendSegments(std::vector<double>& axis, double a, double b, int count)
 {
@@ -195,65 +109,6 @@ void AppendSegments(std::vector<double>& axis, double a, double b, int count)
 int SegmentCount(double length, double spacing)
 {
   return std::max(1, static_cast<int>(std::lround(length / spacing)));
-}
-
-//------------------------------------------------------------------------------
-// Runs `mesher` on `surface` (and `inserted`); on failure returns false and the mesher's error.
-bool RunTetGen(vtkTetGenMesher* mesher, vtkPolyData* surface, vtkPolyData* inserted, TetMesh& mesh,
-  std::string& error)
-{
-  struct Recorder
-  {
-    std::string Message;
-    static void Record(vtkObject*, unsigned long, void* clientData, void* callData)
-    {
-      auto* self = static_cast<Recorder*>(clientData);
-      if (self->Message.empty() && callData)
-      {
-        self->Message = static_cast<const char*>(callData);
-      }
-    }
-  };
-  Recorder recorder;
-  vtkNew<vtkCallbackCommand> observer;
-  observer->SetClientData(&recorder);
-  observer->SetCallback(&Recorder::Record);
-  vtkNew<vtkCallbackCommand> silencer; // the executive's "returned failure": we report it
-  silencer->SetCallback([](vtkObject*, unsigned long, void*, void*) {});
-  const unsigned long tag = mesher->AddObserver(vtkCommand::ErrorEvent, observer);
-  const unsigned long executiveTag =
-    mesher->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, silencer);
-
-  mesher->SetInputData(surface);
-  mesher->SetInsertedPointsData(inserted);
-  mesher->Update();
-  mesher->RemoveObserver(tag);
-  mesher->GetExecutive()->RemoveObserver(executiveTag);
-
-  vtkUnstructuredGrid* output = mesher->GetOutput();
-  if (!recorder.Message.empty() || output->GetNumberOfCells() == 0)
-  {
-    error = recorder.Message.empty() ? std::string("TetGen produced no cells.") : recorder.Message;
-    return false;
-  }
-  const vtkIdType numPoints = output->GetNumberOfPoints();
-  mesh.Points.resize(3 * numPoints);
-  for (vtkIdType i = 0; i < numPoints; ++i)
-  {
-    output->GetPoint(i, mesh.Points.data() + 3 * i);
-  }
-  const vtkIdType numCells = output->GetNumberOfCells();
-  mesh.Cells.resize(4 * numCells);
-  for (vtkIdType c = 0; c < numCells; ++c)
-  {
-    vtkIdType n;
-    const vtkIdType* ids;
-    output->GetCellPoints(c, n, ids);
-    std::copy(ids, ids + 4, mesh.Cells.data() + 4 * c);
-  }
-  mesher->SetInputData(nullptr);
-  mesher->SetInsertedPointsData(nullptr);
-  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -276,7 +131,7 @@ double MaximumVolumeForCells(double cells, double volume, double area)
 // The surface of [0,1]^3 as six outward quads.
 vtkSmartPointer<vtkPolyData> UnitCubeSurface()
 {
-  SurfaceBuilder cube;
+  mtSurfaceBuilder cube;
   for (int k = 0; k < 2; ++k)
   {
     for (int j = 0; j < 2; ++j)
@@ -305,7 +160,7 @@ vtkSmartPointer<vtkPolyData> UnitCubeSurface()
 void SliverInput(const int n[3], int seed, vtkSmartPointer<vtkPolyData>& surface,
   vtkSmartPointer<vtkPolyData>& inserted)
 {
-  SurfaceBuilder boundary;
+  mtSurfaceBuilder boundary;
   auto coordinate = [n](int axis, int i) { return static_cast<double>(i) / n[axis]; };
   for (int axis = 0; axis < 3; ++axis)
   {
@@ -461,7 +316,7 @@ bool BuildChannel(vtkIdType target, vtkTetGenMesher* mesher, TetMesh& mesh, std:
   AppendSegments(
     zs, ChannelBounds[4], ChannelBounds[5], SegmentCount(ChannelBounds[5] - ChannelBounds[4], h));
 
-  SurfaceBuilder plc;
+  mtSurfaceBuilder plc;
   // 1. The boundary layer's outer surface, split like the Kuhn tetrahedra split their faces:
   //    along the diagonal from (i, k) to (i + 1, k + 1). TetGen's domain lies outside.
   std::vector<vtkIdType> cylinderIds(static_cast<std::size_t>(nTheta) * (res.NZ + 1));
@@ -579,7 +434,7 @@ bool BuildChannel(vtkIdType target, vtkTetGenMesher* mesher, TetMesh& mesh, std:
   mesher->SetQualityMeshing(true);
   mesher->SetMaximumVolume(res.MaximumVolume);
   mesher->SetPreserveSurface(true);
-  if (!RunTetGen(mesher, plc.GetPolyData(), nullptr, mesh, error))
+  if (!mtRunTetGen(mesher, plc.GetPolyData(), nullptr, mesh, error))
   {
     return false;
   }
@@ -769,7 +624,7 @@ int vtkMatrixTreeTetSceneSource::RequestData(
     case UNIT_CUBE:
       mesher->SetQualityMeshing(true);
       mesher->SetMaximumVolume(MaximumVolumeForCells(static_cast<double>(target), 1.0, 6.0));
-      ok = RunTetGen(mesher, UnitCubeSurface(), nullptr, mesh, error);
+      ok = mtRunTetGen(mesher, UnitCubeSurface(), nullptr, mesh, error);
       break;
     case CHANNEL:
       ok = BuildChannel(target, mesher, mesh, error);
@@ -794,7 +649,7 @@ int vtkMatrixTreeTetSceneSource::RequestData(
       }
       SliverInput(n, this->Seed, sliverSurface, sliverPoints);
       mesher->SetQualityMeshing(false);
-      ok = RunTetGen(mesher, sliverSurface, sliverPoints, mesh, error);
+      ok = mtRunTetGen(mesher, sliverSurface, sliverPoints, mesh, error);
       break;
     }
   }
@@ -834,7 +689,7 @@ int vtkMatrixTreeTetSceneSource::RequestData(
       ApplyFarTransform(sliverSurface, transform);
       ApplyFarTransform(sliverPoints, transform);
       TetMesh far;
-      if (!RunTetGen(mesher, sliverSurface, sliverPoints, far, error))
+      if (!mtRunTetGen(mesher, sliverSurface, sliverPoints, far, error))
       {
         vtkErrorMacro(
           "Generating the far " << this->GetSceneAsString() << " scene failed: " << error);
