@@ -26,11 +26,11 @@
 
 #include "mtLocatorInternals.h"
 
-#include "vtkSMPThreadLocal.h"
 #include "vtkSMPTools.h"
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <vector>
 
 namespace mt
@@ -90,27 +90,30 @@ void DecideAllOnHost(Query& q, vtkIdType n, const std::vector<vtkIdType>* which,
     return;
   }
   q.PrepareHost();
-  vtkSMPThreadLocal<std::array<vtkIdType, 5>> local; // lookups, tests, per stage decided
+  // Sums per chunk, added atomically: no thread-local objects (batches may run on several
+  // threads at once, and VTK 9.1 makes every backend's thread-local storage, TBB's too).
+  std::array<std::atomic<vtkIdType>, 5> sums{}; // lookups, tests, per stage decided
   vtkSMPTools::For(0, size,
     [&](vtkIdType b, vtkIdType e)
     {
-      auto& sums = local.Local();
       HostCounters c;
+      vtkIdType decided[3] = { 0, 0, 0 };
       for (vtkIdType k = b; k < e; ++k)
       {
-        ++sums[2 + DecideOnHost(q, which ? (*which)[k] : k, first, plan, c)];
+        ++decided[DecideOnHost(q, which ? (*which)[k] : k, first, plan, c)];
       }
       sums[0] += c.Lookups;
       sums[1] += c.PrimitiveTests;
+      for (int stage = 0; stage < 3; ++stage)
+      {
+        sums[2 + stage] += decided[stage];
+      }
     });
-  for (const auto& sums : local)
-  {
-    counts.Lookups += sums[0];
-    counts.PrimitiveTests += sums[1];
-    counts.CertifiedFloat += sums[2 + FastStage];
-    counts.RedoneInDouble += sums[2 + DoubleStage];
-    counts.DecidedExactly += sums[2 + ExactStage];
-  }
+  counts.Lookups += sums[0];
+  counts.PrimitiveTests += sums[1];
+  counts.CertifiedFloat += sums[2 + FastStage];
+  counts.RedoneInDouble += sums[2 + DoubleStage];
+  counts.DecidedExactly += sums[2 + ExactStage];
 }
 
 /** A batch of n queries up the whole ladder. */
