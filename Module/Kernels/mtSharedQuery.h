@@ -35,6 +35,18 @@ MT_FN mt_real mtUnitRoundoff(void)
   return sizeof(mt_real) == 8 ? (mt_real)1.1102230246251565e-16 : (mt_real)5.9604644775390625e-8;
 }
 
+/* orient3d(a, b, c, d) as computed, without a certificate (the plain tests). The same
+ * arithmetic, in the same order, as mtOrient3dCertified's determinant. */
+MT_FN mt_real mtOrient3dPlain(
+  const mt_real a[3], const mt_real b[3], const mt_real c[3], const mt_real d[3])
+{
+  const mt_real adx = a[0] - d[0], bdx = b[0] - d[0], cdx = c[0] - d[0];
+  const mt_real ady = a[1] - d[1], bdy = b[1] - d[1], cdy = c[1] - d[1];
+  const mt_real adz = a[2] - d[2], bdz = b[2] - d[2], cdz = c[2] - d[2];
+  return adz * (bdx * cdy - cdx * bdy) + bdz * (cdx * ady - adx * cdy) +
+    cdz * (adx * bdy - bdx * ady);
+}
+
 /* Shewchuk's orient3d(a, b, c, d) with a certificate: +1 or -1 when the sign is certain, 0 when
  * it is not (including an exact zero). */
 MT_FN int mtOrient3dCertified(const mt_real a[3], const mt_real b[3], const mt_real c[3],
@@ -107,24 +119,14 @@ MT_FN int mtTetrahedronContainsCertified(
 /* The same test without a certificate: the signs as computed (FLOAT32 and FLOAT64 modes). */
 MT_FN int mtTetrahedronContainsPlain(const mt_real v[4][3], const mt_real p[3])
 {
-  mt_real value;
-  mtOrient3dCertified(p, v[1], v[2], v[3], (mt_real)0, &value);
-  if (value > (mt_real)0)
+  /* Not through mtOrient3dCertified: where it is not inlined its bound costs as much again. */
+  if (mtOrient3dPlain(p, v[1], v[2], v[3]) > (mt_real)0 ||
+    mtOrient3dPlain(v[0], p, v[2], v[3]) > (mt_real)0 ||
+    mtOrient3dPlain(v[0], v[1], p, v[3]) > (mt_real)0)
   {
     return MT_OUTSIDE_CELL;
   }
-  mtOrient3dCertified(v[0], p, v[2], v[3], (mt_real)0, &value);
-  if (value > (mt_real)0)
-  {
-    return MT_OUTSIDE_CELL;
-  }
-  mtOrient3dCertified(v[0], v[1], p, v[3], (mt_real)0, &value);
-  if (value > (mt_real)0)
-  {
-    return MT_OUTSIDE_CELL;
-  }
-  mtOrient3dCertified(v[0], v[1], v[2], p, (mt_real)0, &value);
-  return value > (mt_real)0 ? MT_OUTSIDE_CELL : MT_INSIDE;
+  return mtOrient3dPlain(v[0], v[1], v[2], p) > (mt_real)0 ? MT_OUTSIDE_CELL : MT_INSIDE;
 }
 
 /* The fast path of point location: a tetrahedron as its four face planes (unit outward
