@@ -62,6 +62,14 @@ asan_known_bugs=(
   # 'SharedHeaders\.LevelArithmeticIsBitIdenticalOnHostAndDevice(InFloat|InDouble)$'
 )
 tsan_known_bugs=()
+# Test cases whose process LeakSanitizer's own tracer crashes in at exit (not a leak, not a bug
+# of ours): GCC 12's LSan reads a bogus dynamic-TLS block (glibc 2.36; seen as "DTLS 6 at
+# 0x000000000ebd-0x000800001fbf", then "Tracer caught signal 11") once PoCL has dlopen'ed its
+# kernels in a certain order. They run under ASan+UBSan with leaks unchecked. Seen only when the
+# test runs alone (the whole TestMatrixTree passes its leak check).
+lsan_tracer_crashes=(
+  'OpenCLAndHostBuildsEqualTheReference/RandomTrianglesKdTree( |$)'
+)
 
 sanitizers="${MATRIXTREE_SANITIZERS:-1}"
 if [ "$mode" != test ] || [ "$sanitizers" = 0 ]; then
@@ -143,9 +151,13 @@ asan_suite() {
   # Leaks are checked (suppressions: Testing/Sanitizers/lsan.supp) except in the rendering
   # tests: Mesa unloads its driver at exit, and what the driver still held then shows as leaks
   # allocated from an unknown module, which no suppression can name.
-  echo "   C++ tests, leaks checked"
-  ASAN_OPTIONS=detect_leaks=1 sanitized_ctest "$dir" ctest-unit -L unit "${excluded[@]}" ||
+  echo "   C++ tests, leaks checked (not in: ${lsan_tracer_crashes[*]})"
+  ASAN_OPTIONS=detect_leaks=1 sanitized_ctest "$dir" ctest-unit -L unit \
+    -E "$(join_regex "${asan_known_bugs[@]}" "${lsan_tracer_crashes[@]}")" ||
     failed "ASan+UBSan C++ tests ($dir/ctest-unit.log)"
+  echo "   the same, leaks unchecked: ${lsan_tracer_crashes[*]}"
+  sanitized_ctest "$dir" ctest-unit-no-leaks -L unit -R "$(join_regex "${lsan_tracer_crashes[@]}")" \
+    "${excluded[@]}" || failed "ASan+UBSan C++ tests ($dir/ctest-unit-no-leaks.log)"
   echo "   rendering tests (Xvfb), leaks not checked"
   sanitized_ctest "$dir" ctest-rendering -L rendering "${excluded[@]}" ||
     failed "ASan+UBSan rendering tests ($dir/ctest-rendering.log)"
