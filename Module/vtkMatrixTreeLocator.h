@@ -254,9 +254,10 @@ public:
   vtkIdType GetNumberOfBuilds() const;
 
   ///@{
-  /** Figures of the last batch: queries certified by the float path, decided again in double,
-   * decided with exact predicates; node lookups and primitive tests; the backend that ran it
-   * ("OpenCL" or "host"). */
+  /** Figures of the last batch: queries decided by the fast (float) stage, by the double
+   * stage, by exact predicates (each query counted once, at the stage that decided it: the three
+   * sum to the batch's size; FLOAT64 batches start in double); node lookups and primitive tests;
+   * the backend that ran it ("OpenCL" or "host"). */
   vtkIdType GetLastCertifiedFloat() const;
   vtkIdType GetLastRedoneInDouble() const;
   vtkIdType GetLastDecidedExactly() const;
