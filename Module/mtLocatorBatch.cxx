@@ -106,6 +106,9 @@ struct PointQuery
   vtkMatrixTreeLocatorInternals::Device* D = nullptr;
   mt::f64::mtTreeView View;
   mt::f32::mtTreeView FloatView;
+  // What the fast stage reads per query, loaded once (not through In in the loop).
+  const float* Planes;
+  float PlaneBound, QueryError;
 
   PointQuery(const vtkMatrixTreeLocatorInternals& in, const double* global, const double* local,
     mt_i32* result, vtkMatrixTreeLocatorInternals::Device* device)
@@ -114,6 +117,9 @@ struct PointQuery
     , Local(local)
     , Result(result)
     , D(device)
+    , Planes(in.Planes.data())
+    , PlaneBound(static_cast<float>(in.PlaneBound))
+    , QueryError(static_cast<float>(in.InputErrorFloat))
   {
   }
   // Before the first host stage: the host views of the tree (a batch decided on the device
@@ -133,9 +139,8 @@ struct PointQuery
     const float pf[3] = { static_cast<float>(p[0]), static_cast<float>(p[1]),
       static_cast<float>(p[2]) };
     mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
-    this->Result[i] = mt::f32::mtLocatePointPlanes(&this->FloatView, this->In.Planes.data(), pf,
-      certify ? static_cast<float>(this->In.PlaneBound) : 0.0f,
-      static_cast<float>(this->In.InputErrorFloat), &c);
+    this->Result[i] = mt::f32::mtLocatePointPlanes(
+      &this->FloatView, this->Planes, pf, certify ? this->PlaneBound : 0.0f, this->QueryError, &c);
     counters.Lookups += c.Lookups;
     counters.PrimitiveTests += c.PrimitiveTests;
     return this->Decided(i);

@@ -21,22 +21,6 @@
 #include <cmath>
 #include <sstream>
 
-//------------------------------------------------------------------------------
-std::uint64_t mt::locator::MortonCode(const double f[3])
-{
-  std::uint64_t code = 0;
-  for (int a = 0; a < 3; ++a)
-  {
-    const std::uint64_t q = f[a] >= 0.0 && f[a] < 1.0 ? static_cast<std::uint64_t>(f[a] * 1024.0)
-                                                      : (f[a] >= 1.0 ? 1023 : 0);
-    for (int bit = 0; bit < 10; ++bit)
-    {
-      code |= ((q >> bit) & 1u) << (3 * bit + a);
-    }
-  }
-  return code;
-}
-
 namespace
 {
 using Vec3 = mt::locator::Vec3;

@@ -28,6 +28,7 @@
 
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -44,7 +45,17 @@ using Vec3 = Eigen::Vector3d;
 
 /** Whether every one of n values is finite: a single query with NaN or infinite input finds
  * nothing (NaN compares false everywhere, and the traversal took that for "inside everything"). */
-bool AllFinite(const double* v, int n);
+inline bool AllFinite(const double* v, int n)
+{
+  for (int k = 0; k < n; ++k)
+  {
+    if (!std::isfinite(v[k]))
+    {
+      return false;
+    }
+  }
+  return true;
+}
 
 /** Closest point of a triangle (Ericson, Real-Time Collision Detection, 5.1.5). */
 Vec3 ClosestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
@@ -58,7 +69,20 @@ double BoxDistance2(const mt::f64::mtBounds& box, const double p[3]);
 
 /** The Morton code (10 bits per axis) of a point at fractions f of a box along each axis
  * (clamped to [0, 1]): sorting by it puts points that are close in space close in memory. */
-std::uint64_t MortonCode(const double f[3]);
+inline std::uint64_t MortonCode(const double f[3])
+{
+  std::uint64_t code = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const std::uint64_t q = f[a] >= 0.0 && f[a] < 1.0 ? static_cast<std::uint64_t>(f[a] * 1024.0)
+                                                      : (f[a] >= 1.0 ? 1023 : 0);
+    for (int bit = 0; bit < 10; ++bit)
+    {
+      code |= ((q >> bit) & 1u) << (3 * bit + a);
+    }
+  }
+  return code;
+}
 
 /** A node of the tree while searching it from the root. */
 struct NodeVisit

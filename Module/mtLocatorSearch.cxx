@@ -12,12 +12,6 @@ using mt::locator::NodeVisit;
 using Vec3 = mt::locator::Vec3;
 
 //------------------------------------------------------------------------------
-bool mt::locator::AllFinite(const double* v, int n)
-{
-  return std::all_of(v, v + n, [](double x) { return std::isfinite(x); });
-}
-
-//------------------------------------------------------------------------------
 Vec3 mt::locator::ClosestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c)
 {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
