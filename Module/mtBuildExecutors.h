@@ -81,21 +81,7 @@ struct Types<float>
 template <typename Real>
 typename Types<Real>::Level ConvertLevel(const mtMatrixTree::Level& in)
 {
-  typename Types<Real>::Level out;
-  std::memset(&out, 0, sizeof(out));
-  for (int a = 0; a < 3; ++a)
-  {
-    out.Grid.CellSize[a] = static_cast<Real>(in.Grid.CellSize[a]);
-    out.Grid.InvCellSize[a] = static_cast<Real>(in.Grid.InvCellSize[a]);
-    out.Grid.Dims[a] = in.Grid.Dims[a];
-    out.Grid.Depth[a] = in.Grid.Depth[a];
-    out.BlockDims[a] = in.BlockDims[a];
-    out.TopDims[a] = in.TopDims[a];
-  }
-  out.TopOffset = in.TopOffset;
-  out.DirectoryDepth = in.DirectoryDepth;
-  out.SplitAxis = in.SplitAxis;
-  return out;
+  return mtConvertTreeLevel<typename Types<Real>::Level>(in);
 }
 
 using Clock = std::chrono::steady_clock;

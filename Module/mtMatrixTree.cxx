@@ -226,25 +226,11 @@ std::size_t mtMatrixTree::GetNumberOfBlocks() const
 //------------------------------------------------------------------------------
 void mtMatrixTree::UpdateFloatCopies()
 {
-  // Cell sizes are powers of two and convert exactly; splits are floats already.
+  // Splits are floats already.
   this->FloatLevels.resize(this->Levels.size());
   for (std::size_t l = 0; l < this->Levels.size(); ++l)
   {
-    const Level& in = this->Levels[l];
-    mt::f32::mtTreeLevel& out = this->FloatLevels[l];
-    for (int a = 0; a < 3; ++a)
-    {
-      out.Grid.CellSize[a] = static_cast<float>(in.Grid.CellSize[a]);
-      out.Grid.InvCellSize[a] = static_cast<float>(in.Grid.InvCellSize[a]);
-      out.Grid.Dims[a] = in.Grid.Dims[a];
-      out.Grid.Depth[a] = in.Grid.Depth[a];
-      out.BlockDims[a] = in.BlockDims[a];
-      out.TopDims[a] = in.TopDims[a];
-    }
-    out.TopOffset = in.TopOffset;
-    out.DirectoryDepth = in.DirectoryDepth;
-    out.SplitAxis = in.SplitAxis;
-    out.Pad0 = 0;
+    this->FloatLevels[l] = mtConvertTreeLevel<mt::f32::mtTreeLevel>(this->Levels[l]);
   }
 }
 

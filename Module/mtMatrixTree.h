@@ -22,10 +22,12 @@
 #include <array>
 #include <atomic>
 #include <cstddef>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 class mtMatrixTreeDevice;
@@ -215,6 +217,29 @@ private:
  */
 VTKMATRIXTREECORE_EXPORT void mtMatrixTreeLayout(const double bounds[6], int kind, int height,
   int blockBits, int superBits, int maxTopEntries, mtMatrixTree& tree);
+
+/** A level of the table in another precision (mt::f32 or mt::f64 mtTreeLevel): cell sizes are
+ * powers of two and convert exactly; padding is zero, so the bytes sent to a device are defined. */
+template <class Out>
+Out mtConvertTreeLevel(const mt::f64::mtTreeLevel& in)
+{
+  using Real = typename std::remove_reference<decltype(Out().Grid.CellSize[0])>::type;
+  Out out;
+  std::memset(&out, 0, sizeof(out));
+  for (int a = 0; a < 3; ++a)
+  {
+    out.Grid.CellSize[a] = static_cast<Real>(in.Grid.CellSize[a]);
+    out.Grid.InvCellSize[a] = static_cast<Real>(in.Grid.InvCellSize[a]);
+    out.Grid.Dims[a] = in.Grid.Dims[a];
+    out.Grid.Depth[a] = in.Grid.Depth[a];
+    out.BlockDims[a] = in.BlockDims[a];
+    out.TopDims[a] = in.TopDims[a];
+  }
+  out.TopOffset = in.TopOffset;
+  out.DirectoryDepth = in.DirectoryDepth;
+  out.SplitAxis = in.SplitAxis;
+  return out;
+}
 
 /** The name of a kind of tree (MT_OCTREE "octree", MT_KD_TREE "kd-tree", MT_GENERAL_KD_TREE
  * "general kd-tree"; "?" otherwise): the one place kinds are named. */
