@@ -23,6 +23,7 @@
 #include <cstring>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace mt
@@ -211,45 +212,16 @@ private:
   }
 
   template <typename T>
-  std::map<std::string, std::vector<T>>& Pool();
-  std::map<std::string, std::vector<mt_u8>> PoolU8;
-  std::map<std::string, std::vector<mt_u32>> PoolU32;
-  std::map<std::string, std::vector<mt_i32>> PoolI32;
-  std::map<std::string, std::vector<mt_u64>> PoolU64;
-  std::map<std::string, std::vector<double>> PoolReal;
-  std::map<std::string, std::vector<float>> PoolFloat;
+  std::map<std::string, std::vector<T>>& Pool()
+  {
+    return std::get<std::map<std::string, std::vector<T>>>(this->Pools);
+  }
+  // The working arrays by name, one map per item type.
+  std::tuple<std::map<std::string, std::vector<mt_u8>>, std::map<std::string, std::vector<mt_u32>>,
+    std::map<std::string, std::vector<mt_i32>>, std::map<std::string, std::vector<mt_u64>>,
+    std::map<std::string, std::vector<double>>, std::map<std::string, std::vector<float>>>
+    Pools;
 };
-
-template <>
-std::map<std::string, std::vector<mt_u8>>& HostExecutor::Pool<mt_u8>()
-{
-  return this->PoolU8;
-}
-template <>
-std::map<std::string, std::vector<mt_u32>>& HostExecutor::Pool<mt_u32>()
-{
-  return this->PoolU32;
-}
-template <>
-std::map<std::string, std::vector<mt_i32>>& HostExecutor::Pool<mt_i32>()
-{
-  return this->PoolI32;
-}
-template <>
-std::map<std::string, std::vector<mt_u64>>& HostExecutor::Pool<mt_u64>()
-{
-  return this->PoolU64;
-}
-template <>
-std::map<std::string, std::vector<double>>& HostExecutor::Pool<double>()
-{
-  return this->PoolReal;
-}
-template <>
-std::map<std::string, std::vector<float>>& HostExecutor::Pool<float>()
-{
-  return this->PoolFloat;
-}
 
 //==============================================================================
 // Device executor: cl::Buffer arrays, one kernel per pass, mtOpenCLPrimitives.
@@ -407,50 +379,22 @@ private:
   }
 
   template <typename T>
-  std::map<std::string, DeviceArray<T>>& Pool();
+  std::map<std::string, DeviceArray<T>>& Pool()
+  {
+    return std::get<std::map<std::string, DeviceArray<T>>>(this->Pools);
+  }
 
   mtOpenCLDevice& Device;
   mtOpenCLPrimitives Primitives;
   cl::Program Program;
   std::map<std::string, cl::Kernel> Kernels;
-  std::map<std::string, DeviceArray<mt_u8>> PoolU8;
-  std::map<std::string, DeviceArray<mt_u32>> PoolU32;
-  std::map<std::string, DeviceArray<mt_i32>> PoolI32;
-  std::map<std::string, DeviceArray<mt_u64>> PoolU64;
-  std::map<std::string, DeviceArray<double>> PoolDouble;
-  std::map<std::string, DeviceArray<float>> PoolFloat;
+  // The working arrays by name, one map per item type.
+  std::tuple<std::map<std::string, DeviceArray<mt_u8>>, std::map<std::string, DeviceArray<mt_u32>>,
+    std::map<std::string, DeviceArray<mt_i32>>, std::map<std::string, DeviceArray<mt_u64>>,
+    std::map<std::string, DeviceArray<double>>, std::map<std::string, DeviceArray<float>>>
+    Pools;
 };
 
-template <>
-std::map<std::string, DeviceArray<mt_u8>>& DeviceExecutor::Pool<mt_u8>()
-{
-  return this->PoolU8;
-}
-template <>
-std::map<std::string, DeviceArray<mt_u32>>& DeviceExecutor::Pool<mt_u32>()
-{
-  return this->PoolU32;
-}
-template <>
-std::map<std::string, DeviceArray<mt_i32>>& DeviceExecutor::Pool<mt_i32>()
-{
-  return this->PoolI32;
-}
-template <>
-std::map<std::string, DeviceArray<mt_u64>>& DeviceExecutor::Pool<mt_u64>()
-{
-  return this->PoolU64;
-}
-template <>
-std::map<std::string, DeviceArray<double>>& DeviceExecutor::Pool<double>()
-{
-  return this->PoolDouble;
-}
-template <>
-std::map<std::string, DeviceArray<float>>& DeviceExecutor::Pool<float>()
-{
-  return this->PoolFloat;
-}
 } // namespace build
 } // namespace mt
 
