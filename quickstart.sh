@@ -62,14 +62,13 @@ asan_known_bugs=(
   # 'SharedHeaders\.LevelArithmeticIsBitIdenticalOnHostAndDevice(InFloat|InDouble)$'
 )
 tsan_known_bugs=()
-# Test cases whose process LeakSanitizer's own tracer crashes in at exit (not a leak, not a bug
-# of ours): GCC 12's LSan reads a bogus dynamic-TLS block (glibc 2.36; seen as "DTLS 6 at
-# 0x000000000ebd-0x000800001fbf", then "Tracer caught signal 11") once PoCL has dlopen'ed its
-# kernels in a certain order. They run under ASan+UBSan with leaks unchecked. Seen only when the
-# test runs alone (the whole TestMatrixTree passes its leak check).
-lsan_tracer_crashes=(
-  'OpenCLAndHostBuildsEqualTheReference/RandomTrianglesKdTree( |$)'
-)
+# LeakSanitizer's tracer used to crash at exit in some OpenCL tests ("DTLS 6 at
+# 0x000000000ebd-...", then "Tracer caught signal 11"; no leak, no bug of ours). Up to GCC 13 and
+# LLVM 16 the runtime's __tls_get_addr interceptor takes a dynamic TLS block whose start is 16 bytes
+# into a page for a pre-2.25 glibc header and reads a bogus range from the two words before it;
+# PoCL's dlopen'ed kernels land there by chance. intercept_tls_get_addr=0 turns that guess off (the
+# static TLS and the threads' stacks are still scanned), so every test runs with leaks checked.
+sanitizer_common_options=intercept_tls_get_addr=0
 
 sanitizers="${MATRIXTREE_SANITIZERS:-1}"
 if [ "$mode" != test ] || [ "$sanitizers" = 0 ]; then
@@ -141,7 +140,7 @@ asan_suite() {
   export POCL_CACHE_DIR="$(cd "$dir" && pwd)/pocl-cache"
   export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
   export LSAN_OPTIONS="suppressions=$sanitizers_dir/lsan.supp:print_suppressions=0"
-  export ASAN_OPTIONS=detect_leaks=0
+  export ASAN_OPTIONS=detect_leaks=0:$sanitizer_common_options
   unset LD_PRELOAD VTK_SMP_BACKEND_IN_USE
   sanitized_build "$dir" address,undefined ON matrixtree_gtests matrixtree_python_modules ||
     { failed "ASan+UBSan build ($dir/build.log)"; return; }
@@ -151,13 +150,9 @@ asan_suite() {
   # Leaks are checked (suppressions: Testing/Sanitizers/lsan.supp) except in the rendering
   # tests: Mesa unloads its driver at exit, and what the driver still held then shows as leaks
   # allocated from an unknown module, which no suppression can name.
-  echo "   C++ tests, leaks checked (not in: ${lsan_tracer_crashes[*]})"
-  ASAN_OPTIONS=detect_leaks=1 sanitized_ctest "$dir" ctest-unit -L unit \
-    -E "$(join_regex "${asan_known_bugs[@]}" "${lsan_tracer_crashes[@]}")" ||
-    failed "ASan+UBSan C++ tests ($dir/ctest-unit.log)"
-  echo "   the same, leaks unchecked: ${lsan_tracer_crashes[*]}"
-  sanitized_ctest "$dir" ctest-unit-no-leaks -L unit -R "$(join_regex "${lsan_tracer_crashes[@]}")" \
-    "${excluded[@]}" || failed "ASan+UBSan C++ tests ($dir/ctest-unit-no-leaks.log)"
+  echo "   C++ tests, leaks checked"
+  ASAN_OPTIONS=detect_leaks=1:$sanitizer_common_options sanitized_ctest "$dir" ctest-unit -L unit \
+    "${excluded[@]}" || failed "ASan+UBSan C++ tests ($dir/ctest-unit.log)"
   echo "   rendering tests (Xvfb), leaks not checked"
   sanitized_ctest "$dir" ctest-rendering -L rendering "${excluded[@]}" ||
     failed "ASan+UBSan rendering tests ($dir/ctest-rendering.log)"

@@ -200,10 +200,18 @@ struct PointQuery
 // First hits of rays on triangles: Result[i] a primitive, -1 (no hit before TMax), or
 // (undecided) MT_LOCATE_UNCERTAIN; T[i] the hit's distance. Rays are 9 local doubles each:
 // origin, direction, reciprocal direction. The double stage decides.
+//
+// Every stage traces the ray from where it enters the domain (EnterDomain): Offset[i] is the
+// distance to there, added to the hits found. A ray traced from a camera 1e5 extents away
+// rounds its float origin by more than the smallest leaves; its float traversal stepped past
+// leaves it crosses, no triangle there was tested, and nothing flagged the miss (issue 13).
+// From the entry, both precisions round coordinates of the domain's magnitude only, as their
+// margins assume, however far away the ray starts.
 struct RayQuery
 {
   const vtkMatrixTreeLocatorInternals& In;
   const double* Rays;
+  const double* Offset;
   double TMax;
   mt_i32* Result;
   double* T;
@@ -211,10 +219,11 @@ struct RayQuery
   mt::f64::mtTreeView View;
   mt::f32::mtTreeView FloatView;
 
-  RayQuery(const vtkMatrixTreeLocatorInternals& in, const double* rays, double tMax, mt_i32* result,
-    double* t, vtkMatrixTreeLocatorInternals::Device* device)
+  RayQuery(const vtkMatrixTreeLocatorInternals& in, const double* rays, const double* offset,
+    double tMax, mt_i32* result, double* t, vtkMatrixTreeLocatorInternals::Device* device)
     : In(in)
     , Rays(rays)
+    , Offset(offset)
     , TMax(tMax)
     , Result(result)
     , T(t)
@@ -231,6 +240,23 @@ struct RayQuery
 
   bool Decided(vtkIdType i) const { return this->Result[i] != MT_LOCATE_UNCERTAIN; }
 
+  // How far ray i is traced from its entry: the rest of [0, TMax].
+  double Limit(vtkIdType i) const { return this->TMax - this->Offset[i]; }
+
+  // A stage's answer on the traced ray (each stage traces over [0, TMax], which reaches past the
+  // limit for a moved ray): a hit past the limit is none, or with `certify` undecided (a hit
+  // just before the limit may have been missed by rounding).
+  bool Answer(vtkIdType i, mt_i32 primitive, double t, bool certify)
+  {
+    this->Result[i] = primitive;
+    this->T[i] = this->Offset[i] + t;
+    if (primitive >= 0 && t > this->Limit(i))
+    {
+      this->Result[i] = certify ? MT_LOCATE_UNCERTAIN : -1;
+    }
+    return this->Decided(i);
+  }
+
   // A certified float hit stands if double finds the same triangle hit (its distance then in
   // double); should it not (float rounding beyond the margin), the ray is decided in double.
   bool Confirm(vtkIdType i)
@@ -245,12 +271,12 @@ struct RayQuery
     double v[4][3];
     mt::f64::mtLoadPrimitive(this->In.Local.data(), 3, this->Result[i], v);
     double t, u, w;
-    if (!mt::f64::mtIntersectTriangle(&ray, v[0], v[1], v[2], 0.0, this->TMax, &t, &u, &w))
+    if (!mt::f64::mtIntersectTriangle(&ray, v[0], v[1], v[2], 0.0, this->Limit(i), &t, &u, &w))
     {
       this->Result[i] = MT_LOCATE_UNCERTAIN;
       return false;
     }
-    this->T[i] = t;
+    this->T[i] = this->Offset[i] + t;
     return true;
   }
 
@@ -265,8 +291,10 @@ struct RayQuery
       static_cast<float>(this->TMax), certify ? 1 : 0, &hit, &c);
     counters.Lookups += c.Lookups;
     counters.PrimitiveTests += c.PrimitiveTests;
-    this->Result[i] = hit.Primitive;
-    this->T[i] = hit.T;
+    if (!this->Answer(i, hit.Primitive, hit.T, certify))
+    {
+      return false;
+    }
     if (certify &&
       (hit.NearMiss ||
         (hit.Primitive >= 0 &&
@@ -287,9 +315,7 @@ struct RayQuery
       &this->View, this->In.Local.data(), r, r + 3, r + 6, 0.0, this->TMax, 0, &hit, &c);
     counters.Lookups += c.Lookups;
     counters.PrimitiveTests += c.PrimitiveTests;
-    this->Result[i] = hit.Primitive;
-    this->T[i] = hit.T;
-    return true;
+    return this->Answer(i, hit.Primitive, hit.T, false);
   }
   void Exact(vtkIdType i)
   {
@@ -356,11 +382,83 @@ struct RayQuery
     for (std::size_t k = 0; k < items; ++k)
     {
       const vtkIdType i = begin + (index ? (*index)[k] : static_cast<cl_int>(k));
-      this->Result[i] = result[k];
-      this->T[i] = t[k];
+      // The kernel marks what it cannot certify; a hit past the limit is handled here.
+      if (result[k] == MT_LOCATE_UNCERTAIN)
+      {
+        this->Result[i] = MT_LOCATE_UNCERTAIN;
+      }
+      else
+      {
+        this->Answer(i, result[k], t[k], certify);
+      }
     }
   }
 };
+
+// a + b = s + e exactly (Knuth's TwoSum; no fast-math, no contraction: -ffp-contract=off).
+inline void TwoSum(double a, double b, double& s, double& e)
+{
+  s = a + b;
+  const double bb = s - a;
+  e = (a - (s - bb)) + (b - bb);
+}
+
+// Ray r (9 local doubles, see RayQuery; origin `global` in global coordinates) moved to where it
+// enters the tree's domain grown by half its extent on every side, and the distance moved, t0
+// (0 when the ray starts inside that box or never meets it in [0, tMax]). No primitive lies
+// before the entry: the domain holds the mesh's bounds. The moved origin global - Origin +
+// t0 * dir is summed without intermediate rounding (TwoSum, fma) and rounded once, so it lies
+// within half an ulp of the domain's coordinates of the line as given: a camera a million
+// extents away costs no more accuracy than one beside the mesh.
+void EnterDomain(
+  const double global[3], const mtMatrixTree& tree, double tMax, double r[9], double& t0)
+{
+  t0 = 0.0;
+  const double largest = std::max({ tree.Extent[0], tree.Extent[1], tree.Extent[2] });
+  const double grow = 0.5 * largest;
+  double tEnter = 0.0, tLeave = tMax;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double lo = -grow, hi = tree.Extent[a] + grow;
+    if (r[3 + a] == 0.0)
+    {
+      if (!(r[a] >= lo && r[a] <= hi))
+      {
+        return;
+      }
+      continue;
+    }
+    const double tNear = ((r[3 + a] > 0.0 ? lo : hi) - r[a]) * r[6 + a];
+    const double tFar = ((r[3 + a] > 0.0 ? hi : lo) - r[a]) * r[6 + a];
+    tEnter = std::max(tEnter, tNear);
+    tLeave = std::min(tLeave, tFar);
+  }
+  if (!(tEnter > 0.0 && tEnter <= tLeave))
+  {
+    return;
+  }
+  double moved[3];
+  bool outside = false, finite = true;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double step = tEnter * r[3 + a];
+    const double stepError = std::fma(tEnter, r[3 + a], -step);
+    double local, localError, sum, sumError;
+    TwoSum(global[a], -tree.Origin[a], local, localError);
+    TwoSum(local, step, sum, sumError);
+    moved[a] = sum + (localError + sumError + stepError);
+    finite = finite && std::isfinite(moved[a]);
+    outside = outside || moved[a] < -0.25 * largest || moved[a] > tree.Extent[a] + 0.25 * largest;
+  }
+  // The entry must stay off the domain grown by a quarter of its extent: from farther away than
+  // about 1e15 extents t0 itself rounds by more, and such a ray is traced as given.
+  if (!finite || !outside)
+  {
+    return;
+  }
+  std::copy(moved, moved + 3, r);
+  t0 = tEnter;
+}
 
 // Reads N x 3 tuples of any real array into global coordinates.
 bool ReadTuples(vtkDataArray* array, const char* what, vtkObject* self, std::vector<double>& out)
@@ -618,8 +716,10 @@ void mt::locator::IntersectRays(vtkObject* self, vtkMatrixTreeLocatorInternals& 
       "IntersectWithLine).");
     return;
   }
-  // Rays in local coordinates with their reciprocal directions.
+  // Rays in local coordinates with their reciprocal directions, from where they enter the
+  // domain (EnterDomain).
   std::vector<double> rays(9 * static_cast<std::size_t>(n));
+  std::vector<double> offset(n, 0.0);
   vtkSMPTools::For(0, n,
     [&](vtkIdType b, vtkIdType e)
     {
@@ -631,13 +731,14 @@ void mt::locator::IntersectRays(vtkObject* self, vtkMatrixTreeLocatorInternals& 
           rays[9 * i + 3 + a] = d[3 * i + a];
           rays[9 * i + 6 + a] = d[3 * i + a] != 0.0 ? 1.0 / d[3 * i + a] : 0.0;
         }
+        EnterDomain(&o[3 * i], in.Tree, tMax, &rays[9 * i], offset[i]);
       }
     });
   std::vector<mt_i32> result(n, -1);
   std::vector<double> hitT(n, tMax);
   vtkMatrixTreeLocatorInternals::Device* device = settings.UseOpenCL ? in.PrepareDevice() : nullptr;
   const LadderPlan plan = MakePlan(in, settings, device);
-  RayQuery q(in, rays.data(), tMax, result.data(), hitT.data(), device);
+  RayQuery q(in, rays.data(), offset.data(), tMax, result.data(), hitT.data(), device);
   RunLadder(q, n, plan, counts);
   for (vtkIdType i = 0; i < n; ++i)
   {

@@ -13,6 +13,7 @@
 #include "mtMeshCheck.h"
 #include "mtTestSupport.h"
 
+#include "vtkAlgorithm.h"
 #include "vtkCellArray.h"
 #include "vtkCellLocator.h"
 #include "vtkCellTreeLocator.h"
@@ -46,6 +47,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -710,6 +712,150 @@ TEST(MatrixTreeLocator, RaysThroughSharedVerticesAndEdgesOfAClosedMeshNeverMiss)
       }
       EXPECT_EQ(0, misses) << "backend " << backend << " precision " << precision;
       EXPECT_GT(n, sphere->GetNumberOfPoints());
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+// Rays from cameras far from a small sphere (radius 5e-4, 120 x 120, in double, 1e6 from the
+// origin), aimed at edge midpoints. Traced from the camera, the float stage's origin rounded by
+// more than the smallest leaves once the camera was some 1e5 extents away; its traversal stepped
+// past leaves the ray crosses, no triangle there was tested and the miss passed as certified
+// (ADAPTIVE, 10,000 rays each: 3-8 misses 200 away, 6,700-7,500 1e4 away, 8,478 1e6 away),
+// and the double stage's origin rounded enough to hit the neighbour across the edge (FLOAT64:
+// 8 wrong 1e4 away, 992 1e6 away, 3,331 1e8 away). Every ray that crosses the interior of the aimed
+// triangle or of its neighbour across the aimed edge (decided exactly) must hit that triangle
+// first, at the aimed point.
+TEST(MatrixTreeLocator, FarCamerasAimedAtEdgeMidpointsNeverMissACrossing)
+{
+  const double center[3] = { 1e6, 1e6, 1e6 };
+  vtkNew<vtkSphereSource> source;
+  source->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
+  source->SetCenter(center[0], center[1], center[2]);
+  source->SetRadius(5e-4);
+  source->SetThetaResolution(120);
+  source->SetPhiResolution(120);
+  source->Update();
+  vtkPolyData* sphere = source->GetOutput();
+  sphere->BuildLinks();
+  const vtkIdType cells = sphere->GetNumberOfCells();
+
+  // From 2e5 to 1e11 extents away.
+  const int numberOfDistances = 4;
+  const double distances[numberOfDistances] = { 200.0, 1e4, 1e6, 1e8 };
+  const int perDistance = 10000;
+  vtkNew<vtkDoubleArray> origins, directions;
+  origins->SetNumberOfComponents(3);
+  directions->SetNumberOfComponents(3);
+  std::vector<std::array<vtkIdType, 2>> aimed; // the aimed cell and its neighbour
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> normal;
+  vtkNew<vtkIdList> ids, neighbors;
+  for (double distance : distances)
+  {
+    for (int k = 0; k < perDistance; ++k)
+    {
+      const vtkIdType cell = static_cast<vtkIdType>((7919LL * k) % cells);
+      sphere->GetCellPoints(cell, ids);
+      const vtkIdType p0 = ids->GetId(0), p1 = ids->GetId(1);
+      double a[3], b[3], target[3], out[3], w[3];
+      sphere->GetPoint(p0, a);
+      sphere->GetPoint(p1, b);
+      const double g[3] = { normal(rng), normal(rng), normal(rng) };
+      const double gl = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+      for (int c = 0; c < 3; ++c)
+      {
+        target[c] = 0.5 * (a[c] + b[c]);
+        out[c] = target[c] - center[c];
+      }
+      const double ol = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2]);
+      for (int c = 0; c < 3; ++c)
+      {
+        out[c] /= ol;
+        w[c] = out[c] + 0.5 * g[c] / gl;
+      }
+      const double wl = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+      // Within about 80 degrees of the outward normal: the aimed point is the entry.
+      const bool steep = (w[0] * out[0] + w[1] * out[1] + w[2] * out[2]) / wl > 0.2;
+      double o[3], d[3];
+      for (int c = 0; c < 3; ++c)
+      {
+        o[c] = center[c] + distance * (steep ? w[c] / wl : out[c]);
+        d[c] = target[c] - o[c];
+      }
+      origins->InsertNextTuple(o);
+      directions->InsertNextTuple(d);
+      sphere->GetCellEdgeNeighbors(cell, p0, p1, neighbors);
+      ASSERT_EQ(1, neighbors->GetNumberOfIds()); // a closed, manifold sphere
+      aimed.push_back({ cell, neighbors->GetId(0) });
+    }
+  }
+  const vtkIdType n = origins->GetNumberOfTuples();
+
+  // The exact decision, once per ray: the cell whose interior it crosses (-1: neither, the
+  // aimed point lies on the edge exactly; -2: both, which a ray this steep cannot do).
+  std::vector<vtkIdType> crossed(n, -1);
+  vtkIdType crossing = 0;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    double o[3], d[3];
+    origins->GetTuple(i, o);
+    directions->GetTuple(i, d);
+    for (vtkIdType cell : aimed[i])
+    {
+      sphere->GetCellPoints(cell, ids);
+      double v[3][3];
+      for (int k = 0; k < 3; ++k)
+      {
+        sphere->GetPoint(ids->GetId(k), v[k]);
+      }
+      if (mt::test::RationalRayCrossesTriangleInterior(o, d, v[0], v[1], v[2], 2.0))
+      {
+        crossed[i] = crossed[i] == -1 ? cell : -2;
+      }
+    }
+    ASSERT_NE(-2, crossed[i]);
+    crossing += crossed[i] >= 0;
+  }
+  // Most aimed midpoints round off the edge, into one of its two triangles (the others lie on
+  // it exactly and are not counted).
+  EXPECT_GT(crossing, n / 2);
+
+  for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
+  {
+    for (int kind = 0; kind < 3; ++kind)
+    {
+      for (int precision : { vtkMatrixTreeLocator::ADAPTIVE, vtkMatrixTreeLocator::FLOAT64 })
+      {
+        vtkNew<vtkMatrixTreeLocator> locator;
+        locator->SetDataSet(sphere);
+        locator->SetBackend(backend);
+        locator->SetTreeType(kind);
+        locator->SetPrecision(precision);
+        locator->BuildLocator();
+        vtkNew<vtkIdTypeArray> hit;
+        vtkNew<vtkDoubleArray> t;
+        locator->IntersectRays(origins, directions, 2.0, hit, t);
+        // A miss: no hit, or a hit beyond the aimed point (on the far side); wrong: another
+        // cell hit first.
+        vtkIdType misses[numberOfDistances] = {}, wrong[numberOfDistances] = {};
+        for (vtkIdType i = 0; i < n; ++i)
+        {
+          if (crossed[i] >= 0)
+          {
+            const bool missed = hit->GetValue(i) < 0 || t->GetValue(i) > 1.0 + 1e-6;
+            misses[i / perDistance] += missed;
+            wrong[i / perDistance] += !missed && hit->GetValue(i) != crossed[i];
+          }
+        }
+        for (int k = 0; k < numberOfDistances; ++k)
+        {
+          EXPECT_EQ(0, misses[k]) << "camera " << distances[k] << " away, backend " << backend
+                                  << ", tree " << kind << ", precision " << precision;
+          EXPECT_EQ(0, wrong[k]) << "camera " << distances[k] << " away, backend " << backend
+                                 << ", tree " << kind << ", precision " << precision;
+        }
+      }
     }
   }
 }

@@ -254,44 +254,113 @@ vtkIdType RayReference::FirstHit(
 
 namespace
 {
+// Three rational 3-vectors, each entry a double minus an origin, exactly.
+struct RationalRows
+{
+  mpq_t M[3][3];
+  RationalRows(const double* const rows[3], const double* origin)
+  {
+    mpq_t o;
+    mpq_init(o);
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        mpq_init(this->M[r][k]);
+        mpq_set_d(this->M[r][k], rows[r][k]);
+        if (origin)
+        {
+          mpq_set_d(o, origin[k]);
+          mpq_sub(this->M[r][k], this->M[r][k], o);
+        }
+      }
+    }
+    mpq_clear(o);
+  }
+  ~RationalRows()
+  {
+    for (auto& row : this->M)
+    {
+      for (auto& entry : row)
+      {
+        mpq_clear(entry);
+      }
+    }
+  }
+  RationalRows(const RationalRows&) = delete;
+  RationalRows& operator=(const RationalRows&) = delete;
+};
+
+// det[x; y; z] of three rows of rational 3-vectors (rule of Sarrus), into det.
+void RationalDet3(const mpq_t* x, const mpq_t* y, const mpq_t* z, mpq_t det)
+{
+  mpq_t t;
+  mpq_init(t);
+  mpq_set_ui(det, 0, 1);
+  for (int k = 0; k < 3; ++k)
+  {
+    mpq_mul(t, x[k], y[(k + 1) % 3]);
+    mpq_mul(t, t, z[(k + 2) % 3]);
+    mpq_add(det, det, t);
+    mpq_mul(t, x[(k + 2) % 3], y[(k + 1) % 3]);
+    mpq_mul(t, t, z[k]);
+    mpq_sub(det, det, t);
+  }
+  mpq_clear(t);
+}
+
 // The sign of det[a-d; b-d; c-d], in exact rationals.
 int RationalOrient3d(const double* a, const double* b, const double* c, const double* d)
 {
-  mpq_t m[3][3], x, t, u, det;
   const double* rows[3] = { a, b, c };
-  mpq_inits(x, t, u, det, nullptr);
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      mpq_init(m[r][k]);
-      mpq_set_d(m[r][k], rows[r][k]);
-      mpq_set_d(x, d[k]);
-      mpq_sub(m[r][k], m[r][k], x);
-    }
-  }
-  // Rule of Sarrus.
-  for (int k = 0; k < 3; ++k)
-  {
-    mpq_mul(t, m[0][k], m[1][(k + 1) % 3]);
-    mpq_mul(t, t, m[2][(k + 2) % 3]);
-    mpq_add(det, det, t);
-    mpq_mul(u, m[0][(k + 2) % 3], m[1][(k + 1) % 3]);
-    mpq_mul(u, u, m[2][k]);
-    mpq_sub(det, det, u);
-  }
+  RationalRows m(rows, d);
+  mpq_t det;
+  mpq_init(det);
+  RationalDet3(m.M[0], m.M[1], m.M[2], det);
   const int sign = mpq_sgn(det);
-  for (auto& row : m)
-  {
-    for (auto& entry : row)
-    {
-      mpq_clear(entry);
-    }
-  }
-  mpq_clears(x, t, u, det, nullptr);
+  mpq_clear(det);
   return sign;
 }
 } // namespace
+
+namespace mt
+{
+namespace test
+{
+bool RationalRayCrossesTriangleInterior(const double org[3], const double dir[3], const double a[3],
+  const double b[3], const double c[3], double tMax)
+{
+  // Vertices relative to the origin (p = a, b, c), and the direction as a row of its own.
+  const double* vertices[3] = { a, b, c };
+  RationalRows p(vertices, org);
+  const double* directionRow[3] = { dir, dir, dir };
+  RationalRows d(directionRow, nullptr);
+  // The line passes strictly inside the three edges pq when det[p; q; dir] has one strict sign
+  // over them.
+  mpq_t side[3], numerator, t, limit;
+  mpq_inits(side[0], side[1], side[2], numerator, t, limit, nullptr);
+  for (int e = 0; e < 3; ++e)
+  {
+    RationalDet3(p.M[e], p.M[(e + 1) % 3], d.M[0], side[e]);
+  }
+  const int s = mpq_sgn(side[0]);
+  bool crosses = s != 0 && mpq_sgn(side[1]) == s && mpq_sgn(side[2]) == s;
+  if (crosses)
+  {
+    // It meets the plane at t = det[a - o; b - o; c - o] / (dir . the area vector), the
+    // denominator being the sum of the three edge determinants.
+    RationalDet3(p.M[0], p.M[1], p.M[2], numerator);
+    mpq_add(side[0], side[0], side[1]);
+    mpq_add(side[0], side[0], side[2]);
+    mpq_div(t, numerator, side[0]);
+    mpq_set_d(limit, tMax);
+    crosses = mpq_sgn(t) > 0 && mpq_cmp(t, limit) < 0;
+  }
+  mpq_clears(side[0], side[1], side[2], numerator, t, limit, nullptr);
+  return crosses;
+}
+} // namespace test
+} // namespace mt
 
 namespace mt
 {

@@ -67,6 +67,11 @@ private:
   double Lo[3], Size[3];
   std::vector<std::vector<int>> Bins;
 };
+/** Whether the ray org + t dir, t in (0, tMax), crosses the open triangle (a, b, c), decided
+ * in exact rationals (GMP) from the doubles as given, with no tolerance: the referee for rays
+ * whose crossing lies a few ulps from an edge. */
+bool RationalRayCrossesTriangleInterior(const double org[3], const double dir[3], const double a[3],
+  const double b[3], const double c[3], double tMax);
 } // namespace test
 } // namespace mt
 
