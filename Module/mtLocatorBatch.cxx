@@ -20,7 +20,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <string>
 
 using namespace mt::locator;
 
@@ -196,13 +198,30 @@ struct PointQuery
   }
 };
 
+// Rays for the float stage: the values rounded to float, the end of the range rounded up (a
+// hit found just past it goes to Confirm, which tests the double range; none is lost).
+void ToFloatRays(const double* rays, std::size_t count, float* out)
+{
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    const double* r = rays + RayValues * i;
+    float* f = out + RayValues * i;
+    std::copy(r, r + RayValues, f);
+    if (f[9] < r[9])
+    {
+      f[9] = std::nextafter(f[9], std::numeric_limits<float>::infinity());
+    }
+  }
+}
+
 //------------------------------------------------------------------------------
-// First hits of rays on triangles: Result[i] a primitive, -1 (no hit before TMax), or
-// (undecided) MT_LOCATE_UNCERTAIN; T[i] the hit's distance. Rays are 9 local doubles each:
-// origin, direction, reciprocal direction. The double stage decides.
+// First hits (or with MT_RAY_ANY_HIT some hit) of rays on triangles: Result[i] a primitive, -1
+// (no hit before TMax), or (undecided) MT_LOCATE_UNCERTAIN; T[i] the hit's distance. Rays are
+// RayValues local doubles each: origin, direction, reciprocal direction, and the end of the
+// range traced. The double stage decides.
 //
 // Every stage traces the ray from where it enters the domain (EnterDomain): Offset[i] is the
-// distance to there, added to the hits found. A ray traced from a camera 1e5 extents away
+// distance to there, added to the hits found; the range traced ends at TMax - Offset[i]. A ray traced from a camera 1e5 extents away
 // rounds its float origin by more than the smallest leaves; its float traversal stepped past
 // leaves it crosses, no triangle there was tested, and nothing flagged the miss (issue 13).
 // From the entry, both precisions round coordinates of the domain's magnitude only, as their
@@ -212,7 +231,7 @@ struct RayQuery
   const vtkMatrixTreeLocatorInternals& In;
   const double* Rays;
   const double* Offset;
-  double TMax;
+  int Flags; // 0 or MT_RAY_ANY_HIT
   mt_i32* Result;
   double* T;
   vtkMatrixTreeLocatorInternals::Device* D = nullptr;
@@ -220,11 +239,11 @@ struct RayQuery
   mt::f32::mtTreeView FloatView;
 
   RayQuery(const vtkMatrixTreeLocatorInternals& in, const double* rays, const double* offset,
-    double tMax, mt_i32* result, double* t, vtkMatrixTreeLocatorInternals::Device* device)
+    int flags, mt_i32* result, double* t, vtkMatrixTreeLocatorInternals::Device* device)
     : In(in)
     , Rays(rays)
     , Offset(offset)
-    , TMax(tMax)
+    , Flags(flags)
     , Result(result)
     , T(t)
     , D(device)
@@ -240,20 +259,11 @@ struct RayQuery
 
   bool Decided(vtkIdType i) const { return this->Result[i] != MT_LOCATE_UNCERTAIN; }
 
-  // How far ray i is traced from its entry: the rest of [0, TMax].
-  double Limit(vtkIdType i) const { return this->TMax - this->Offset[i]; }
-
-  // A stage's answer on the traced ray (each stage traces over [0, TMax], which reaches past the
-  // limit for a moved ray): a hit past the limit is none, or with `certify` undecided (a hit
-  // just before the limit may have been missed by rounding).
-  bool Answer(vtkIdType i, mt_i32 primitive, double t, bool certify)
+  // A stage's answer, its distance from the ray's origin as given.
+  bool Answer(vtkIdType i, mt_i32 primitive, double t)
   {
     this->Result[i] = primitive;
     this->T[i] = this->Offset[i] + t;
-    if (primitive >= 0 && t > this->Limit(i))
-    {
-      this->Result[i] = certify ? MT_LOCATE_UNCERTAIN : -1;
-    }
     return this->Decided(i);
   }
 
@@ -265,13 +275,13 @@ struct RayQuery
     {
       return true;
     }
-    const double* r = this->Rays + 9 * i;
+    const double* r = this->Rays + RayValues * i;
     mt::f64::mtWatertightRay ray;
     mt::f64::mtWatertightSetup(r, r + 3, &ray);
     double v[4][3];
     mt::f64::mtLoadPrimitive(this->In.Local.data(), 3, this->Result[i], v);
     double t, u, w;
-    if (!mt::f64::mtIntersectTriangle(&ray, v[0], v[1], v[2], 0.0, this->Limit(i), &t, &u, &w))
+    if (!mt::f64::mtIntersectTriangle(&ray, v[0], v[1], v[2], 0.0, r[9], &t, &u, &w))
     {
       this->Result[i] = MT_LOCATE_UNCERTAIN;
       return false;
@@ -282,24 +292,20 @@ struct RayQuery
 
   bool Fast(vtkIdType i, bool certify, HostCounters& counters)
   {
-    const double* r = this->Rays + 9 * i;
-    float rf[9];
-    std::copy(r, r + 9, rf);
+    const double* r = this->Rays + RayValues * i;
+    float rf[RayValues];
+    ToFloatRays(r, 1, rf);
+    const int flags = this->Flags | (certify ? MT_RAY_NEAR_MISSES : 0);
     mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
     mt::f32::mtRayHit hit;
-    mt::f32::mtRayFirstHit(&this->FloatView, this->In.LocalFloat.data(), rf, rf + 3, rf + 6, 0.0f,
-      static_cast<float>(this->TMax), certify ? 1 : 0, &hit, &c);
+    mt::f32::mtRayCast(&this->FloatView, this->In.LocalFloat.data(), rf, rf + 3, rf + 6, 0.0f,
+      rf[9], flags, &hit, &c);
     counters.Lookups += c.Lookups;
     counters.PrimitiveTests += c.PrimitiveTests;
-    if (!this->Answer(i, hit.Primitive, hit.T, certify))
-    {
-      return false;
-    }
+    this->Answer(i, hit.Primitive, hit.T);
     if (certify &&
-      (hit.NearMiss ||
-        (hit.Primitive >= 0 &&
-          mt::f32::mtRayHitNeedsDouble(
-            this->In.LocalFloat.data(), rf, &hit, static_cast<float>(mt::RayEdgeMargin)))))
+      mt::f32::mtRayCastUncertain(
+        this->In.LocalFloat.data(), rf, &hit, flags, static_cast<float>(mt::RayEdgeMargin)))
     {
       this->Result[i] = MT_LOCATE_UNCERTAIN;
       return false;
@@ -308,14 +314,14 @@ struct RayQuery
   }
   bool Double(vtkIdType i, bool, HostCounters& counters)
   {
-    const double* r = this->Rays + 9 * i;
+    const double* r = this->Rays + RayValues * i;
     mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
     mt::f64::mtRayHit hit;
-    mt::f64::mtRayFirstHit(
-      &this->View, this->In.Local.data(), r, r + 3, r + 6, 0.0, this->TMax, 0, &hit, &c);
+    mt::f64::mtRayCast(
+      &this->View, this->In.Local.data(), r, r + 3, r + 6, 0.0, r[9], this->Flags, &hit, &c);
     counters.Lookups += c.Lookups;
     counters.PrimitiveTests += c.PrimitiveTests;
-    return this->Answer(i, hit.Primitive, hit.T, false);
+    return this->Answer(i, hit.Primitive, hit.T);
   }
   void Exact(vtkIdType i)
   {
@@ -338,12 +344,13 @@ struct RayQuery
     Launch run(*this->D, p, "mtIntersectRaysKernel");
     mtOpenCLDevice& cl = run.Device();
     const std::size_t items = index ? index->size() : static_cast<std::size_t>(count);
-    const double* rays = this->Rays + 9 * begin;
-    const std::size_t values = 9 * static_cast<std::size_t>(count);
+    const double* rays = this->Rays + RayValues * begin;
+    const std::size_t values = RayValues * static_cast<std::size_t>(count);
     std::vector<float> raysFloat;
     if (p == 0)
     {
-      raysFloat.assign(rays, rays + values);
+      raysFloat.resize(values);
+      ToFloatRays(rays, static_cast<std::size_t>(count), raysFloat.data());
     }
     std::vector<cl_int> result(items);
     cl::Buffer resultBuffer(cl.Context(), CL_MEM_WRITE_ONLY, sizeof(cl_int) * items);
@@ -352,16 +359,14 @@ struct RayQuery
     run.Add(p == 0 ? Input(cl, raysFloat.data(), values) : Input(cl, rays, values));
     run.Add(Input(cl, index ? index->data() : nullptr, index ? index->size() : 0));
     run.Add(index ? 1 : 0);
+    run.Add(this->Flags);
+    run.Add(certify ? 1 : 0);
     if (p == 0)
     {
-      run.Add(static_cast<float>(this->TMax));
-      run.Add(certify ? 1 : 0);
       run.Add(static_cast<float>(mt::RayEdgeMargin));
     }
     else
     {
-      run.Add(this->TMax);
-      run.Add(certify ? 1 : 0);
       run.Add(mt::RayEdgeMargin);
     }
     run.Add(resultBuffer);
@@ -382,15 +387,7 @@ struct RayQuery
     for (std::size_t k = 0; k < items; ++k)
     {
       const vtkIdType i = begin + (index ? (*index)[k] : static_cast<cl_int>(k));
-      // The kernel marks what it cannot certify; a hit past the limit is handled here.
-      if (result[k] == MT_LOCATE_UNCERTAIN)
-      {
-        this->Result[i] = MT_LOCATE_UNCERTAIN;
-      }
-      else
-      {
-        this->Answer(i, result[k], t[k], certify);
-      }
+      this->Answer(i, result[k], t[k]);
     }
   }
 };
@@ -403,17 +400,21 @@ inline void TwoSum(double a, double b, double& s, double& e)
   e = (a - (s - bb)) + (b - bb);
 }
 
-// Ray r (9 local doubles, see RayQuery; origin `global` in global coordinates) moved to where it
-// enters the tree's domain grown by half its extent on every side, and the distance moved, t0
-// (0 when the ray starts inside that box or never meets it in [0, tMax]). No primitive lies
+// Ray r (RayValues local doubles, see RayQuery; origin `global` in global coordinates) moved to
+// where it enters the tree's domain grown by half its extent on every side, the distance moved,
+// t0 (0 when the ray starts inside that box or never meets it in [0, tMax]), and the range left,
+// r[9] = tMax - t0. No primitive lies
 // before the entry: the domain holds the mesh's bounds. The moved origin global - Origin +
 // t0 * dir is summed without intermediate rounding (TwoSum, fma) and rounded once, so it lies
 // within half an ulp of the domain's coordinates of the line as given: a camera a million
 // extents away costs no more accuracy than one beside the mesh.
-void EnterDomain(
-  const double global[3], const mtMatrixTree& tree, double tMax, double r[9], double& t0)
+} // namespace
+
+void mt::locator::EnterDomain(
+  const double global[3], const mtMatrixTree& tree, double tMax, double r[RayValues], double& t0)
 {
   t0 = 0.0;
+  r[9] = tMax;
   const double largest = std::max({ tree.Extent[0], tree.Extent[1], tree.Extent[2] });
   const double grow = 0.5 * largest;
   double tEnter = 0.0, tLeave = tMax;
@@ -458,7 +459,11 @@ void EnterDomain(
   }
   std::copy(moved, moved + 3, r);
   t0 = tEnter;
+  r[9] = tMax - tEnter;
 }
+
+namespace
+{
 
 // Reads N x 3 tuples of any real array into global coordinates.
 bool ReadTuples(vtkDataArray* array, const char* what, vtkObject* self, std::vector<double>& out)
@@ -679,11 +684,12 @@ void mt::locator::FindCellsForPoints(vtkObject* self, vtkMatrixTreeLocatorIntern
 //------------------------------------------------------------------------------
 void mt::locator::IntersectRays(vtkObject* self, vtkMatrixTreeLocatorInternals& in,
   const mtBatchSettings& settings, vtkDataArray* origins, vtkDataArray* directions, double tMax,
-  vtkIdTypeArray* cellIds, vtkDoubleArray* t, BatchCounts& counts)
+  bool anyHit, vtkIdTypeArray* cellIds, vtkDoubleArray* t, BatchCounts& counts)
 {
+  const std::string name = anyHit ? "IntersectRaysAny" : "IntersectRays";
   std::vector<double> o, d;
-  if (!ReadTuples(origins, "IntersectRays: the origins", self, o) ||
-    !ReadTuples(directions, "IntersectRays: the directions", self, d))
+  if (!ReadTuples(origins, (name + ": the origins").c_str(), self, o) ||
+    !ReadTuples(directions, (name + ": the directions").c_str(), self, d))
   {
     cellIds->SetNumberOfTuples(0);
     t->SetNumberOfTuples(0);
@@ -693,8 +699,8 @@ void mt::locator::IntersectRays(vtkObject* self, vtkMatrixTreeLocatorInternals& 
   if (directions->GetNumberOfTuples() != n)
   {
     vtkErrorWithObjectMacro(self,
-      "IntersectRays: " << n << " origins but " << directions->GetNumberOfTuples()
-                        << " directions.");
+      "" << name << ": " << n << " origins but " << directions->GetNumberOfTuples()
+         << " directions.");
     cellIds->SetNumberOfTuples(0);
     t->SetNumberOfTuples(0);
     return;
@@ -712,33 +718,36 @@ void mt::locator::IntersectRays(vtkObject* self, vtkMatrixTreeLocatorInternals& 
   if (in.N != 3)
   {
     vtkErrorWithObjectMacro(self,
-      "IntersectRays casts rays against triangles; this data set is a tetrahedral mesh (use "
-      "IntersectWithLine).");
+      "" << name
+         << " casts rays against triangles; this data set is a tetrahedral mesh (use "
+            "IntersectWithLine).");
     return;
   }
   // Rays in local coordinates with their reciprocal directions, from where they enter the
   // domain (EnterDomain).
-  std::vector<double> rays(9 * static_cast<std::size_t>(n));
+  std::vector<double> rays(RayValues * static_cast<std::size_t>(n));
   std::vector<double> offset(n, 0.0);
   vtkSMPTools::For(0, n,
     [&](vtkIdType b, vtkIdType e)
     {
       for (vtkIdType i = b; i < e; ++i)
       {
-        in.ToLocal(&o[3 * i], &rays[9 * i]);
+        double* r = &rays[RayValues * i];
+        in.ToLocal(&o[3 * i], r);
         for (int a = 0; a < 3; ++a)
         {
-          rays[9 * i + 3 + a] = d[3 * i + a];
-          rays[9 * i + 6 + a] = d[3 * i + a] != 0.0 ? 1.0 / d[3 * i + a] : 0.0;
+          r[3 + a] = d[3 * i + a];
+          r[6 + a] = d[3 * i + a] != 0.0 ? 1.0 / d[3 * i + a] : 0.0;
         }
-        EnterDomain(&o[3 * i], in.Tree, tMax, &rays[9 * i], offset[i]);
+        EnterDomain(&o[3 * i], in.Tree, tMax, r, offset[i]);
       }
     });
   std::vector<mt_i32> result(n, -1);
   std::vector<double> hitT(n, tMax);
   vtkMatrixTreeLocatorInternals::Device* device = settings.UseOpenCL ? in.PrepareDevice() : nullptr;
   const LadderPlan plan = MakePlan(in, settings, device);
-  RayQuery q(in, rays.data(), offset.data(), tMax, result.data(), hitT.data(), device);
+  RayQuery q(in, rays.data(), offset.data(), anyHit ? MT_RAY_ANY_HIT : 0, result.data(),
+    hitT.data(), device);
   RunLadder(q, n, plan, counts);
   for (vtkIdType i = 0; i < n; ++i)
   {

@@ -44,10 +44,22 @@ void FindCellsForPoints(vtkObject* self, vtkMatrixTreeLocatorInternals& in, vtkD
   const mtBatchSettings& settings, vtkDataArray* points, vtkIdTypeArray* cellIds,
   vtkDoubleArray* pcoords, BatchCounts& counts);
 
-/** vtkMatrixTreeLocator::IntersectRays; errors reported for `self`. */
+/** A ray as the ray stages take it: origin (local coordinates), direction, reciprocal
+ * direction, and the end of its range. */
+constexpr int RayValues = 10;
+
+/** Ray r (its first 9 values set from the ray as given, whose origin is `global`) moved to where
+ * it enters the tree's domain grown by half its extent, in one rounding; t0 the distance moved
+ * (0: not moved), r[9] = tMax - t0. Every ray query traces rays from there (far origins round by
+ * more than the leaves are small). */
+void EnterDomain(
+  const double global[3], const mtMatrixTree& tree, double tMax, double r[RayValues], double& t0);
+
+/** vtkMatrixTreeLocator::IntersectRays, or with `anyHit` IntersectRaysAny (some hit, the first
+ * found); errors reported for `self`. */
 void IntersectRays(vtkObject* self, vtkMatrixTreeLocatorInternals& in,
   const mtBatchSettings& settings, vtkDataArray* origins, vtkDataArray* directions, double tMax,
-  vtkIdTypeArray* cellIds, vtkDoubleArray* t, BatchCounts& counts);
+  bool anyHit, vtkIdTypeArray* cellIds, vtkDoubleArray* t, BatchCounts& counts);
 } // namespace locator
 } // namespace mt
 

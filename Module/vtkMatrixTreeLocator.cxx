@@ -20,7 +20,9 @@
 #include "mtMeshCheck.h"
 
 #include "vtkDataSet.h"
+#include "vtkDoubleArray.h"
 #include "vtkMatrixTreeOpenCLContext.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
@@ -396,7 +398,21 @@ void vtkMatrixTreeLocator::IntersectRays(vtkDataArray* origins, vtkDataArray* di
     return;
   }
   mt::locator::IntersectRays(this, *this->Internals, this->GetBatchSettings(), origins, directions,
-    tMax, cellIds, t, batch.Counts);
+    tMax, false, cellIds, t, batch.Counts);
+}
+
+void vtkMatrixTreeLocator::IntersectRaysAny(
+  vtkDataArray* origins, vtkDataArray* directions, double tMax, vtkIdTypeArray* cellIds)
+{
+  vtkMatrixTreeLocatorInternals::BatchScope batch(*this->Internals);
+  if (!cellIds)
+  {
+    vtkErrorMacro("IntersectRaysAny needs an output array for the cell ids.");
+    return;
+  }
+  vtkNew<vtkDoubleArray> t;
+  mt::locator::IntersectRays(this, *this->Internals, this->GetBatchSettings(), origins, directions,
+    tMax, true, cellIds, t, batch.Counts);
 }
 
 //------------------------------------------------------------------------------

@@ -225,6 +225,15 @@ public:
   void IntersectRays(vtkDataArray* origins, vtkDataArray* directions, double tMax,
     vtkIdTypeArray* cellIds, vtkDoubleArray* t);
 
+  /**
+   * Batch occlusion (shadow and ambient-occlusion rays): per ray a cell it hits at t in
+   * [0, tMax], the first one found in any order, or -1 when it hits none. Which cells are hit
+   * is decided as certainly as IntersectRays decides first hits; the search stops at the first
+   * hit, so it costs less than IntersectRays.
+   */
+  void IntersectRaysAny(
+    vtkDataArray* origins, vtkDataArray* directions, double tMax, vtkIdTypeArray* cellIds);
+
   ///@{
   /** The structure: bytes of the tree's buffers (exact), nodes, leaves, height, seconds of the
    * last build, and the bytes of the geometry kept for queries (not part of the tree).

@@ -122,23 +122,26 @@ int vtkMatrixTreeLocator::IntersectWithLine(const double p1[3], const double p2[
     return 0;
   }
   auto& in = *this->Internals;
-  double org[3], dir[3], inv[3];
-  in.ToLocal(p1, org);
-  for (int a = 0; a < 3; ++a)
-  {
-    dir[a] = p2[a] - p1[a];
-    inv[a] = dir[a] != 0.0 ? 1.0 / dir[a] : 0.0;
-  }
-  const mt::f64::mtTreeView view = in.Tree.View();
   if (in.N == 3)
   {
+    // Traced from where the segment enters the domain, as the batches trace their rays.
+    double r[mt::locator::RayValues], t0;
+    in.ToLocal(p1, r);
+    for (int a = 0; a < 3; ++a)
+    {
+      r[3 + a] = p2[a] - p1[a];
+      r[6 + a] = r[3 + a] != 0.0 ? 1.0 / r[3 + a] : 0.0;
+    }
+    mt::locator::EnterDomain(p1, in.Tree, 1.0, r, t0);
+    const mt::f64::mtTreeView view = in.Tree.View();
     mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
     mt::f64::mtRayHit hit;
-    mt::f64::mtRayFirstHit(&view, in.Local.data(), org, dir, inv, 0.0, 1.0, 0, &hit, &c);
+    mt::f64::mtRayCast(&view, in.Local.data(), r, r + 3, r + 6, 0.0, r[9], 0, &hit, &c);
     if (hit.Primitive >= 0)
     {
+      const double* dir = r + 3;
       cellId = in.PrimitiveCell[hit.Primitive];
-      t = hit.T;
+      t = t0 + hit.T;
       for (int a = 0; a < 3; ++a)
       {
         x[a] = p1[a] + t * dir[a];

@@ -279,7 +279,8 @@ bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkAct
       }
     });
 
-  // Shadow rays (each hit toward each light) and ambient-occlusion rays, in one batch each.
+  // Shadow rays (each hit toward each light) and ambient-occlusion rays, in one batch each: any
+  // hit occludes (IntersectRaysAny).
   const double offset = 1e-6 * diagonal;
   std::vector<unsigned char> lit(pixels * std::max<std::size_t>(1, lights.size()), 1);
   if (this->Shadows && !lights.empty())
@@ -311,7 +312,7 @@ bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkAct
     sd.resize(3 * n);
     if (n)
     {
-      in.Locator->IntersectRays(mtWrapTriples(so), mtWrapTriples(sd), 1.0, ids, ts);
+      in.Locator->IntersectRaysAny(mtWrapTriples(so), mtWrapTriples(sd), 1.0, ids);
       for (std::size_t r = 0; r < n; ++r)
       {
         lit[which[r]] = ids->GetValue(static_cast<vtkIdType>(r)) < 0;
@@ -355,7 +356,7 @@ bool vtkMatrixTreeSurfaceRayCastMapper::TraceImage(vtkRenderer* renderer, vtkAct
       });
     if (!hitPixels.empty())
     {
-      in.Locator->IntersectRays(mtWrapTriples(ao), mtWrapTriples(ad), 1.0, ids, ts);
+      in.Locator->IntersectRaysAny(mtWrapTriples(ao), mtWrapTriples(ad), 1.0, ids);
       for (std::size_t q = 0; q < hitPixels.size(); ++q)
       {
         int open = 0;

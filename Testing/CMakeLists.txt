@@ -1,6 +1,6 @@
 #------------------------------------------------------------------------------
 # Tests: GoogleTest executables discovered by ctest, Python tests run with the Python VTK uses,
-# rendering tests under xvfb-run, and a downstream find_package(MatrixTree) build.
+# rendering tests under Xvfb (mtXvfbRun.sh), and a downstream find_package(MatrixTree) build.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 include(MatrixTreeEmbed)
@@ -46,7 +46,7 @@ matrixtree_add_gtest(<name> SOURCES <file>... [LIBRARIES <lib>...] [KERNELS <fil
                      [RENDERING] [TIMEOUT <seconds>])
 
 One GoogleTest executable whose tests ctest discovers. KERNELS are embedded as C strings
-(`<basename>Source`). RENDERING runs discovery and every test under xvfb-run and registers
+(`<basename>Source`). RENDERING runs discovery and every test under Xvfb (mtXvfbRun.sh) and registers
 VTK's OpenGL factories.
 #]==]
 function (matrixtree_add_gtest name)
@@ -63,15 +63,13 @@ function (matrixtree_add_gtest name)
     set(arg_TIMEOUT 600)
   endif ()
   set(labels unit)
-  set(locks)
   if (arg_RENDERING)
     target_link_libraries(${name} PRIVATE VTK::RenderingOpenGL2 VTK::InteractionStyle
       VTK::RenderingFreeType)
     vtk_module_autoinit(TARGETS ${name} MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle
       VTK::RenderingFreeType)
     set_property(TARGET ${name} PROPERTY CROSSCOMPILING_EMULATOR ${MATRIXTREE_XVFB_RUN})
-    set(labels rendering)
-    set(locks RESOURCE_LOCK xvfb) # xvfb-run -a can race for a display number
+    set(labels rendering) # each test on its own Xvfb (mtXvfbRun.sh), so they may run at once
   endif ()
   set(filter)
   if (arg_FILTER)
@@ -80,7 +78,7 @@ function (matrixtree_add_gtest name)
   gtest_discover_tests(${name}
     ${filter}
     DISCOVERY_TIMEOUT 120
-    PROPERTIES TIMEOUT ${arg_TIMEOUT} LABELS ${labels} ${locks})
+    PROPERTIES TIMEOUT ${arg_TIMEOUT} LABELS ${labels})
 endfunction ()
 
 #------------------------------------------------------------------------------
@@ -128,7 +126,7 @@ add_test(NAME RayCastMappers.NoOpenCLPlatform
     --gtest_filter=RayCastMappers.OpenCLBackendWithoutADeviceIsAClearError)
 set_tests_properties(RayCastMappers.NoOpenCLPlatform PROPERTIES
   ENVIRONMENT "OCL_ICD_VENDORS=${CMAKE_CURRENT_BINARY_DIR}/no-icd-vendors"
-  LABELS rendering RESOURCE_LOCK xvfb FAIL_REGULAR_EXPRESSION "SKIPPED")
+  LABELS rendering FAIL_REGULAR_EXPRESSION "SKIPPED")
 
 # With no OpenCL platform at all (no ICD vendors), the runtime says why and host paths work.
 add_test(NAME NoOpenCLPlatform.HostPathsStillWork

@@ -49,12 +49,14 @@ __kernel void mtLocatePointsPlanesKernel(MT_TREE_ARGUMENTS, __global const mt_re
   mtAddCounters(totals, &c);
 }
 
-/* First hits. Ray i: origin rays[9 at..], direction [+3], reciprocal direction [+6] (the host
- * computes reciprocals). Outputs: primitive (-1: none) and t; with `certify`, a hit too close to
- * an edge of its triangle for this precision (mtRayHitNeedsDouble, at least `edgeMargin` in
- * barycentric terms) is reported as -2: the caller decides it again in double. */
+/* First hits, or any hits (`flags`: MT_RAY_ANY_HIT). Ray i: origin rays[10 at..], direction
+ * [+3], reciprocal direction [+6] (the host computes reciprocals), the end of its range [+9].
+ * Outputs: primitive (-1: none) and t; with `certify`, an answer this precision cannot vouch
+ * for (mtRayCastUncertain: a near miss, a hit closer to an edge of its triangle than
+ * `edgeMargin` in barycentric terms or than rounding resolves) is reported as -2: the caller
+ * decides it again in double. */
 __kernel void mtIntersectRaysKernel(MT_TREE_ARGUMENTS, __global const mt_real* geometry,
-  __global const mt_real* rays, __global const int* index, int indexed, mt_real tMax, int certify,
+  __global const mt_real* rays, __global const int* index, int indexed, int flags, int certify,
   mt_real edgeMargin, __global int* result, __global mt_real* t, __global int* totals, long n)
 {
   const long i = (long)get_global_id(0);
@@ -64,16 +66,16 @@ __kernel void mtIntersectRaysKernel(MT_TREE_ARGUMENTS, __global const mt_real* g
   }
   MT_TREE_VIEW
   const long at = indexed ? (long)index[i] : i;
-  __global const mt_real* r = rays + 9 * at;
+  __global const mt_real* r = rays + 10 * at;
   const mt_real org[3] = { r[0], r[1], r[2] };
   const mt_real dir[3] = { r[3], r[4], r[5] };
   const mt_real inv[3] = { r[6], r[7], r[8] };
+  const int cast = flags | (certify ? MT_RAY_NEAR_MISSES : 0);
   mtTraversalCounters c = { 0, 0, 0, 0 };
   mtRayHit hit;
-  mtRayFirstHit(&tree, geometry, org, dir, inv, (mt_real)0, tMax, certify, &hit, &c);
+  mtRayCast(&tree, geometry, org, dir, inv, (mt_real)0, r[9], cast, &hit, &c);
   int primitive = hit.Primitive;
-  if (certify &&
-    (hit.NearMiss || (primitive >= 0 && mtRayHitNeedsDouble(geometry, org, &hit, edgeMargin))))
+  if (certify && mtRayCastUncertain(geometry, org, &hit, cast, edgeMargin))
   {
     primitive = MT_LOCATE_UNCERTAIN;
   }

@@ -28,6 +28,10 @@
 #define MT_LOCATE_NONE (-1)      /* no cell holds the point (certified) */
 #define MT_LOCATE_UNCERTAIN (-2) /* decide again at a higher precision */
 
+/* mtRayCast flags. */
+#define MT_RAY_NEAR_MISSES 1 /* track near misses (hit->NearMiss) */
+#define MT_RAY_ANY_HIT 2     /* stop at the first hit found, in any order (occlusion) */
+
 /* The unit roundoff of mt_real (the host constants are mt::UnitDouble and mt::UnitFloat,
  * mtPrecision.h). */
 MT_FN mt_real mtUnitRoundoff(void)
@@ -415,18 +419,37 @@ MT_FN int mtRayHitNeedsDouble(
   return hit->U < margin || hit->V < margin || w < margin;
 }
 
+/* Whether a certified mtRayCast answer (flags with MT_RAY_NEAR_MISSES) must be decided again in
+ * a higher precision: a first hit after a near miss, any miss after one, or a hit too close to
+ * an edge of its triangle (mtRayHitNeedsDouble). An any-hit answer's hit stands whatever was
+ * nearly missed before it. */
+MT_FN int mtRayCastUncertain(MT_GLOBAL const mt_real* geometry, const mt_real org[3],
+  const mtRayHit* hit, int flags, mt_real edgeMargin)
+{
+  if (hit->Primitive < 0)
+  {
+    return hit->NearMiss;
+  }
+  return (hit->NearMiss && !(flags & MT_RAY_ANY_HIT)) ||
+    mtRayHitNeedsDouble(geometry, org, hit, edgeMargin);
+}
+
 #define MT_MAILBOX 8
 
 /* The first triangle the ray (local coordinates; invDir per axis, any value where dir is 0)
  * hits in [tMin, tMax]: leaves in order of t, each triangle tested once per ray (a small
  * mailbox of the last tested ids; a straddling triangle found again later is skipped), the
- * search ends when the best hit lies before the current leaf's exit. Equal t: smaller id. With
- * trackNearMisses, hit->NearMiss says a triangle before the hit was missed by no more than the
- * rounding of this precision (see mtIntersectTriangleChecked). */
-MT_FN void mtRayFirstHit(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
+ * search ends when the best hit lies before the current leaf's exit. Equal t: smaller id.
+ * With MT_RAY_NEAR_MISSES in `flags`, hit->NearMiss says a triangle before the hit was missed by
+ * no more than the rounding of this precision (see mtIntersectTriangleChecked). With
+ * MT_RAY_ANY_HIT, the first triangle found hit in [tMin, tMax] ends the search: some hit, not
+ * necessarily the first (shadow and occlusion rays). */
+MT_FN void mtRayCast(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
   const mt_real org[3], const mt_real dir[3], const mt_real invDir[3], mt_real tMin, mt_real tMax,
-  int trackNearMisses, mtRayHit* hit, mtTraversalCounters* c)
+  int flags, mtRayHit* hit, mtTraversalCounters* c)
 {
+  const int trackNearMisses = flags & MT_RAY_NEAR_MISSES;
+  const int anyHit = flags & MT_RAY_ANY_HIT;
   hit->Primitive = -1;
   hit->NearMiss = 0;
   hit->T = tMax;
@@ -483,6 +506,10 @@ MT_FN void mtRayFirstHit(const mtTreeView* tree, MT_GLOBAL const mt_real* geomet
         hit->T = t;
         hit->U = u;
         hit->V = vv;
+        if (anyHit)
+        {
+          return;
+        }
       }
     }
     if (hit->Primitive >= 0 && hit->T <= t1)

@@ -49,3 +49,7 @@ add_executable(matrixtree-bench mtBenchMain.cxx)
 target_link_libraries(matrixtree-bench PRIVATE mtBenchmark mtCliSupport)
 vtk_module_autoinit(TARGETS matrixtree-bench MODULES VTK::RenderingOpenGL2
   VTK::RenderingContextOpenGL2 VTK::InteractionStyle VTK::RenderingVolumeOpenGL2)
+
+# Primary rays beside Embree 3, scene by scene (the quick check of ray tracing speed).
+add_executable(BenchRays BenchRays.cxx)
+target_link_libraries(BenchRays PRIVATE mtBenchmark)
