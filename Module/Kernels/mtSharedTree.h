@@ -173,34 +173,40 @@ MT_FN void mtTreeAncestor(
  * (the cell itself included), by binary search over the levels. Returns MT_FOUND_LEAF (node is
  * that leaf), MT_FOUND_INNER (the cell itself is an inner node) or MT_FOUND_EMPTY (node is the
  * largest empty node containing the cell: the child, on the chain, of the deepest existing
- * node, or a root cell). */
-MT_FN int mtTreeLocateCell(
-  const mtTreeView* tree, int level, const mt_i32 ijk[3], mtNodeRef* node, mtTraversalCounters* c)
+ * node, or a root cell).
+ *
+ * The search looks at level `hint` first (-1: none), where a walk from node to node (a ray)
+ * usually finds its next leaf: the previous node's level. A leaf ends the search at once (no
+ * node lies below a leaf), so such a step costs one lookup instead of about log2 of the height. */
+MT_FN int mtTreeLocateCellNear(const mtTreeView* tree, int level, const mt_i32 ijk[3], int hint,
+  mtNodeRef* node, mtTraversalCounters* c)
 {
-  mt_i32 slot;
-  mt_i32 entry = mtTreeEntry(tree, level, ijk, &slot, c);
-  node->Level = level;
-  node->Index[0] = ijk[0];
-  node->Index[1] = ijk[1];
-  node->Index[2] = ijk[2];
-  node->Entry = entry;
-  node->Slot = slot;
-  if (entry != MT_NODE_ABSENT)
-  {
-    return entry >= 0 ? MT_FOUND_LEAF : MT_FOUND_INNER;
-  }
   /* Invariant: levels <= lo exist on the chain (lo = -1: none known), levels >= hi do not. */
   int lo = -1;
-  int hi = level;
+  int hi = level + 1;
   mt_i32 loIndex[3] = { 0, 0, 0 };
   mt_i32 loEntry = MT_NODE_ABSENT;
   mt_i32 loSlot = -1;
+  /* Without a hint, the cell itself first (a point query's finest cell often is a leaf). */
+  int probe = hint >= 0 && hint <= level ? hint : level;
   while (hi - lo > 1)
   {
-    const int mid = (lo + hi) >> 1;
+    const int mid = probe >= 0 ? probe : (lo + hi) >> 1;
+    probe = -1;
     mt_i32 up[3];
+    mt_i32 slot;
     mtTreeAncestor(tree, level, mid, ijk, up);
     const mt_i32 e = mtTreeEntry(tree, mid, up, &slot, c);
+    if (e >= 0)
+    {
+      node->Level = mid;
+      node->Index[0] = up[0];
+      node->Index[1] = up[1];
+      node->Index[2] = up[2];
+      node->Entry = e;
+      node->Slot = slot;
+      return MT_FOUND_LEAF;
+    }
     if (e != MT_NODE_ABSENT)
     {
       lo = mid;
@@ -215,15 +221,16 @@ MT_FN int mtTreeLocateCell(
       hi = mid;
     }
   }
-  if (lo >= 0 && loEntry >= 0)
+  if (lo == level)
   {
-    node->Level = lo;
+    /* The cell itself is an inner node. */
+    node->Level = level;
     node->Index[0] = loIndex[0];
     node->Index[1] = loIndex[1];
     node->Index[2] = loIndex[2];
     node->Entry = loEntry;
     node->Slot = loSlot;
-    return MT_FOUND_LEAF;
+    return MT_FOUND_INNER;
   }
   /* The deepest existing node is inner (or there is none): the empty node is one level below. */
   node->Level = lo + 1;
@@ -231,6 +238,13 @@ MT_FN int mtTreeLocateCell(
   node->Entry = MT_NODE_ABSENT;
   node->Slot = -1;
   return MT_FOUND_EMPTY;
+}
+
+/* mtTreeLocateCellNear without a hint. */
+MT_FN int mtTreeLocateCell(
+  const mtTreeView* tree, int level, const mt_i32 ijk[3], mtNodeRef* node, mtTraversalCounters* c)
+{
+  return mtTreeLocateCellNear(tree, level, ijk, -1, node, c);
 }
 
 /* The closed box of a node of a regular tree (local coordinates). */
@@ -283,10 +297,11 @@ MT_FN int mtTreeDescend(const mtTreeView* tree, const mt_real p[3], const mt_rea
 }
 
 /* The leaf (or largest empty node) containing local point p, and its box. On a face between
- * nodes, p goes to the node `dir` points to (pass zeros for "the upper one"). Returns
- * MT_FOUND_LEAF, MT_FOUND_EMPTY or MT_FOUND_OUTSIDE. */
-MT_FN int mtTreeFindLeaf(const mtTreeView* tree, const mt_real p[3], const mt_real dir[3],
-  mtNodeRef* node, mtBounds* box, mtTraversalCounters* c)
+ * nodes, p goes to the node `dir` points to (pass zeros for "the upper one"). `hint`: the level
+ * to look at first (-1: none; see mtTreeLocateCellNear). Returns MT_FOUND_LEAF, MT_FOUND_EMPTY
+ * or MT_FOUND_OUTSIDE. */
+MT_FN int mtTreeFindLeafNear(const mtTreeView* tree, const mt_real p[3], const mt_real dir[3],
+  int hint, mtNodeRef* node, mtBounds* box, mtTraversalCounters* c)
 {
   if (tree->Kind == MT_GENERAL_KD_TREE)
   {
@@ -299,9 +314,16 @@ MT_FN int mtTreeFindLeaf(const mtTreeView* tree, const mt_real p[3], const mt_re
   {
     return MT_FOUND_OUTSIDE;
   }
-  const int found = mtTreeLocateCell(tree, deepest, ijk, node, c);
+  const int found = mtTreeLocateCellNear(tree, deepest, ijk, hint, node, c);
   mtTreeNodeBounds(tree, node, box);
   return found;
+}
+
+/* mtTreeFindLeafNear without a hint. */
+MT_FN int mtTreeFindLeaf(const mtTreeView* tree, const mt_real p[3], const mt_real dir[3],
+  mtNodeRef* node, mtBounds* box, mtTraversalCounters* c)
+{
+  return mtTreeFindLeafNear(tree, p, dir, -1, node, box, c);
 }
 
 /* Whether a node face at coordinate `face` of axis a lies inside the domain (not on its
@@ -415,6 +437,7 @@ typedef struct mtRayTraversal
   mt_real Extent[3]; /* the domain: [0, Extent] */
   mt_i32 Done;
   mt_i32 StepsLeft; /* a safety net: no ray takes more steps than this */
+  mt_i32 Hint;      /* the level of the last node found: the next one is often at it */
 } mtRayTraversal;
 
 /* More steps than any ray needs (each step crosses at least one face of the finest grid); a ray
@@ -429,6 +452,7 @@ MT_FN int mtRayTraversalBegin(const mtTreeView* tree, const mt_real org[3], cons
   mtLevel root = tree->Levels[0].Grid;
   mt_real t0 = tMin;
   mt_real t1 = tMax;
+  ray->Hint = -1;
   for (int a = 0; a < 3; ++a)
   {
     ray->Org[a] = org[a];
@@ -477,12 +501,13 @@ MT_FN int mtRayTraversalNext(const mtTreeView* tree, mtRayTraversal* ray, mtNode
     ray->Done = 1;
     return MT_FOUND_NONE;
   }
-  const int found = mtTreeFindLeaf(tree, ray->Next, ray->Dir, node, box, c);
+  const int found = mtTreeFindLeafNear(tree, ray->Next, ray->Dir, ray->Hint, node, box, c);
   if (found == MT_FOUND_OUTSIDE)
   {
     ray->Done = 1;
     return MT_FOUND_NONE;
   }
+  ray->Hint = node->Level;
   c->Steps += 1;
   c->Leaves += found == MT_FOUND_LEAF;
 

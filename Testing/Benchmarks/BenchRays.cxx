@@ -1,17 +1,24 @@
 // BenchRays — first hits of primary rays beside Embree 3, in one run (a benchmark, not a test).
 //
-//   BenchRays [--side N] [--repeat N] [--scenes sphere1e5,sphere1e6,torus1e5,needles1e4]
+//   BenchRays [--side N] [--repeat N] [--leaf-budget N (0: automatic)]
+//             [--scenes sphere1e5,sphere1e6,torus1e5,needles1e4]
 //
 // For each scene: side x side rays from a pinhole camera on the diagonal (the per-frame
 // section's camera of matrixtree-bench), traced by vtkMatrixTreeLocator::IntersectRays (host,
 // each tree kind, ADAPTIVE and FLOAT32, over all cores) and by Embree 3's rtcIntersect1 over all
 // cores (when the benchmark was built with libembree-dev). Prints build and trace seconds (best
 // of --repeat), Mrays/s, the ratio to Embree's trace, node lookups and triangle tests per ray,
-// and how many first hits differ from ADAPTIVE octree's.
+// and how many first hits differ from ADAPTIVE octree's. Then shadow rays: from each primary hit
+// (a hair off its triangle, on the camera's side) to a point light, first hits
+// (IntersectRays) against occlusion (IntersectRaysAny), and Embree's rtcIntersect1 against
+// rtcOccluded1, on the same rays; "differ" counts rays whose occlusion differs from our
+// first hits'.
 #include "mtBenchEmbree.h"
 
 #include "vtkDoubleArray.h"
+#include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
+#include "vtkMath.h"
 #include "vtkMatrixTreeLocator.h"
 #include "vtkMatrixTreeSurfaceSceneSource.h"
 #include "vtkNew.h"
@@ -72,11 +79,165 @@ void PinholeRays(vtkPolyData* surface, int side, std::vector<double>& org, std::
     }
   }
 }
+
+// a / b as "N.NNx", or "-" without a peer.
+std::string Ratio(double peer, double ours)
+{
+  if (!(peer > 0.0))
+  {
+    return "-";
+  }
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.2fx", peer / ours);
+  return text;
+}
+
+// Shadow rays from the primary hits (cells, t) toward a point light above and beside the
+// camera: ours first-hit and any-hit (octree and kd-tree, ADAPTIVE, host), Embree's intersect
+// and occluded, on the same rays.
+void ShadowRays(vtkPolyData* surface, const std::vector<double>& org,
+  const std::vector<double>& dir, vtkIdTypeArray* cells, vtkDoubleArray* t, int repeat,
+  const std::string& name)
+{
+  double bounds[6];
+  surface->GetBounds(bounds);
+  const double center[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
+    0.5 * (bounds[4] + bounds[5]) };
+  const double radius = 0.5 * (bounds[1] - bounds[0]);
+  const double light[3] = { center[0] - 2 * radius, center[1] + 3 * radius,
+    center[2] + 4 * radius };
+  std::vector<double> so, sd;
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType i = 0; i < cells->GetNumberOfTuples(); ++i)
+  {
+    const vtkIdType c = cells->GetValue(i);
+    if (c < 0)
+    {
+      continue;
+    }
+    double v[3][3];
+    surface->GetCellPoints(c, ids);
+    for (int k = 0; k < 3; ++k)
+    {
+      surface->GetPoint(ids->GetId(k), v[k]);
+    }
+    double e1[3], e2[3], normal[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      e1[a] = v[1][a] - v[0][a];
+      e2[a] = v[2][a] - v[0][a];
+    }
+    vtkMath::Cross(e1, e2, normal);
+    vtkMath::Normalize(normal);
+    if (vtkMath::Dot(normal, &dir[3 * i]) > 0.0)
+    {
+      vtkMath::MultiplyScalar(normal, -1.0); // the camera's side
+    }
+    const double ti = t->GetValue(i);
+    for (int a = 0; a < 3; ++a)
+    {
+      const double x = org[3 * i + a] + ti * dir[3 * i + a] + 1e-6 * radius * normal[a];
+      so.push_back(x);
+      sd.push_back(light[a] - x);
+    }
+  }
+  const vtkIdType n = static_cast<vtkIdType>(so.size() / 3);
+  if (n == 0)
+  {
+    return;
+  }
+  vtkNew<vtkDoubleArray> origins, directions;
+  origins->SetNumberOfComponents(3);
+  origins->SetArray(so.data(), 3 * n, 1);
+  directions->SetNumberOfComponents(3);
+  directions->SetArray(sd.data(), 3 * n, 1);
+  double embreeFirst = 0.0, embreeAny = 0.0;
+  std::vector<char> embreeOccluded;
+  if (mtEmbreeScene::Available())
+  {
+    mtEmbreeScene embree;
+    embree.Build(surface);
+    std::vector<long long> hits;
+    std::vector<float> ts;
+    embreeFirst = embreeAny = 1e30;
+    for (int r = 0; r < repeat; ++r)
+    {
+      embreeFirst = std::min(embreeFirst, embree.Trace(so.data(), sd.data(), n, 1.0, hits, ts));
+      embreeAny =
+        std::min(embreeAny, embree.Occluded(so.data(), sd.data(), n, 1.0, embreeOccluded));
+    }
+  }
+  std::vector<char> occludedFirst;
+  for (int kind : { vtkMatrixTreeLocator::OCTREE, vtkMatrixTreeLocator::KD_TREE })
+  {
+    vtkNew<vtkMatrixTreeLocator> locator;
+    locator->SetDataSet(surface);
+    locator->SetBackend(vtkMatrixTreeLocator::HOST);
+    locator->SetTreeType(kind);
+    locator->BuildLocator();
+    vtkNew<vtkIdTypeArray> first, any;
+    vtkNew<vtkDoubleArray> ft;
+    double firstTime = 1e30, anyTime = 1e30;
+    for (int r = 0; r < repeat; ++r)
+    {
+      auto start = Clock::now();
+      locator->IntersectRays(origins, directions, 1.0, first, ft);
+      firstTime = std::min(firstTime, Since(start));
+    }
+    const double firstTests = static_cast<double>(locator->GetLastPrimitiveTests()) / n;
+    const double firstLookups = static_cast<double>(locator->GetLastNodeLookups()) / n;
+    for (int r = 0; r < repeat; ++r)
+    {
+      auto start = Clock::now();
+      locator->IntersectRaysAny(origins, directions, 1.0, any);
+      anyTime = std::min(anyTime, Since(start));
+    }
+    vtkIdType occluded = 0, differ = 0, differEmbree = 0;
+    if (occludedFirst.empty())
+    {
+      occludedFirst.resize(n);
+      for (vtkIdType i = 0; i < n; ++i)
+      {
+        occludedFirst[i] = first->GetValue(i) >= 0;
+      }
+    }
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      const bool o = any->GetValue(i) >= 0;
+      occluded += o;
+      differ += o != static_cast<bool>(occludedFirst[i]);
+      differEmbree += !embreeOccluded.empty() && o != static_cast<bool>(embreeOccluded[i]);
+    }
+    std::printf(
+      "| %s shadows | ours %s first hits | - | %.4f | %.2f | %s | %.1f | %.1f | %lld | - |\n",
+      name.c_str(), locator->GetTreeTypeAsString(), firstTime, n / firstTime * 1e-6,
+      Ratio(embreeFirst, firstTime).c_str(), firstLookups, firstTests,
+      static_cast<long long>(std::count(occludedFirst.begin(), occludedFirst.end(), 1)));
+    std::printf("| %s shadows | ours %s any hit (%.2fx first hits) | - | %.4f | %.2f | %s | %.1f | "
+                "%.1f | %lld | %lld |\n",
+      name.c_str(), locator->GetTreeTypeAsString(), firstTime / anyTime, anyTime,
+      n / anyTime * 1e-6, Ratio(embreeAny, anyTime).c_str(),
+      static_cast<double>(locator->GetLastNodeLookups()) / n,
+      static_cast<double>(locator->GetLastPrimitiveTests()) / n, static_cast<long long>(occluded),
+      static_cast<long long>(differ));
+    if (kind == vtkMatrixTreeLocator::OCTREE && !embreeOccluded.empty())
+    {
+      std::printf(
+        "| %s shadows | Embree 3 rtcIntersect1 | - | %.4f | %.2f | 1.00x | - | - | - | - |\n",
+        name.c_str(), embreeFirst, n / embreeFirst * 1e-6);
+      std::printf("| %s shadows | Embree 3 rtcOccluded1 | - | %.4f | %.2f | 1.00x | - | - | %lld | "
+                  "%lld |\n",
+        name.c_str(), embreeAny, n / embreeAny * 1e-6,
+        static_cast<long long>(std::count(embreeOccluded.begin(), embreeOccluded.end(), 1)),
+        static_cast<long long>(differEmbree));
+    }
+  }
+}
 } // namespace
 
 int main(int argc, char* argv[])
 {
-  int side = 1024, repeat = 3;
+  int side = 1024, repeat = 3, leafBudget = 0;
   std::string only = "sphere1e5,sphere1e6,torus1e5,needles1e4";
   for (int i = 1; i < argc; ++i)
   {
@@ -88,6 +249,10 @@ int main(int argc, char* argv[])
     {
       repeat = std::atoi(argv[++i]);
     }
+    else if (!std::strcmp(argv[i], "--leaf-budget") && i + 1 < argc)
+    {
+      leafBudget = std::atoi(argv[++i]);
+    }
     else if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc)
     {
       only = argv[++i];
@@ -95,12 +260,12 @@ int main(int argc, char* argv[])
     else
     {
       std::fprintf(stderr,
-        "usage: BenchRays [--side N] [--repeat N] [--scenes sphere1e5,sphere1e6,torus1e5,"
+        "usage: BenchRays [--side N] [--repeat N] [--leaf-budget N] [--scenes sphere1e5,sphere1e6,torus1e5,"
         "needles1e4]\n");
       return 2;
     }
   }
-  if (side < 1 || repeat < 1)
+  if (side < 1 || repeat < 1 || leafBudget < 0)
   {
     std::fprintf(stderr, "BenchRays: --side and --repeat must be positive\n");
     return 2;
@@ -160,6 +325,7 @@ int main(int argc, char* argv[])
     }
 
     vtkNew<vtkIdTypeArray> reference;
+    vtkNew<vtkDoubleArray> referenceT;
     for (int kind : { vtkMatrixTreeLocator::OCTREE, vtkMatrixTreeLocator::KD_TREE })
     {
       for (int precision : { vtkMatrixTreeLocator::ADAPTIVE, vtkMatrixTreeLocator::FLOAT32 })
@@ -170,6 +336,7 @@ int main(int argc, char* argv[])
         locator->SetBackend(vtkMatrixTreeLocator::HOST);
         locator->SetTreeType(kind);
         locator->SetPrecision(precision);
+        locator->SetLeafBudget(leafBudget);
         for (int r = 0; r < repeat; ++r)
         {
           locator->Modified();
@@ -189,32 +356,23 @@ int main(int argc, char* argv[])
         if (reference->GetNumberOfTuples() == 0)
         {
           reference->DeepCopy(cells);
+          referenceT->DeepCopy(t);
         }
         for (vtkIdType i = 0; i < n; ++i)
         {
           hits += cells->GetValue(i) >= 0;
           differ += cells->GetValue(i) != reference->GetValue(i);
         }
-        std::ostringstream ratio;
-        if (embreeTrace > 0.0)
-        {
-          char text[32];
-          std::snprintf(text, sizeof(text), "%.2fx", embreeTrace / trace);
-          ratio << text;
-        }
-        else
-        {
-          ratio << "-";
-        }
         std::printf(
           "| %s | ours %s %s host | %.3f | %.4f | %.2f | %s | %.1f | %.1f | %lld | %lld |\n",
           name.c_str(), locator->GetTreeTypeAsString(), locator->GetPrecisionAsString(), build,
-          trace, n / trace * 1e-6, ratio.str().c_str(),
+          trace, n / trace * 1e-6, Ratio(embreeTrace, trace).c_str(),
           static_cast<double>(locator->GetLastNodeLookups()) / n,
           static_cast<double>(locator->GetLastPrimitiveTests()) / n, static_cast<long long>(hits),
           static_cast<long long>(differ));
       }
     }
+    ShadowRays(surface, org, dir, reference, referenceT, repeat, name);
     std::fflush(stdout);
   }
   return 0;

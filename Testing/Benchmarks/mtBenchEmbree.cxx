@@ -146,6 +146,42 @@ double mtEmbreeScene::Trace(const double* org, const double* dir, std::size_t n,
     });
   return Since(start);
 }
+
+double mtEmbreeScene::Occluded(
+  const double* org, const double* dir, std::size_t n, double tMax, std::vector<char>& occluded)
+{
+  occluded.assign(n, 0);
+  if (!this->Impl->Scene)
+  {
+    return 0.0;
+  }
+  RTCScene scene = this->Impl->Scene;
+  const auto start = Clock::now();
+  vtkSMPTools::For(0, static_cast<vtkIdType>(n),
+    [&](vtkIdType b, vtkIdType e)
+    {
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        RTCRay ray;
+        ray.org_x = static_cast<float>(org[3 * i]);
+        ray.org_y = static_cast<float>(org[3 * i + 1]);
+        ray.org_z = static_cast<float>(org[3 * i + 2]);
+        ray.dir_x = static_cast<float>(dir[3 * i]);
+        ray.dir_y = static_cast<float>(dir[3 * i + 1]);
+        ray.dir_z = static_cast<float>(dir[3 * i + 2]);
+        ray.tnear = 0.0f;
+        ray.tfar = static_cast<float>(tMax);
+        ray.mask = ~0u;
+        ray.flags = 0;
+        ray.time = 0.0f;
+        rtcOccluded1(scene, &context, &ray);
+        occluded[i] = ray.tfar < 0.0f; // rtcOccluded1 sets tfar to -inf on a hit
+      }
+    });
+  return Since(start);
+}
 #else
 struct mtEmbreeScene::Internals
 {
@@ -166,6 +202,13 @@ double mtEmbreeScene::Trace(const double*, const double*, std::size_t n, double 
 {
   cells.assign(n, -1);
   t.assign(n, static_cast<float>(tMax));
+  return 0.0;
+}
+
+double mtEmbreeScene::Occluded(
+  const double*, const double*, std::size_t n, double, std::vector<char>& occluded)
+{
+  occluded.assign(n, 0);
   return 0.0;
 }
 #endif

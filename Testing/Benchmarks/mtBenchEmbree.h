@@ -33,6 +33,11 @@ public:
   double Trace(const double* org, const double* dir, std::size_t n, double tMax,
     std::vector<long long>& cells, std::vector<float>& t);
 
+  /** Whether each of n rays hits anything in [0, tMax] (rtcOccluded1 per ray, over all cores).
+   * Returns seconds. */
+  double Occluded(
+    const double* org, const double* dir, std::size_t n, double tMax, std::vector<char>& occluded);
+
 private:
   struct Internals;
   std::unique_ptr<Internals> Impl;

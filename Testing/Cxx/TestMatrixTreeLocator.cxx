@@ -52,6 +52,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <thread>
 #include <tuple>
 
@@ -836,15 +837,19 @@ TEST(MatrixTreeLocator, FarCamerasAimedAtEdgeMidpointsNeverMissACrossing)
         vtkNew<vtkIdTypeArray> hit;
         vtkNew<vtkDoubleArray> t;
         locator->IntersectRays(origins, directions, 2.0, hit, t);
+        vtkNew<vtkIdTypeArray> any;
+        locator->IntersectRaysAny(origins, directions, 1.0 + 1e-6, any);
         // A miss: no hit, or a hit beyond the aimed point (on the far side); wrong: another
-        // cell hit first.
-        vtkIdType misses[numberOfDistances] = {}, wrong[numberOfDistances] = {};
+        // cell hit first. Occlusion up to the aimed point must see a hit too.
+        vtkIdType misses[numberOfDistances] = {}, wrong[numberOfDistances] = {},
+                  unoccluded[numberOfDistances] = {};
         for (vtkIdType i = 0; i < n; ++i)
         {
           if (crossed[i] >= 0)
           {
             const bool missed = hit->GetValue(i) < 0 || t->GetValue(i) > 1.0 + 1e-6;
             misses[i / perDistance] += missed;
+            unoccluded[i / perDistance] += any->GetValue(i) < 0;
             wrong[i / perDistance] += !missed && hit->GetValue(i) != crossed[i];
           }
         }
@@ -852,6 +857,8 @@ TEST(MatrixTreeLocator, FarCamerasAimedAtEdgeMidpointsNeverMissACrossing)
         {
           EXPECT_EQ(0, misses[k]) << "camera " << distances[k] << " away, backend " << backend
                                   << ", tree " << kind << ", precision " << precision;
+          EXPECT_EQ(0, unoccluded[k]) << "camera " << distances[k] << " away, backend " << backend
+                                      << ", tree " << kind << ", precision " << precision;
           EXPECT_EQ(0, wrong[k]) << "camera " << distances[k] << " away, backend " << backend
                                  << ", tree " << kind << ", precision " << precision;
         }
@@ -1556,6 +1563,127 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
       EXPECT_GT(hits, n / 40); // the needles are thin: most rays miss them
       EXPECT_EQ(0, wrong) << "scene " << scene << " backend " << backend;
       EXPECT_LT(worst, 1e-12 * radius); // ADAPTIVE: the hit's distance again in double
+    }
+  }
+}
+
+// Occlusion: IntersectRaysAny finds a hit exactly where IntersectRays finds a first hit, and the
+// cell it names is crossed by the ray within its range (decided exactly). The rays run from
+// outside, and from points just off the surface along random directions (shadow rays), their
+// lengths random (tMax is in units of the direction's length), so many end before a hit.
+TEST(MatrixTreeLocator, AnyHitsOccludeExactlyWhereFirstHitsDo)
+{
+  for (int scene : { vtkMatrixTreeSurfaceSceneSource::SPHERE,
+         vtkMatrixTreeSurfaceSceneSource::NON_CONVEX, vtkMatrixTreeSurfaceSceneSource::NEEDLES })
+  {
+    vtkNew<vtkMatrixTreeSurfaceSceneSource> source;
+    source->SetScene(scene);
+    source->SetTargetNumberOfCells(8000);
+    source->Update();
+    vtkPolyData* surface = source->GetOutput();
+    double bounds[6];
+    surface->GetBounds(bounds);
+    const double center[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
+      0.5 * (bounds[4] + bounds[5]) };
+    const double radius = 0.5 * (bounds[1] - bounds[0]);
+    std::mt19937_64 rng(scene + 7);
+    std::normal_distribution<double> normal;
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    vtkNew<vtkDoubleArray> origins, directions;
+    origins->SetNumberOfComponents(3);
+    directions->SetNumberOfComponents(3);
+    vtkNew<vtkIdList> ids;
+    const int n = 6000;
+    for (int r = 0; r < n; ++r)
+    {
+      double o[3], d[3];
+      const double g[3] = { normal(rng), normal(rng), normal(rng) };
+      const double h[3] = { normal(rng), normal(rng), normal(rng) };
+      const double gl = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+      const double length = (0.1 + 3.0 * unit(rng)) * radius;
+      if (r % 2 == 0)
+      {
+        // From outside toward a point inside the bounds.
+        for (int a = 0; a < 3; ++a)
+        {
+          o[a] = center[a] + 2.0 * radius * g[a] / gl;
+          d[a] = center[a] + 0.6 * radius * h[a] - o[a];
+        }
+      }
+      else
+      {
+        // From just off a triangle's centroid, along a random direction.
+        surface->GetCellPoints(
+          static_cast<vtkIdType>((7919LL * r) % surface->GetNumberOfCells()), ids);
+        double v[3][3];
+        for (int k = 0; k < 3; ++k)
+        {
+          surface->GetPoint(ids->GetId(k), v[k]);
+        }
+        for (int a = 0; a < 3; ++a)
+        {
+          o[a] = (v[0][a] + v[1][a] + v[2][a]) / 3.0 + 1e-6 * radius * g[a] / gl;
+          d[a] = h[a];
+        }
+      }
+      const double dl = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      for (int a = 0; a < 3; ++a)
+      {
+        d[a] *= length / dl;
+      }
+      origins->InsertNextTuple(o);
+      directions->InsertNextTuple(d);
+    }
+    for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
+    {
+      for (int kind = 0; kind < 3; ++kind)
+      {
+        for (int precision : { vtkMatrixTreeLocator::ADAPTIVE, vtkMatrixTreeLocator::FLOAT64 })
+        {
+          vtkNew<vtkMatrixTreeLocator> locator;
+          locator->SetDataSet(surface);
+          locator->SetBackend(backend);
+          locator->SetTreeType(kind);
+          locator->SetPrecision(precision);
+          locator->BuildLocator();
+          vtkNew<vtkIdTypeArray> first, any;
+          vtkNew<vtkDoubleArray> t;
+          locator->IntersectRays(origins, directions, 1.0, first, t);
+          const vtkIdType firstTests = locator->GetLastPrimitiveTests();
+          locator->IntersectRaysAny(origins, directions, 1.0, any);
+          const vtkIdType anyTests = locator->GetLastPrimitiveTests();
+          ASSERT_EQ(n, any->GetNumberOfTuples());
+          int disagree = 0, notCrossed = 0, hits = 0;
+          for (int r = 0; r < n; ++r)
+          {
+            const vtkIdType c = any->GetValue(r);
+            disagree += (c >= 0) != (first->GetValue(r) >= 0);
+            if (c < 0)
+            {
+              continue;
+            }
+            ++hits;
+            double o[3], d[3], v[3][3];
+            origins->GetTuple(r, o);
+            directions->GetTuple(r, d);
+            surface->GetCellPoints(c, ids);
+            for (int k = 0; k < 3; ++k)
+            {
+              surface->GetPoint(ids->GetId(k), v[k]);
+            }
+            notCrossed +=
+              !mt::test::RationalRayCrossesTriangleInterior(o, d, v[0], v[1], v[2], 1.0);
+          }
+          const std::string what = "scene " + std::to_string(scene) + ", backend " +
+            std::to_string(backend) + ", tree " + std::to_string(kind) + ", precision " +
+            std::to_string(precision);
+          EXPECT_GT(hits, n / 20) << what;
+          EXPECT_LT(hits, n) << what;
+          EXPECT_EQ(0, disagree) << what;
+          EXPECT_EQ(0, notCrossed) << what;
+          EXPECT_LE(anyTests, firstTests) << what;
+        }
+      }
     }
   }
 }
