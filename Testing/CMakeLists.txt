@@ -63,13 +63,15 @@ function (matrixtree_add_gtest name)
     set(arg_TIMEOUT 600)
   endif ()
   set(labels unit)
+  set(locks)
   if (arg_RENDERING)
     target_link_libraries(${name} PRIVATE VTK::RenderingOpenGL2 VTK::InteractionStyle
       VTK::RenderingFreeType)
     vtk_module_autoinit(TARGETS ${name} MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle
       VTK::RenderingFreeType)
     set_property(TARGET ${name} PROPERTY CROSSCOMPILING_EMULATOR ${MATRIXTREE_XVFB_RUN})
-    set(labels rendering) # each test on its own Xvfb (mtXvfbRun.sh), so they may run at once
+    set(labels rendering)
+    set(locks RESOURCE_LOCK xvfb) # one X server at a time: fewer refused connections
   endif ()
   set(filter)
   if (arg_FILTER)
@@ -78,7 +80,7 @@ function (matrixtree_add_gtest name)
   gtest_discover_tests(${name}
     ${filter}
     DISCOVERY_TIMEOUT 120
-    PROPERTIES TIMEOUT ${arg_TIMEOUT} LABELS ${labels})
+    PROPERTIES TIMEOUT ${arg_TIMEOUT} LABELS ${labels} ${locks})
 endfunction ()
 
 #------------------------------------------------------------------------------
@@ -126,7 +128,7 @@ add_test(NAME RayCastMappers.NoOpenCLPlatform
     --gtest_filter=RayCastMappers.OpenCLBackendWithoutADeviceIsAClearError)
 set_tests_properties(RayCastMappers.NoOpenCLPlatform PROPERTIES
   ENVIRONMENT "OCL_ICD_VENDORS=${CMAKE_CURRENT_BINARY_DIR}/no-icd-vendors"
-  LABELS rendering FAIL_REGULAR_EXPRESSION "SKIPPED")
+  LABELS rendering RESOURCE_LOCK xvfb FAIL_REGULAR_EXPRESSION "SKIPPED")
 
 # With no OpenCL platform at all (no ICD vendors), the runtime says why and host paths work.
 add_test(NAME NoOpenCLPlatform.HostPathsStillWork

@@ -169,6 +169,17 @@ MT_FN void mtTreeAncestor(
   mtLevelAncestorIndex(&a, &b, ijk, out);
 }
 
+MT_FN void mtSetNodeRef(
+  mtNodeRef* node, int level, const mt_i32 index[3], mt_i32 entry, mt_i32 slot)
+{
+  node->Level = level;
+  node->Index[0] = index[0];
+  node->Index[1] = index[1];
+  node->Index[2] = index[2];
+  node->Entry = entry;
+  node->Slot = slot;
+}
+
 /* Regular trees: the deepest existing node on the chain of ancestors of cell ijk of `level`
  * (the cell itself included), by binary search over the levels. Returns MT_FOUND_LEAF (node is
  * that leaf), MT_FOUND_INNER (the cell itself is an inner node) or MT_FOUND_EMPTY (node is the
@@ -199,12 +210,7 @@ MT_FN int mtTreeLocateCellNear(const mtTreeView* tree, int level, const mt_i32 i
     const mt_i32 e = mtTreeEntry(tree, mid, up, &slot, c);
     if (e >= 0)
     {
-      node->Level = mid;
-      node->Index[0] = up[0];
-      node->Index[1] = up[1];
-      node->Index[2] = up[2];
-      node->Entry = e;
-      node->Slot = slot;
+      mtSetNodeRef(node, mid, up, e, slot);
       return MT_FOUND_LEAF;
     }
     if (e != MT_NODE_ABSENT)
@@ -223,13 +229,7 @@ MT_FN int mtTreeLocateCellNear(const mtTreeView* tree, int level, const mt_i32 i
   }
   if (lo == level)
   {
-    /* The cell itself is an inner node. */
-    node->Level = level;
-    node->Index[0] = loIndex[0];
-    node->Index[1] = loIndex[1];
-    node->Index[2] = loIndex[2];
-    node->Entry = loEntry;
-    node->Slot = loSlot;
+    mtSetNodeRef(node, level, loIndex, loEntry, loSlot); /* the cell itself is an inner node */
     return MT_FOUND_INNER;
   }
   /* The deepest existing node is inner (or there is none): the empty node is one level below. */

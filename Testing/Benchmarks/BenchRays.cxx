@@ -1,6 +1,6 @@
 // BenchRays — first hits of primary rays beside Embree 3, in one run (a benchmark, not a test).
 //
-//   BenchRays [--side N] [--repeat N] [--leaf-budget N (0: automatic)]
+//   BenchRays [--side N] [--repeat N] [--leaf-budget N] [--max-height N] (0: automatic)
 //             [--scenes sphere1e5,sphere1e6,torus1e5,needles1e4]
 //
 // For each scene: side x side rays from a pinhole camera on the diagonal (the per-frame
@@ -13,6 +13,7 @@
 // (IntersectRays) against occlusion (IntersectRaysAny), and Embree's rtcIntersect1 against
 // rtcOccluded1, on the same rays; "differ" counts rays whose occlusion differs from our
 // first hits'.
+#include "mtBenchBuild.h"
 #include "mtBenchEmbree.h"
 
 #include "vtkDoubleArray.h"
@@ -49,36 +50,6 @@ struct Scene
   int Kind;
   vtkIdType Cells;
 };
-
-// side x side rays from a pinhole camera on the diagonal, each 2 radii past the center long
-// (tMax 1), as matrixtree-bench's per-frame section casts them.
-void PinholeRays(vtkPolyData* surface, int side, std::vector<double>& org, std::vector<double>& dir)
-{
-  double bounds[6];
-  surface->GetBounds(bounds);
-  const double center[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
-    0.5 * (bounds[4] + bounds[5]) };
-  const double radius = 0.5 * (bounds[1] - bounds[0]);
-  const double eye[3] = { center[0] + 3 * radius, center[1] + 2 * radius,
-    center[2] + 2.5 * radius };
-  org.clear();
-  dir.clear();
-  for (int j = 0; j < side; ++j)
-  {
-    for (int i = 0; i < side; ++i)
-    {
-      const double u = (2.0 * (i + 0.5) / side - 1.0) * 1.2 * radius;
-      const double v = (2.0 * (j + 0.5) / side - 1.0) * 1.2 * radius;
-      const double target[3] = { center[0] + 0.6 * u, center[1] - 0.8 * u + 0.4 * v,
-        center[2] - 0.7 * v };
-      for (int a = 0; a < 3; ++a)
-      {
-        org.push_back(eye[a]);
-        dir.push_back(2.0 * (target[a] - eye[a]));
-      }
-    }
-  }
-}
 
 // a / b as "N.NNx", or "-" without a peer.
 std::string Ratio(double peer, double ours)
@@ -237,7 +208,7 @@ void ShadowRays(vtkPolyData* surface, const std::vector<double>& org,
 
 int main(int argc, char* argv[])
 {
-  int side = 1024, repeat = 3, leafBudget = 0;
+  int side = 1024, repeat = 3, leafBudget = 0, maxHeight = 0;
   std::string only = "sphere1e5,sphere1e6,torus1e5,needles1e4";
   for (int i = 1; i < argc; ++i)
   {
@@ -253,6 +224,10 @@ int main(int argc, char* argv[])
     {
       leafBudget = std::atoi(argv[++i]);
     }
+    else if (!std::strcmp(argv[i], "--max-height") && i + 1 < argc)
+    {
+      maxHeight = std::atoi(argv[++i]);
+    }
     else if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc)
     {
       only = argv[++i];
@@ -260,12 +235,13 @@ int main(int argc, char* argv[])
     else
     {
       std::fprintf(stderr,
-        "usage: BenchRays [--side N] [--repeat N] [--leaf-budget N] [--scenes sphere1e5,sphere1e6,torus1e5,"
+        "usage: BenchRays [--side N] [--repeat N] [--leaf-budget N] [--max-height N] [--scenes "
+        "sphere1e5,sphere1e6,torus1e5,"
         "needles1e4]\n");
       return 2;
     }
   }
-  if (side < 1 || repeat < 1 || leafBudget < 0)
+  if (side < 1 || repeat < 1 || leafBudget < 0 || maxHeight < 0)
   {
     std::fprintf(stderr, "BenchRays: --side and --repeat must be positive\n");
     return 2;
@@ -290,7 +266,7 @@ int main(int argc, char* argv[])
     source->Update();
     vtkPolyData* surface = source->GetOutput();
     std::vector<double> org, dir;
-    PinholeRays(surface, side, org, dir);
+    mtPinholeCameraRays(surface, side, org, dir);
     const vtkIdType n = static_cast<vtkIdType>(org.size() / 3);
     vtkNew<vtkDoubleArray> origins, directions;
     origins->SetNumberOfComponents(3);
@@ -337,6 +313,7 @@ int main(int argc, char* argv[])
         locator->SetTreeType(kind);
         locator->SetPrecision(precision);
         locator->SetLeafBudget(leafBudget);
+        locator->SetMaxHeight(maxHeight);
         for (int r = 0; r < repeat; ++r)
         {
           locator->Modified();

@@ -397,32 +397,9 @@ void mtBuildBenchmarks(const mtBenchOptions& options, vtkUnstructuredGrid* chann
   {
     vtkNew<vtkPolyData> mesh;
     mesh->DeepCopy(sphere);
-    double bounds[6];
-    sphere->GetBounds(bounds);
-    // A pinhole camera on the diagonal, looking at the center, side x side rays 3 radii long.
     const int side = options.Quick ? 64 : 1024;
-    const double center[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
-      0.5 * (bounds[4] + bounds[5]) };
-    const double radius = 0.5 * (bounds[1] - bounds[0]);
     std::vector<double> org, dir;
-    for (int j = 0; j < side; ++j)
-    {
-      for (int i = 0; i < side; ++i)
-      {
-        const double eye[3] = { center[0] + 3 * radius, center[1] + 2 * radius,
-          center[2] + 2.5 * radius };
-        const double u = (2.0 * (i + 0.5) / side - 1.0) * 1.2 * radius;
-        const double v = (2.0 * (j + 0.5) / side - 1.0) * 1.2 * radius;
-        // The image plane through the center, spanned by two directions normal to the view.
-        const double target[3] = { center[0] + 0.6 * u, center[1] - 0.8 * u + 0.4 * v,
-          center[2] - 0.7 * v };
-        for (int a = 0; a < 3; ++a)
-        {
-          org.push_back(eye[a]);
-          dir.push_back(2.0 * (target[a] - eye[a]));
-        }
-      }
-    }
+    mtPinholeCameraRays(sphere, side, org, dir);
     const vtkIdType rays = static_cast<vtkIdType>(org.size() / 3);
     vtkNew<vtkDoubleArray> origins, directions;
     origins->SetNumberOfComponents(3);
@@ -538,4 +515,35 @@ void mtBuildBenchmarks(const mtBenchOptions& options, vtkUnstructuredGrid* chann
     }
   }
   md << "\n";
+}
+
+//------------------------------------------------------------------------------
+void mtPinholeCameraRays(
+  vtkPolyData* surface, int side, std::vector<double>& org, std::vector<double>& dir)
+{
+  double bounds[6];
+  surface->GetBounds(bounds);
+  const double center[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
+    0.5 * (bounds[4] + bounds[5]) };
+  const double radius = 0.5 * (bounds[1] - bounds[0]);
+  const double eye[3] = { center[0] + 3 * radius, center[1] + 2 * radius,
+    center[2] + 2.5 * radius };
+  org.clear();
+  dir.clear();
+  for (int j = 0; j < side; ++j)
+  {
+    for (int i = 0; i < side; ++i)
+    {
+      const double u = (2.0 * (i + 0.5) / side - 1.0) * 1.2 * radius;
+      const double v = (2.0 * (j + 0.5) / side - 1.0) * 1.2 * radius;
+      // The image plane through the center, spanned by two directions normal to the view.
+      const double target[3] = { center[0] + 0.6 * u, center[1] - 0.8 * u + 0.4 * v,
+        center[2] - 0.7 * v };
+      for (int a = 0; a < 3; ++a)
+      {
+        org.push_back(eye[a]);
+        dir.push_back(2.0 * (target[a] - eye[a]));
+      }
+    }
+  }
 }

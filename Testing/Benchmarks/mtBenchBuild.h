@@ -11,6 +11,7 @@
 #include "mtBenchReport.h"
 
 #include <ostream>
+#include <vector>
 
 class vtkPolyData;
 class vtkUnstructuredGrid;
@@ -24,5 +25,11 @@ void mtBuildBenchmarks(const mtBenchOptions& options, vtkUnstructuredGrid* chann
  * quick) split into tetrahedra by vtkDataSetTriangleFilter, as it is (its faces on the tree's
  * node planes) or scaled by 1.37 and moved (faces off them). */
 vtkSmartPointer<vtkUnstructuredGrid> mtRTAnalyticTetrahedra(bool quick, bool shifted);
+
+/** side x side rays (3 doubles of origin and of direction each) from a pinhole camera on the
+ * diagonal of the surface's bounds, looking at their center, each 2 radii past it long (t in
+ * [0, 1]): the per-frame section's rays, and BenchRays'. */
+void mtPinholeCameraRays(
+  vtkPolyData* surface, int side, std::vector<double>& org, std::vector<double>& dir);
 
 #endif

@@ -36,6 +36,44 @@ struct mtEmbreeScene::Internals
   }
 };
 
+namespace
+{
+// An Embree ray over [0, tMax] from one of our double rays.
+void SetRay(const double org[3], const double dir[3], double tMax, RTCRay& ray)
+{
+  ray.org_x = static_cast<float>(org[0]);
+  ray.org_y = static_cast<float>(org[1]);
+  ray.org_z = static_cast<float>(org[2]);
+  ray.dir_x = static_cast<float>(dir[0]);
+  ray.dir_y = static_cast<float>(dir[1]);
+  ray.dir_z = static_cast<float>(dir[2]);
+  ray.tnear = 0.0f;
+  ray.tfar = static_cast<float>(tMax);
+  ray.mask = ~0u;
+  ray.flags = 0;
+  ray.time = 0.0f;
+}
+
+// Calls ray(context, i) for i in [0, n) over all cores, one intersect context per chunk;
+// returns seconds.
+template <typename RayFunction>
+double ForEachRay(std::size_t n, RayFunction&& ray)
+{
+  const auto start = Clock::now();
+  vtkSMPTools::For(0, static_cast<vtkIdType>(n),
+    [&](vtkIdType b, vtkIdType e)
+    {
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        ray(context, i);
+      }
+    });
+  return Since(start);
+}
+} // namespace
+
 bool mtEmbreeScene::Available()
 {
   return true;
@@ -114,37 +152,20 @@ double mtEmbreeScene::Trace(const double* org, const double* dir, std::size_t n,
     return 0.0;
   }
   RTCScene scene = this->Impl->Scene;
-  const auto start = Clock::now();
-  vtkSMPTools::For(0, static_cast<vtkIdType>(n),
-    [&](vtkIdType b, vtkIdType e)
+  return ForEachRay(n,
+    [&](RTCIntersectContext& context, vtkIdType i)
     {
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      for (vtkIdType i = b; i < e; ++i)
+      RTCRayHit rh;
+      SetRay(org + 3 * i, dir + 3 * i, tMax, rh.ray);
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene, &context, &rh);
+      if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
       {
-        RTCRayHit rh;
-        rh.ray.org_x = static_cast<float>(org[3 * i]);
-        rh.ray.org_y = static_cast<float>(org[3 * i + 1]);
-        rh.ray.org_z = static_cast<float>(org[3 * i + 2]);
-        rh.ray.dir_x = static_cast<float>(dir[3 * i]);
-        rh.ray.dir_y = static_cast<float>(dir[3 * i + 1]);
-        rh.ray.dir_z = static_cast<float>(dir[3 * i + 2]);
-        rh.ray.tnear = 0.0f;
-        rh.ray.tfar = static_cast<float>(tMax);
-        rh.ray.mask = ~0u;
-        rh.ray.flags = 0;
-        rh.ray.time = 0.0f;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(scene, &context, &rh);
-        if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
-        {
-          cells[i] = rh.hit.primID;
-          t[i] = rh.ray.tfar;
-        }
+        cells[i] = rh.hit.primID;
+        t[i] = rh.ray.tfar;
       }
     });
-  return Since(start);
 }
 
 double mtEmbreeScene::Occluded(
@@ -156,31 +177,14 @@ double mtEmbreeScene::Occluded(
     return 0.0;
   }
   RTCScene scene = this->Impl->Scene;
-  const auto start = Clock::now();
-  vtkSMPTools::For(0, static_cast<vtkIdType>(n),
-    [&](vtkIdType b, vtkIdType e)
+  return ForEachRay(n,
+    [&](RTCIntersectContext& context, vtkIdType i)
     {
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      for (vtkIdType i = b; i < e; ++i)
-      {
-        RTCRay ray;
-        ray.org_x = static_cast<float>(org[3 * i]);
-        ray.org_y = static_cast<float>(org[3 * i + 1]);
-        ray.org_z = static_cast<float>(org[3 * i + 2]);
-        ray.dir_x = static_cast<float>(dir[3 * i]);
-        ray.dir_y = static_cast<float>(dir[3 * i + 1]);
-        ray.dir_z = static_cast<float>(dir[3 * i + 2]);
-        ray.tnear = 0.0f;
-        ray.tfar = static_cast<float>(tMax);
-        ray.mask = ~0u;
-        ray.flags = 0;
-        ray.time = 0.0f;
-        rtcOccluded1(scene, &context, &ray);
-        occluded[i] = ray.tfar < 0.0f; // rtcOccluded1 sets tfar to -inf on a hit
-      }
+      RTCRay ray;
+      SetRay(org + 3 * i, dir + 3 * i, tMax, ray);
+      rtcOccluded1(scene, &context, &ray);
+      occluded[i] = ray.tfar < 0.0f; // rtcOccluded1 sets tfar to -inf on a hit
     });
-  return Since(start);
 }
 #else
 struct mtEmbreeScene::Internals

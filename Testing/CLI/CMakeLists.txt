@@ -36,6 +36,9 @@ function (matrixtree_add_cli_test name)
       -P "${matrixtree_check}")
   set(labels cli)
   set(props TIMEOUT ${arg_TIMEOUT})
+  if (arg_XVFB)
+    list(APPEND props RESOURCE_LOCK xvfb)
+  endif ()
   set_tests_properties(CLI.${name} PROPERTIES LABELS "${labels}" ${props})
 endfunction ()
 
@@ -95,15 +98,17 @@ if (MATRIXTREE_WRAP_PYTHON)
   function (matrixtree_add_example name)
     cmake_parse_arguments(PARSE_ARGV 1 arg "XVFB" "SCRIPT" "ARGS;OUTPUT;FILES;CONTAINS")
     set(command "${Python3_EXECUTABLE}" "${examples}/${arg_SCRIPT}" ${arg_ARGS})
+    set(props)
     if (arg_XVFB)
       set(command ${MATRIXTREE_XVFB_RUN} ${command})
+      set(props RESOURCE_LOCK xvfb)
     endif ()
     string(REPLACE ";" "|;" command_arg "${command}")
     add_test(NAME Examples.${name}
       COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${command_arg}" "-DEXPECT_OUTPUT=${arg_OUTPUT}"
         "-DEXPECT_FILES=${arg_FILES}" "-DFILE_CONTAINS=${arg_CONTAINS}" -P "${matrixtree_check}")
     set_tests_properties(Examples.${name} PROPERTIES ENVIRONMENT "${python_env}"
-      FIXTURES_REQUIRED examples_mesh LABELS python TIMEOUT 600)
+      FIXTURES_REQUIRED examples_mesh LABELS python TIMEOUT 600 ${props})
   endfunction ()
 
   matrixtree_add_example(ProbeLineToCsv SCRIPT probe_line.py

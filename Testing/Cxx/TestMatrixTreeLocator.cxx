@@ -270,6 +270,39 @@ std::vector<std::tuple<int, int>> LocatorCases()
 }
 
 INSTANTIATE_TEST_SUITE_P(HardScenes, LocatorScenes, ::testing::ValuesIn(LocatorCases()), CaseName);
+
+// A triangle scene of vtkMatrixTreeSurfaceSceneSource with about `cells` triangles.
+vtkSmartPointer<vtkPolyData> SurfaceScene(int which, vtkIdType cells)
+{
+  vtkNew<vtkMatrixTreeSurfaceSceneSource> source;
+  source->SetScene(which);
+  source->SetTargetNumberOfCells(cells);
+  source->Update();
+  return source->GetOutput();
+}
+
+// Calls check(locator, backend, kind, precision) with a locator built on `data` for each
+// backend, tree kind and certified precision (ADAPTIVE, FLOAT64).
+template <typename Check>
+void ForEachCertifiedLocator(vtkDataSet* data, Check&& check)
+{
+  for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
+  {
+    for (int kind = 0; kind < 3; ++kind)
+    {
+      for (int precision : { vtkMatrixTreeLocator::ADAPTIVE, vtkMatrixTreeLocator::FLOAT64 })
+      {
+        vtkNew<vtkMatrixTreeLocator> locator;
+        locator->SetDataSet(data);
+        locator->SetBackend(backend);
+        locator->SetTreeType(kind);
+        locator->SetPrecision(precision);
+        locator->BuildLocator();
+        check(locator.Get(), backend, kind, precision);
+      }
+    }
+  }
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -822,49 +855,38 @@ TEST(MatrixTreeLocator, FarCamerasAimedAtEdgeMidpointsNeverMissACrossing)
   // it exactly and are not counted).
   EXPECT_GT(crossing, n / 2);
 
-  for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
-  {
-    for (int kind = 0; kind < 3; ++kind)
+  ForEachCertifiedLocator(sphere,
+    [&](vtkMatrixTreeLocator* locator, int backend, int kind, int precision)
     {
-      for (int precision : { vtkMatrixTreeLocator::ADAPTIVE, vtkMatrixTreeLocator::FLOAT64 })
+      vtkNew<vtkIdTypeArray> hit;
+      vtkNew<vtkDoubleArray> t;
+      locator->IntersectRays(origins, directions, 2.0, hit, t);
+      vtkNew<vtkIdTypeArray> any;
+      locator->IntersectRaysAny(origins, directions, 1.0 + 1e-6, any);
+      // A miss: no hit, or a hit beyond the aimed point (on the far side); wrong: another
+      // cell hit first. Occlusion up to the aimed point must see a hit too.
+      vtkIdType misses[numberOfDistances] = {}, wrong[numberOfDistances] = {},
+                unoccluded[numberOfDistances] = {};
+      for (vtkIdType i = 0; i < n; ++i)
       {
-        vtkNew<vtkMatrixTreeLocator> locator;
-        locator->SetDataSet(sphere);
-        locator->SetBackend(backend);
-        locator->SetTreeType(kind);
-        locator->SetPrecision(precision);
-        locator->BuildLocator();
-        vtkNew<vtkIdTypeArray> hit;
-        vtkNew<vtkDoubleArray> t;
-        locator->IntersectRays(origins, directions, 2.0, hit, t);
-        vtkNew<vtkIdTypeArray> any;
-        locator->IntersectRaysAny(origins, directions, 1.0 + 1e-6, any);
-        // A miss: no hit, or a hit beyond the aimed point (on the far side); wrong: another
-        // cell hit first. Occlusion up to the aimed point must see a hit too.
-        vtkIdType misses[numberOfDistances] = {}, wrong[numberOfDistances] = {},
-                  unoccluded[numberOfDistances] = {};
-        for (vtkIdType i = 0; i < n; ++i)
+        if (crossed[i] >= 0)
         {
-          if (crossed[i] >= 0)
-          {
-            const bool missed = hit->GetValue(i) < 0 || t->GetValue(i) > 1.0 + 1e-6;
-            misses[i / perDistance] += missed;
-            unoccluded[i / perDistance] += any->GetValue(i) < 0;
-            wrong[i / perDistance] += !missed && hit->GetValue(i) != crossed[i];
-          }
-        }
-        for (int k = 0; k < numberOfDistances; ++k)
-        {
-          EXPECT_EQ(0, misses[k]) << "camera " << distances[k] << " away, backend " << backend
-                                  << ", tree " << kind << ", precision " << precision;
-          EXPECT_EQ(0, unoccluded[k]) << "camera " << distances[k] << " away, backend " << backend
-                                      << ", tree " << kind << ", precision " << precision;
-          EXPECT_EQ(0, wrong[k]) << "camera " << distances[k] << " away, backend " << backend
-                                 << ", tree " << kind << ", precision " << precision;
+          const bool missed = hit->GetValue(i) < 0 || t->GetValue(i) > 1.0 + 1e-6;
+          misses[i / perDistance] += missed;
+          unoccluded[i / perDistance] += any->GetValue(i) < 0;
+          wrong[i / perDistance] += !missed && hit->GetValue(i) != crossed[i];
         }
       }
-    }
-  }
+      for (int k = 0; k < numberOfDistances; ++k)
+      {
+        EXPECT_EQ(0, misses[k]) << "camera " << distances[k] << " away, backend " << backend
+                                << ", tree " << kind << ", precision " << precision;
+        EXPECT_EQ(0, unoccluded[k]) << "camera " << distances[k] << " away, backend " << backend
+                                    << ", tree " << kind << ", precision " << precision;
+        EXPECT_EQ(0, wrong[k]) << "camera " << distances[k] << " away, backend " << backend
+                               << ", tree " << kind << ", precision " << precision;
+      }
+    });
 }
 
 //------------------------------------------------------------------------------
@@ -1501,11 +1523,7 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
   for (int scene : { vtkMatrixTreeSurfaceSceneSource::SPHERE,
          vtkMatrixTreeSurfaceSceneSource::NON_CONVEX, vtkMatrixTreeSurfaceSceneSource::NEEDLES })
   {
-    vtkNew<vtkMatrixTreeSurfaceSceneSource> source;
-    source->SetScene(scene);
-    source->SetTargetNumberOfCells(8000);
-    source->Update();
-    vtkPolyData* surface = source->GetOutput();
+    vtkSmartPointer<vtkPolyData> surface = SurfaceScene(scene, 8000);
     const mt::test::RayReference reference(surface);
     double bounds[6];
     surface->GetBounds(bounds);
@@ -1576,11 +1594,7 @@ TEST(MatrixTreeLocator, AnyHitsOccludeExactlyWhereFirstHitsDo)
   for (int scene : { vtkMatrixTreeSurfaceSceneSource::SPHERE,
          vtkMatrixTreeSurfaceSceneSource::NON_CONVEX, vtkMatrixTreeSurfaceSceneSource::NEEDLES })
   {
-    vtkNew<vtkMatrixTreeSurfaceSceneSource> source;
-    source->SetScene(scene);
-    source->SetTargetNumberOfCells(8000);
-    source->Update();
-    vtkPolyData* surface = source->GetOutput();
+    vtkSmartPointer<vtkPolyData> surface = SurfaceScene(scene, 8000);
     double bounds[6];
     surface->GetBounds(bounds);
     const double center[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
@@ -1634,57 +1648,45 @@ TEST(MatrixTreeLocator, AnyHitsOccludeExactlyWhereFirstHitsDo)
       origins->InsertNextTuple(o);
       directions->InsertNextTuple(d);
     }
-    for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
-    {
-      for (int kind = 0; kind < 3; ++kind)
+    ForEachCertifiedLocator(surface,
+      [&](vtkMatrixTreeLocator* locator, int backend, int kind, int precision)
       {
-        for (int precision : { vtkMatrixTreeLocator::ADAPTIVE, vtkMatrixTreeLocator::FLOAT64 })
+        vtkNew<vtkIdTypeArray> first, any;
+        vtkNew<vtkDoubleArray> t;
+        locator->IntersectRays(origins, directions, 1.0, first, t);
+        const vtkIdType firstTests = locator->GetLastPrimitiveTests();
+        locator->IntersectRaysAny(origins, directions, 1.0, any);
+        const vtkIdType anyTests = locator->GetLastPrimitiveTests();
+        ASSERT_EQ(n, any->GetNumberOfTuples());
+        int disagree = 0, notCrossed = 0, hits = 0;
+        for (int r = 0; r < n; ++r)
         {
-          vtkNew<vtkMatrixTreeLocator> locator;
-          locator->SetDataSet(surface);
-          locator->SetBackend(backend);
-          locator->SetTreeType(kind);
-          locator->SetPrecision(precision);
-          locator->BuildLocator();
-          vtkNew<vtkIdTypeArray> first, any;
-          vtkNew<vtkDoubleArray> t;
-          locator->IntersectRays(origins, directions, 1.0, first, t);
-          const vtkIdType firstTests = locator->GetLastPrimitiveTests();
-          locator->IntersectRaysAny(origins, directions, 1.0, any);
-          const vtkIdType anyTests = locator->GetLastPrimitiveTests();
-          ASSERT_EQ(n, any->GetNumberOfTuples());
-          int disagree = 0, notCrossed = 0, hits = 0;
-          for (int r = 0; r < n; ++r)
+          const vtkIdType c = any->GetValue(r);
+          disagree += (c >= 0) != (first->GetValue(r) >= 0);
+          if (c < 0)
           {
-            const vtkIdType c = any->GetValue(r);
-            disagree += (c >= 0) != (first->GetValue(r) >= 0);
-            if (c < 0)
-            {
-              continue;
-            }
-            ++hits;
-            double o[3], d[3], v[3][3];
-            origins->GetTuple(r, o);
-            directions->GetTuple(r, d);
-            surface->GetCellPoints(c, ids);
-            for (int k = 0; k < 3; ++k)
-            {
-              surface->GetPoint(ids->GetId(k), v[k]);
-            }
-            notCrossed +=
-              !mt::test::RationalRayCrossesTriangleInterior(o, d, v[0], v[1], v[2], 1.0);
+            continue;
           }
-          const std::string what = "scene " + std::to_string(scene) + ", backend " +
-            std::to_string(backend) + ", tree " + std::to_string(kind) + ", precision " +
-            std::to_string(precision);
-          EXPECT_GT(hits, n / 20) << what;
-          EXPECT_LT(hits, n) << what;
-          EXPECT_EQ(0, disagree) << what;
-          EXPECT_EQ(0, notCrossed) << what;
-          EXPECT_LE(anyTests, firstTests) << what;
+          ++hits;
+          double o[3], d[3], v[3][3];
+          origins->GetTuple(r, o);
+          directions->GetTuple(r, d);
+          surface->GetCellPoints(c, ids);
+          for (int k = 0; k < 3; ++k)
+          {
+            surface->GetPoint(ids->GetId(k), v[k]);
+          }
+          notCrossed += !mt::test::RationalRayCrossesTriangleInterior(o, d, v[0], v[1], v[2], 1.0);
         }
-      }
-    }
+        const std::string what = "scene " + std::to_string(scene) + ", backend " +
+          std::to_string(backend) + ", tree " + std::to_string(kind) + ", precision " +
+          std::to_string(precision);
+        EXPECT_GT(hits, n / 20) << what;
+        EXPECT_LT(hits, n) << what;
+        EXPECT_EQ(0, disagree) << what;
+        EXPECT_EQ(0, notCrossed) << what;
+        EXPECT_LE(anyTests, firstTests) << what;
+      });
   }
 }
 

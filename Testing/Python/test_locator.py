@@ -91,6 +91,12 @@ class LocatorTest(unittest.TestCase):
         self.assertTrue((hit >= 0).all())
         # Entering the sphere of radius ~1 from distance 3: t close to (3 - 1) / (3 - 0.5).
         np.testing.assert_allclose(tt, 2.0 / 2.5, atol=0.01)
+        # Occlusion: the same rays stopped short of the sphere hit nothing; full length, all hit.
+        any_ids = vtkIdTypeArray()
+        locator.IntersectRaysAny(as_vtk(origins), as_vtk(targets - origins), 0.7, any_ids)
+        self.assertTrue((numpy_support.vtk_to_numpy(any_ids) < 0).all())
+        locator.IntersectRaysAny(as_vtk(origins), as_vtk(targets - origins), 1.0, any_ids)
+        self.assertTrue((numpy_support.vtk_to_numpy(any_ids) >= 0).all())
 
 
 if __name__ == "__main__":
