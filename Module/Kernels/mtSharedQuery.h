@@ -434,11 +434,14 @@ MT_FN int mtRayCastUncertain(MT_GLOBAL const mt_real* geometry, const mt_real or
     mtRayHitNeedsDouble(geometry, org, hit, edgeMargin);
 }
 
-#define MT_MAILBOX 8
+/* The mailbox of tested triangles, a power of two: triangle p goes to slot p % MT_MAILBOX (a
+ * leaf's ids are mostly close together, as meshes number neighbouring cells closely, so they
+ * rarely collide); one compare tells whether p was tested. A collision only costs a test. */
+#define MT_MAILBOX 32
 
 /* The first triangle the ray (local coordinates; invDir per axis, any value where dir is 0)
- * hits in [tMin, tMax]: leaves in order of t, each triangle tested once per ray (a small
- * mailbox of the last tested ids; a straddling triangle found again later is skipped), the
+ * hits in [tMin, tMax]: leaves in order of t, each triangle tested once per ray (a small hashed
+ * mailbox of tested ids; a straddling triangle found again later is skipped), the
  * search ends when the best hit lies before the current leaf's exit. Equal t: smaller id.
  * With MT_RAY_NEAR_MISSES in `flags`, hit->NearMiss says a triangle before the hit was missed by
  * no more than the rounding of this precision (see mtIntersectTriangleChecked). With
@@ -467,7 +470,6 @@ MT_FN void mtRayCast(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
   {
     mailbox[k] = -1;
   }
-  int next = 0;
   mtNodeRef node;
   mtBounds box;
   mt_real t0, t1;
@@ -483,17 +485,12 @@ MT_FN void mtRayCast(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
     for (mt_i32 k = begin; k < end; ++k)
     {
       const mt_i32 primitive = tree->LeafItems[k];
-      int seen = 0;
-      for (int m = 0; m < MT_MAILBOX; ++m)
-      {
-        seen |= mailbox[m] == primitive;
-      }
-      if (seen)
+      const int slot = primitive & (MT_MAILBOX - 1);
+      if (mailbox[slot] == primitive)
       {
         continue;
       }
-      mailbox[next] = primitive;
-      next = (next + 1) % MT_MAILBOX;
+      mailbox[slot] = primitive;
       mt_real v[4][3];
       mtLoadPrimitive(geometry, 3, primitive, v);
       c->PrimitiveTests += 1;
