@@ -17,6 +17,7 @@
 =============================================================================*/
 #include "mtBenchReport.h"
 #include "mtBenchBuild.h"
+#include "mtBenchEmbree.h"
 #include "mtBenchFormat.h"
 
 #include "mtBenchPlot.h"
@@ -847,6 +848,37 @@ struct Report
     return row;
   }
 
+  // Embree 3 on the same rays (rtcIntersect1 over all cores, float BVH, no certificate): build,
+  // trace (the second of two), errors against the reference, leaks on the aimed rays.
+  Row EmbreeRays(const Scene& s, const std::string& workload, const Rays& rays,
+    const std::vector<vtkIdType>& expected, const std::vector<double>& expectedT, const Rays& aimed)
+  {
+    Row row;
+    row.Scene = s.Name;
+    row.Workload = workload;
+    row.Cells = s.Surface->GetNumberOfCells();
+    row.Method = "Embree 3 rtcIntersect1 (all cores)";
+    mtEmbreeScene embree;
+    row.BuildSeconds = embree.Build(s.Surface);
+    const long long n = rays.Count();
+    std::vector<long long> cells;
+    std::vector<float> tf;
+    embree.Trace(rays.Origins.data(), rays.Directions.data(), n, 1.0, cells, tf);
+    row.Seconds = embree.Trace(rays.Origins.data(), rays.Directions.data(), n, 1.0, cells, tf);
+    row.Queries = n;
+    row.Rate = n / row.Seconds;
+    const std::vector<vtkIdType> got(cells.begin(), cells.end());
+    const std::vector<double> gotT(tf.begin(), tf.end());
+    double c[3], r;
+    SceneSphere(s.Surface, c, r);
+    this->RayErrors(rays, expected, expectedT, got, gotT, r, n, row);
+    embree.Trace(aimed.Origins.data(), aimed.Directions.data(), aimed.Count(), 2.0, cells, tf);
+    row.Leaks = LeakShare(aimed, std::vector<vtkIdType>(cells.begin(), cells.end()),
+      std::vector<double>(tf.begin(), tf.end()));
+    row.Note = "float BVH, first hits uncertified; bytes not reported by Embree";
+    return row;
+  }
+
   void Add(const Row& row)
   {
     this->Log << "  " << row.Scene << " | " << row.Workload << " | " << row.Method << ": "
@@ -973,6 +1005,13 @@ struct Report
               s, w.Name, kind, precision, backend, w.R, w.Expected, w.ExpectedT, aimed));
           }
         }
+      }
+    }
+    if (mtEmbreeScene::Available())
+    {
+      for (const Workload& w : workloads)
+      {
+        this->Add(this->EmbreeRays(s, w.Name, w.R, w.Expected, w.ExpectedT, aimed));
       }
     }
     for (const char* peer : { "vtkOBBTree", "vtkModifiedBSPTree", "vtkStaticCellLocator",
@@ -1364,9 +1403,10 @@ struct Report
         {
           continue;
         }
-        md << "| " << r.Method << " | " << Fixed(r.BuildSeconds, 3) << " | " << Bytes(r.Bytes)
-           << " | " << MRate(r.Rate) << " | " << Fixed(serial > 0 ? r.Rate / serial : 0, 2)
-           << "x | " << Fixed(smp > 0 ? r.Rate / smp : 0, 2) << "x | " << Sci(r.Errors) << " | ";
+        md << "| " << r.Method << " | " << Fixed(r.BuildSeconds, 3) << " | "
+           << (r.Bytes > 0 ? Bytes(r.Bytes) : std::string("-")) << " | " << MRate(r.Rate) << " | "
+           << Fixed(serial > 0 ? r.Rate / serial : 0, 2) << "x | "
+           << Fixed(smp > 0 ? r.Rate / smp : 0, 2) << "x | " << Sci(r.Errors) << " | ";
         if (rays)
         {
           md << Sci(r.Leaks) << " | " << Sci(r.DistanceError) << " | " << r.Note << " |\n";
@@ -1732,7 +1772,9 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
         "On the torus and the needles some only graze it (a silhouette vertex, a needle's tip): "
         "whether a grazing ray touches is decided by rounding, in our local coordinates and in "
         "the reference's global ones alike, so those rows count grazing rays too and are an upper "
-        "bound on true leaks.\n\n";
+        "bound on true leaks. Embree 3 (Debian's libembree-dev, in this process, the same rays "
+        "over all cores) is the ray-tracing peer beside VTK's locators; its ratios use the same "
+        "best VTK peers.\n\n";
   report.Tables(md, "rays");
   md << "## Error axes\n\n" << report.Sweeps.str();
   md
