@@ -221,11 +221,11 @@ void ToFloatRays(const double* rays, std::size_t count, float* out)
 // range traced. The double stage decides.
 //
 // Every stage traces the ray from where it enters the domain (EnterDomain): Offset[i] is the
-// distance to there, added to the hits found; the range traced ends at TMax - Offset[i]. A ray traced from a camera 1e5 extents away
-// rounds its float origin by more than the smallest leaves; its float traversal stepped past
-// leaves it crosses, no triangle there was tested, and nothing flagged the miss (issue 13).
-// From the entry, both precisions round coordinates of the domain's magnitude only, as their
-// margins assume, however far away the ray starts.
+// distance to there, added to the hits found; the range traced ends at TMax - Offset[i]. A ray
+// traced from a camera 1e5 extents away rounds its float origin by more than the smallest
+// leaves; its float traversal stepped past leaves it crosses, no triangle there was tested, and
+// nothing flagged the miss (issue 13). From the entry, both precisions round coordinates of the
+// domain's magnitude only, as their margins assume, however far away the ray starts.
 struct RayQuery
 {
   const vtkMatrixTreeLocatorInternals& In;
