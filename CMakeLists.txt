@@ -25,7 +25,8 @@ set(matrixtree_vtk_components
   FiltersCore FiltersGeneral FiltersSources FiltersGeometry FiltersModeling FiltersVerdict
   IOCore IOLegacy IOXML IOImage IOGeometry IOPLY
   ImagingCore RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle CommonMath
-  RenderingVolume RenderingVolumeOpenGL2 ParallelCore)
+  RenderingVolume RenderingVolumeOpenGL2 ParallelCore ParallelMPI FiltersParallel
+  FiltersParallelGeometry IOParallelXML)
 find_package(VTK 9.1 REQUIRED COMPONENTS ${matrixtree_vtk_components})
 string(REPLACE ";" " " matrixtree_vtk_public_components "${matrixtree_vtk_components}")
 find_package(OpenCL REQUIRED)
@@ -64,15 +65,18 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 #------------------------------------------------------------------------------
 # The VTK modules: MatrixTree::Core (Module/), MatrixTree::Filters (Filters/),
-# MatrixTree::Rendering (Rendering/), and the umbrella MatrixTree::MatrixTree over the three.
+# MatrixTree::FiltersParallel (FiltersParallel/), MatrixTree::Rendering (Rendering/), and the
+# umbrella MatrixTree::MatrixTree over the four.
 set(BUILD_SHARED_LIBS ON) # vtk_module_build of VTK 9.1 has no argument for it
 set(matrixtree_cmake_destination "${CMAKE_INSTALL_LIBDIR}/cmake/MatrixTree")
 
 vtk_module_find_modules(matrixtree_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Module"
-  "${CMAKE_CURRENT_SOURCE_DIR}/Filters" "${CMAKE_CURRENT_SOURCE_DIR}/Rendering")
+  "${CMAKE_CURRENT_SOURCE_DIR}/Filters" "${CMAKE_CURRENT_SOURCE_DIR}/FiltersParallel"
+  "${CMAKE_CURRENT_SOURCE_DIR}/Rendering")
 vtk_module_scan(
   MODULE_FILES ${matrixtree_module_files}
-  REQUEST_MODULES MatrixTree::Core MatrixTree::Filters MatrixTree::Rendering
+  REQUEST_MODULES MatrixTree::Core MatrixTree::Filters MatrixTree::FiltersParallel
+    MatrixTree::Rendering
   PROVIDES_MODULES matrixtree_modules
   ENABLE_TESTS OFF)
 vtk_module_build(
@@ -87,7 +91,8 @@ vtk_module_build(
 
 add_library(MatrixTree INTERFACE)
 add_library(MatrixTree::MatrixTree ALIAS MatrixTree)
-target_link_libraries(MatrixTree INTERFACE MatrixTree::Core MatrixTree::Filters MatrixTree::Rendering)
+target_link_libraries(MatrixTree INTERFACE MatrixTree::Core MatrixTree::Filters
+  MatrixTree::FiltersParallel MatrixTree::Rendering)
 install(TARGETS MatrixTree EXPORT MatrixTree)
 
 #------------------------------------------------------------------------------

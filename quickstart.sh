@@ -28,7 +28,7 @@ packages=(
   libvtk9-dev python3-vtk9 python3-numpy libeigen3-dev
   pocl-opencl-icd ocl-icd-opencl-dev opencl-clhpp-headers clinfo
   libtet1.5-dev libgmp-dev libgtest-dev libbenchmark-dev
-  xvfb xauth libgl1-mesa-dri libembree-dev
+  xvfb xauth libgl1-mesa-dri libembree-dev openmpi-bin libopenmpi-dev python3-mpi4py
   clang libclang-rt-14-dev
 )
 missing=()

@@ -212,6 +212,24 @@ const char* vtkMatrixTreeProbeFilter::GetLastBackendUsed() const
   return this->Internal->LastBackend.c_str();
 }
 
+void vtkMatrixTreeProbeFilter::SetLastBackendUsed(const char* backend)
+{
+  this->Internal->LastBackend = backend ? backend : "none";
+}
+
+vtkIdType vtkMatrixTreeProbeFilter::GetLocatorMemorySize()
+{
+  vtkIdType bytes = 0;
+  for (const auto& locator : this->Internal->Locators)
+  {
+    if (locator)
+    {
+      bytes += locator->GetMemorySize() + locator->GetGeometryMemorySize();
+    }
+  }
+  return bytes;
+}
+
 int vtkMatrixTreeProbeFilter::FillInputPortInformation(int port, vtkInformation* info)
 {
   if (port == 1)

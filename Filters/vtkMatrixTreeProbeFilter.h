@@ -96,6 +96,10 @@ public:
   const char* GetLastBackendUsed() const;
   ///@}
 
+  /** Bytes of the locators built for the source: their trees and the geometry they keep
+   * (vtkMatrixTreeLocator::GetMemorySize + GetGeometryMemorySize), 0 before the first update. */
+  virtual vtkIdType GetLocatorMemorySize();
+
 protected:
   vtkMatrixTreeProbeFilter();
   ~vtkMatrixTreeProbeFilter() override;
@@ -104,6 +108,9 @@ protected:
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  /** For subclasses that locate elsewhere (vtkMatrixTreePProbeFilter). */
+  void SetLastBackendUsed(const char* backend);
 
   bool PassPointArrays = false;
   bool PassCellArrays = false;

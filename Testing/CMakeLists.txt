@@ -155,6 +155,7 @@ if (MATRIXTREE_FUZZ)
   add_subdirectory(Fuzz)
 endif ()
 add_subdirectory(CLI)
+add_subdirectory(MPI)
 
 #------------------------------------------------------------------------------
 # Python tests: /usr/bin/python3 (the Python VTK's wrapping was built for), build-tree package.

@@ -9,11 +9,13 @@ Every class is a VTK object and composes with ``vtkmodules`` pipelines as usual.
 import vtkmodules.vtkCommonCore  # noqa: F401
 import vtkmodules.vtkCommonDataModel  # noqa: F401
 import vtkmodules.vtkCommonExecutionModel  # noqa: F401
+import vtkmodules.vtkParallelCore  # noqa: F401
 import vtkmodules.vtkRenderingCore  # noqa: F401
 import vtkmodules.vtkRenderingVolume  # noqa: F401
 
 from .vtkMatrixTreeCore import *  # noqa: F401,F403
 from .vtkMatrixTreeFilters import *  # noqa: F401,F403
+from .vtkMatrixTreeFiltersParallel import *  # noqa: F401,F403
 from .vtkMatrixTreeRendering import *  # noqa: F401,F403
 
 __version__ = "@PROJECT_VERSION@"

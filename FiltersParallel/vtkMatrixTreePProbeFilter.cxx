@@ -1,0 +1,1079 @@
+#include "vtkMatrixTreePProbeFilter.h"
+
+#include "vtkCellData.h"
+#include "vtkCharArray.h"
+#include "vtkCommunicator.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkErrorCode.h"
+#include "vtkIdList.h"
+#include "vtkIdTypeArray.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMPI.h"
+#include "vtkMatrixTreeLocator.h"
+#include "vtkMultiProcessController.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkUnstructuredGrid.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <vector>
+
+vtkStandardNewMacro(vtkMatrixTreePProbeFilter);
+vtkCxxSetObjectMacro(vtkMatrixTreePProbeFilter, Controller, vtkMultiProcessController);
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point start)
+{
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Message tags of the two pairwise exchanges.
+constexpr int QueryTag = 73101;
+constexpr int AnswerTag = 73102;
+// One MPI message holds at most INT_MAX elements: longer buffers go in pieces of this size.
+constexpr long long MaxMessageBytes = 1LL << 30;
+
+// The processes of MPI_COMM_WORLD as the launcher or MPI sees them (1 when not launched by an
+// MPI launcher): a one-process controller under mpirun -np 4 would probe a quarter of the mesh.
+int LaunchedProcesses()
+{
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (initialized && !finalized)
+  {
+    int size = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    return size;
+  }
+  for (const char* variable :
+    { "OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "MPI_LOCALNRANKS" })
+  {
+    if (const char* value = std::getenv(variable))
+    {
+      const int size = std::atoi(value);
+      if (size > 1)
+      {
+        return size;
+      }
+    }
+  }
+  return 1;
+}
+
+// One probed array as the serial filter writes it: name, type, components, attribute (-1: none).
+struct ArrayLayout
+{
+  std::string Name;
+  int Type = VTK_DOUBLE;
+  int Components = 1;
+  int Attribute = -1;
+};
+
+// The arrays the serial filter writes for `piece`, in its order: point arrays (interpolated),
+// then cell arrays (copied); a later array replaces an earlier one of the same name and moves to
+// the end, as vtkPointData::RemoveArray + AddArray do there.
+std::vector<ArrayLayout> ProbedArrays(vtkUnstructuredGrid* piece)
+{
+  std::vector<ArrayLayout> layouts;
+  for (int kind = 0; kind < 2; ++kind)
+  {
+    vtkDataSetAttributes* attributes = kind == 0
+      ? static_cast<vtkDataSetAttributes*>(piece->GetPointData())
+      : static_cast<vtkDataSetAttributes*>(piece->GetCellData());
+    for (int a = 0; a < attributes->GetNumberOfArrays(); ++a)
+    {
+      vtkDataArray* array = attributes->GetArray(a);
+      if (!array || !array->GetName())
+      {
+        continue;
+      }
+      ArrayLayout layout;
+      layout.Name = array->GetName();
+      layout.Type = array->GetDataType();
+      layout.Components = array->GetNumberOfComponents();
+      layout.Attribute = kind == 0 ? attributes->IsArrayAnAttribute(a) : -1;
+      layouts.erase(std::remove_if(layouts.begin(), layouts.end(),
+                      [&](const ArrayLayout& l) { return l.Name == layout.Name; }),
+        layouts.end());
+      layouts.push_back(layout);
+    }
+  }
+  return layouts;
+}
+
+// "name:type:components:attribute;" per array, the name's length first (names may hold ':').
+std::string EncodeLayouts(const std::vector<ArrayLayout>& layouts)
+{
+  std::ostringstream s;
+  for (const ArrayLayout& l : layouts)
+  {
+    s << l.Name.size() << ':' << l.Name << ':' << l.Type << ':' << l.Components << ':'
+      << l.Attribute << ';';
+  }
+  return s.str();
+}
+
+std::vector<ArrayLayout> DecodeLayouts(const std::string& text)
+{
+  std::vector<ArrayLayout> layouts;
+  std::istringstream s(text);
+  std::size_t length;
+  char colon;
+  while (s >> length >> colon)
+  {
+    ArrayLayout l;
+    l.Name.resize(length);
+    s.read(&l.Name[0], static_cast<std::streamsize>(length));
+    char separator;
+    s >> colon >> l.Type >> colon >> l.Components >> colon >> l.Attribute >> separator;
+    layouts.push_back(l);
+  }
+  return layouts;
+}
+
+// A readable list of layouts for error messages.
+std::string DescribeLayouts(const std::vector<ArrayLayout>& layouts)
+{
+  if (layouts.empty())
+  {
+    return "no arrays";
+  }
+  std::ostringstream s;
+  for (std::size_t i = 0; i < layouts.size(); ++i)
+  {
+    s << (i ? ", " : "") << '"' << layouts[i].Name << "\" ("
+      << vtkImageScalarTypeNameMacro(layouts[i].Type) << " x" << layouts[i].Components << ')';
+  }
+  return s.str();
+}
+
+// Every rank's string, in rank order (collective: every rank must call it).
+std::vector<std::string> AllGatherStrings(vtkMultiProcessController* controller,
+  const std::string& mine, vtkIdType& bytesSent, vtkIdType& bytesReceived)
+{
+  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
+  if (ranks == 1)
+  {
+    return { mine };
+  }
+  vtkCommunicator* comm = controller->GetCommunicator();
+  const long long length = static_cast<long long>(mine.size());
+  std::vector<long long> lengths(ranks);
+  comm->AllGather(&length, lengths.data(), 1);
+  std::vector<vtkIdType> counts(ranks), offsets(ranks);
+  vtkIdType total = 0;
+  for (int r = 0; r < ranks; ++r)
+  {
+    counts[r] = static_cast<vtkIdType>(lengths[r]);
+    offsets[r] = total;
+    total += counts[r];
+  }
+  std::vector<char> all(std::max<vtkIdType>(total, 1));
+  comm->AllGatherV(
+    mine.data(), all.data(), static_cast<vtkIdType>(mine.size()), counts.data(), offsets.data());
+  bytesSent += static_cast<vtkIdType>(sizeof(long long) + mine.size()) * (ranks - 1);
+  bytesReceived += static_cast<vtkIdType>(sizeof(long long) * (ranks - 1) + total - mine.size());
+  std::vector<std::string> strings(ranks);
+  for (int r = 0; r < ranks; ++r)
+  {
+    strings[r].assign(all.data() + offsets[r], static_cast<std::size_t>(counts[r]));
+  }
+  return strings;
+}
+
+void SendBuffer(vtkCommunicator* comm, const std::vector<char>& buffer, int partner, int tag)
+{
+  const long long size = static_cast<long long>(buffer.size());
+  comm->Send(&size, 1, partner, tag);
+  for (long long offset = 0; offset < size; offset += MaxMessageBytes)
+  {
+    comm->Send(buffer.data() + offset, std::min(MaxMessageBytes, size - offset), partner, tag);
+  }
+}
+
+void ReceiveBuffer(vtkCommunicator* comm, std::vector<char>& buffer, int partner, int tag)
+{
+  long long size = 0;
+  comm->Receive(&size, 1, partner, tag);
+  buffer.resize(static_cast<std::size_t>(size));
+  for (long long offset = 0; offset < size; offset += MaxMessageBytes)
+  {
+    comm->Receive(buffer.data() + offset, std::min(MaxMessageBytes, size - offset), partner, tag);
+  }
+}
+
+// outgoing[r] goes to rank r, incoming[r] comes from rank r (this rank's own moves across).
+// Round k pairs rank q with q XOR k: each round is a perfect matching of the ranks that have a
+// partner, the lower rank sends first, so blocking sends cannot deadlock (collective).
+void ExchangeBuffers(vtkMultiProcessController* controller, int tag,
+  std::vector<std::vector<char>>& outgoing, std::vector<std::vector<char>>& incoming,
+  vtkIdType& bytesSent, vtkIdType& bytesReceived)
+{
+  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
+  const int me = controller ? controller->GetLocalProcessId() : 0;
+  incoming.assign(ranks, {});
+  incoming[me].swap(outgoing[me]);
+  int rounds = 1;
+  while (rounds < ranks)
+  {
+    rounds <<= 1;
+  }
+  for (int k = 1; k < rounds; ++k)
+  {
+    const int partner = me ^ k;
+    if (partner >= ranks)
+    {
+      continue;
+    }
+    vtkCommunicator* comm = controller->GetCommunicator();
+    if (me < partner)
+    {
+      SendBuffer(comm, outgoing[partner], partner, tag);
+      ReceiveBuffer(comm, incoming[partner], partner, tag);
+    }
+    else
+    {
+      ReceiveBuffer(comm, incoming[partner], partner, tag);
+      SendBuffer(comm, outgoing[partner], partner, tag);
+    }
+    bytesSent += static_cast<vtkIdType>(sizeof(long long) + outgoing[partner].size());
+    bytesReceived += static_cast<vtkIdType>(sizeof(long long) + incoming[partner].size());
+  }
+}
+
+template <typename T>
+void Append(std::vector<char>& buffer, const T* values, std::size_t count)
+{
+  const std::size_t at = buffer.size();
+  buffer.resize(at + count * sizeof(T));
+  if (count)
+  {
+    std::memcpy(buffer.data() + at, values, count * sizeof(T));
+  }
+}
+
+// The routing grid: Resolution^3 bins over the union of the pieces' bounds. Bin() is a monotone
+// function of each coordinate (a subtraction and a product by a positive number, each rounded,
+// then a floor), so a point inside a cell's bounding box falls in a bin that box covers.
+struct RoutingGrid
+{
+  int Resolution = 32;
+  double Low[3] = { 0, 0, 0 };
+  double High[3] = { 0, 0, 0 };
+  double Scale[3] = { 0, 0, 0 };
+
+  int Axis(double x, int a) const
+  {
+    const double t = (x - this->Low[a]) * this->Scale[a];
+    return t <= 0 ? 0 : (t >= this->Resolution ? this->Resolution - 1 : static_cast<int>(t));
+  }
+  std::size_t Bin(const double p[3]) const
+  {
+    return (static_cast<std::size_t>(this->Axis(p[2], 2)) * this->Resolution +
+             this->Axis(p[1], 1)) *
+      this->Resolution +
+      this->Axis(p[0], 0);
+  }
+  std::size_t Bins() const
+  {
+    return static_cast<std::size_t>(this->Resolution) * this->Resolution * this->Resolution;
+  }
+};
+
+bool InBox(const double* box, const double p[3])
+{
+  // Closed box; false for NaN coordinates.
+  return p[0] >= box[0] && p[0] <= box[1] && p[1] >= box[2] && p[1] <= box[3] && p[2] >= box[4] &&
+    p[2] <= box[5];
+}
+
+// The bins a piece's cells cover, one bit each.
+std::vector<unsigned char> OccupiedBins(vtkUnstructuredGrid* piece, const RoutingGrid& grid)
+{
+  std::vector<unsigned char> bits((grid.Bins() + 7) / 8, 0);
+  const int n = grid.Resolution;
+  vtkPoints* points = piece->GetPoints();
+  for (vtkIdType c = 0; c < piece->GetNumberOfCells(); ++c)
+  {
+    vtkIdType count;
+    const vtkIdType* ids;
+    piece->GetCellPoints(c, count, ids);
+    double low[3] = { std::numeric_limits<double>::infinity(),
+      std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity() };
+    double high[3] = { -low[0], -low[1], -low[2] };
+    for (vtkIdType k = 0; k < count; ++k)
+    {
+      double p[3];
+      points->GetPoint(ids[k], p);
+      for (int a = 0; a < 3; ++a)
+      {
+        low[a] = std::min(low[a], p[a]);
+        high[a] = std::max(high[a], p[a]);
+      }
+    }
+    const int i0 = grid.Axis(low[0], 0), i1 = grid.Axis(high[0], 0);
+    const int j0 = grid.Axis(low[1], 1), j1 = grid.Axis(high[1], 1);
+    const int k0 = grid.Axis(low[2], 2), k1 = grid.Axis(high[2], 2);
+    for (int k = k0; k <= k1; ++k)
+    {
+      for (int j = j0; j <= j1; ++j)
+      {
+        for (int i = i0; i <= i1; ++i)
+        {
+          const std::size_t bin = (static_cast<std::size_t>(k) * n + j) * n + i;
+          bits[bin >> 3] |= static_cast<unsigned char>(1u << (bin & 7));
+        }
+      }
+    }
+  }
+  return bits;
+}
+
+// The piece's cells reordered by global id (points and point data shared), so that the
+// locator's tie rule, smallest local id, names the smallest global id.
+vtkSmartPointer<vtkUnstructuredGrid> SortedByGlobalId(vtkUnstructuredGrid* piece,
+  const std::vector<long long>& globalIds, std::vector<long long>& sorted)
+{
+  const vtkIdType n = piece->GetNumberOfCells();
+  std::vector<vtkIdType> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+    [&](vtkIdType a, vtkIdType b) { return globalIds[a] < globalIds[b]; });
+  sorted.resize(n);
+  for (vtkIdType k = 0; k < n; ++k)
+  {
+    sorted[k] = globalIds[order[k]];
+  }
+  if (std::is_sorted(globalIds.begin(), globalIds.end()))
+  {
+    return piece;
+  }
+  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  grid->SetPoints(piece->GetPoints());
+  grid->GetPointData()->ShallowCopy(piece->GetPointData());
+  grid->GetFieldData()->ShallowCopy(piece->GetFieldData());
+  grid->Allocate(n);
+  vtkNew<vtkIdList> sourceIds;
+  sourceIds->SetNumberOfIds(n);
+  for (vtkIdType k = 0; k < n; ++k)
+  {
+    vtkIdType count;
+    const vtkIdType* ids;
+    piece->GetCellPoints(order[k], count, ids);
+    grid->InsertNextCell(piece->GetCellType(order[k]), count, ids);
+    sourceIds->SetId(k, order[k]);
+  }
+  vtkCellData* from = piece->GetCellData();
+  vtkCellData* to = grid->GetCellData();
+  for (int a = 0; a < from->GetNumberOfArrays(); ++a)
+  {
+    vtkAbstractArray* array = from->GetAbstractArray(a);
+    vtkSmartPointer<vtkAbstractArray> copy =
+      vtkSmartPointer<vtkAbstractArray>::Take(array->NewInstance());
+    copy->SetName(array->GetName());
+    copy->SetNumberOfComponents(array->GetNumberOfComponents());
+    copy->SetNumberOfTuples(n); // GetTuples writes into an allocated array
+    array->GetTuples(sourceIds, copy);
+    to->AddArray(copy);
+    const int attribute = from->IsArrayAnAttribute(a);
+    if (attribute >= 0 && array->GetName())
+    {
+      to->SetActiveAttribute(array->GetName(), attribute);
+    }
+  }
+  return grid;
+}
+
+// The global ids of a piece's cells as integers, or why there are none.
+std::string ReadGlobalIds(
+  vtkUnstructuredGrid* piece, const char* arrayName, int ranks, std::vector<long long>& globalIds)
+{
+  const vtkIdType n = piece->GetNumberOfCells();
+  vtkDataArray* array =
+    arrayName ? piece->GetCellData()->GetArray(arrayName) : piece->GetCellData()->GetGlobalIds();
+  globalIds.resize(n);
+  if (!array)
+  {
+    if (ranks == 1)
+    {
+      std::iota(globalIds.begin(), globalIds.end(), 0LL); // one piece: its ids are global
+      return {};
+    }
+    return arrayName
+      ? std::string("its piece has no cell array \"") + arrayName + "\" of global cell ids"
+      : "its piece has no global cell ids (a cell data array set as the global "
+        "ids attribute, as vtkGenerateGlobalIds makes, or name one with "
+        "SetGlobalCellIdArrayName)";
+  }
+  if (array->GetNumberOfComponents() != 1 || array->GetNumberOfTuples() != n ||
+    array->GetDataType() == VTK_FLOAT || array->GetDataType() == VTK_DOUBLE)
+  {
+    return std::string("its global cell id array \"") +
+      (array->GetName() ? array->GetName() : "(unnamed)") + "\" must be one integer per cell";
+  }
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    globalIds[c] = static_cast<long long>(array->GetComponent(c, 0));
+    if (globalIds[c] < 0)
+    {
+      return "cell " + std::to_string(c) + " of its piece has a negative global id";
+    }
+  }
+  std::vector<long long> copy = globalIds;
+  std::sort(copy.begin(), copy.end());
+  const auto repeated = std::adjacent_find(copy.begin(), copy.end());
+  if (repeated != copy.end())
+  {
+    return "global cell id " + std::to_string(*repeated) + " appears twice in its piece";
+  }
+  return {};
+}
+
+// Why the piece cannot be probed, or nothing. Until the locator takes mixed cells, anything but
+// linear tetrahedra is named here, with its ids, rather than as a failed build on one rank.
+std::string CheckCells(vtkUnstructuredGrid* piece, const std::vector<long long>& globalIds)
+{
+  const vtkIdType points = piece->GetNumberOfPoints();
+  for (vtkIdType c = 0; c < piece->GetNumberOfCells(); ++c)
+  {
+    vtkIdType count;
+    const vtkIdType* ids;
+    piece->GetCellPoints(c, count, ids);
+    for (vtkIdType k = 0; k < count; ++k)
+    {
+      if (ids[k] < 0 || ids[k] >= points)
+      {
+        return "cell " + std::to_string(c) + " (global id " + std::to_string(globalIds[c]) +
+          ") of its piece names point " + std::to_string(ids[k]) + ", and the piece has " +
+          std::to_string(points) + " points";
+      }
+    }
+    if (piece->GetCellType(c) != VTK_TETRA)
+    {
+      return "cell " + std::to_string(c) + " (global id " + std::to_string(globalIds[c]) +
+        ") of its piece is not a linear tetrahedron (VTK cell type " +
+        std::to_string(piece->GetCellType(c)) + "); the matrix tree takes VTK_TETRA cells only";
+    }
+  }
+  return {};
+}
+} // namespace
+
+struct vtkMatrixTreePProbeFilter::Internals
+{
+  vtkNew<vtkMatrixTreeProbeFilter> Local;
+  // The piece sorted by global id, kept while the piece is unchanged (its locator too).
+  vtkUnstructuredGrid* SortedFrom = nullptr;
+  vtkMTimeType SortedStamp = 0;
+  vtkSmartPointer<vtkUnstructuredGrid> Sorted;
+  std::vector<long long> SortedGlobalIds;
+};
+
+//------------------------------------------------------------------------------
+vtkMatrixTreePProbeFilter::vtkMatrixTreePProbeFilter()
+  : Internal(new Internals)
+{
+  this->SetController(vtkMultiProcessController::GetGlobalController());
+}
+
+vtkMatrixTreePProbeFilter::~vtkMatrixTreePProbeFilter()
+{
+  this->SetController(nullptr);
+  this->SetGlobalCellIdArrayName(nullptr);
+}
+
+int vtkMatrixTreePProbeFilter::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (port == 1)
+  {
+    // Any data object, optional: a wrong or missing piece is then this filter's error, which
+    // every rank learns, rather than the executive's on one rank while the others wait.
+    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataObject");
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+    return 1;
+  }
+  return this->Superclass::FillInputPortInformation(port, info);
+}
+
+int vtkMatrixTreePProbeFilter::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // This rank's piece of the source (a partitioned reader reads its own), the input as asked.
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  vtkInformation* sourceInfo = inputVector[1]->GetInformationObject(0);
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  const int ranks = this->Controller ? this->Controller->GetNumberOfProcesses() : 1;
+  const int me = this->Controller ? this->Controller->GetLocalProcessId() : 0;
+  if (sourceInfo)
+  {
+    sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), me);
+    sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), ranks);
+    sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+  }
+  inInfo->CopyEntry(outInfo, vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());
+  inInfo->CopyEntry(outInfo, vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES());
+  inInfo->CopyEntry(outInfo, vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS());
+  if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
+  {
+    inInfo->CopyEntry(outInfo, vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT());
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkMatrixTreePProbeFilter::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
+  vtkDataObject* source = vtkDataObject::GetData(inputVector[1], 0);
+  vtkUnstructuredGrid* piece = vtkUnstructuredGrid::SafeDownCast(source);
+  vtkDataSet* output = vtkDataSet::GetData(outputVector, 0);
+  Internals& in = *this->Internal;
+  this->SetErrorCode(vtkErrorCode::NoError);
+  this->GetValidPoints()->Reset();
+  this->LastNumberOfRoutedPoints = 0;
+  this->LastNumberOfReceivedPoints = 0;
+  this->LastBytesSent = 0;
+  this->LastBytesReceived = 0;
+  this->LastExchangeSeconds = 0.0;
+  vtkMultiProcessController* controller = this->Controller;
+  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
+  const int me = controller ? controller->GetLocalProcessId() : 0;
+
+  // A controller of one process among several launched ones: no collective can be reached
+  // with the others, so this rank says so alone (each one does).
+  if (ranks == 1)
+  {
+    const int launched = LaunchedProcesses();
+    if (launched > 1)
+    {
+      vtkErrorMacro("This process is one of "
+        << launched << " MPI processes, but the controller ("
+        << (controller ? controller->GetClassName() : "none")
+        << ") has one process: it would probe this process's piece only. Set a "
+           "vtkMPIController (Initialize it, then SetGlobalController or SetController).");
+      this->SetErrorCode(vtkErrorCode::UserError);
+      return 0;
+    }
+  }
+
+  // 1. Agree: each rank's verdict on its own input, then every rank judges all of them.
+  const auto exchangeStart = Clock::now();
+  double exchangeSeconds = 0.0;
+  std::string problem;
+  std::vector<long long> globalIds;
+  std::string layouts;
+  const bool emptyPiece = !piece || piece->GetNumberOfCells() == 0;
+  if (!input || !output)
+  {
+    problem = "it has no input points to probe";
+  }
+  else if (!source)
+  {
+    problem = "it has no source (set this rank's piece, a vtkUnstructuredGrid, possibly empty, "
+              "with SetSourceData or SetSourceConnection)";
+  }
+  else if (!piece)
+  {
+    problem = std::string("its source is a ") + source->GetClassName() +
+      ": a piece is one vtkUnstructuredGrid of tetrahedra (possibly empty)";
+  }
+  else if (!emptyPiece)
+  {
+    problem = ReadGlobalIds(piece, this->GlobalCellIdArrayName, ranks, globalIds);
+    if (problem.empty())
+    {
+      problem = CheckCells(piece, globalIds);
+    }
+    layouts = EncodeLayouts(ProbedArrays(piece));
+  }
+  // "E<problem>" or "<resolution> <empty> <layouts>".
+  std::string verdict = problem.empty()
+    ? std::to_string(this->RoutingGridResolution) + ' ' + (emptyPiece ? '1' : '0') + ' ' + layouts
+    : 'E' + problem;
+  std::vector<std::string> verdicts =
+    AllGatherStrings(controller, verdict, this->LastBytesSent, this->LastBytesReceived);
+  std::ostringstream errors;
+  int reference = -1; // the first rank with a non-empty piece
+  std::string referenceLayouts;
+  for (int r = 0; r < ranks; ++r)
+  {
+    const std::string& v = verdicts[r];
+    if (!v.empty() && v[0] == 'E')
+    {
+      errors << (errors.tellp() > 0 ? "; " : "") << "rank " << r << ": " << v.substr(1);
+      continue;
+    }
+    std::istringstream s(v);
+    int resolution = 0;
+    int empty = 1;
+    s >> resolution >> empty;
+    if (resolution != this->RoutingGridResolution)
+    {
+      errors << (errors.tellp() > 0 ? "; " : "") << "rank " << r << " has RoutingGridResolution "
+             << resolution << ", rank " << me << " " << this->RoutingGridResolution
+             << " (it must be the same on every rank)";
+      continue;
+    }
+    if (empty)
+    {
+      continue;
+    }
+    const std::size_t second = v.find(' ', v.find(' ') + 1);
+    const std::string rest = second == std::string::npos ? std::string() : v.substr(second + 1);
+    if (reference < 0)
+    {
+      reference = r;
+      referenceLayouts = rest;
+    }
+    else if (rest != referenceLayouts)
+    {
+      errors << (errors.tellp() > 0 ? "; " : "") << "the arrays of rank " << r << "'s piece ("
+             << DescribeLayouts(DecodeLayouts(rest)) << ") differ from rank " << reference << "'s ("
+             << DescribeLayouts(DecodeLayouts(referenceLayouts))
+             << "): every piece must carry the same point and cell arrays";
+    }
+  }
+  if (errors.tellp() == 0 && reference < 0)
+  {
+    errors << "every rank's piece is empty: there are no cells to probe";
+  }
+  if (errors.tellp() > 0)
+  {
+    vtkErrorMacro("Cannot probe on rank " << me << " of " << ranks << ": " << errors.str());
+    this->SetErrorCode(vtkErrorCode::UserError);
+    return 0;
+  }
+  const std::vector<ArrayLayout> probed = DecodeLayouts(referenceLayouts);
+  exchangeSeconds += Since(exchangeStart);
+  this->UpdateProgress(0.1);
+
+  // This rank's piece sorted by global id (kept while the piece is unchanged).
+  if (!emptyPiece && (in.SortedFrom != piece || in.SortedStamp != piece->GetMTime() || !in.Sorted))
+  {
+    in.Sorted = SortedByGlobalId(piece, globalIds, in.SortedGlobalIds);
+    in.SortedFrom = piece;
+    in.SortedStamp = piece->GetMTime();
+  }
+  else if (emptyPiece)
+  {
+    in.Sorted = nullptr;
+    in.SortedFrom = nullptr;
+    in.SortedGlobalIds.clear();
+  }
+
+  // 2. Route: the pieces' bounds and occupied bins, gathered; each point to the pieces that can
+  // hold it.
+  auto routeStart = Clock::now();
+  double bounds[6] = { 1, -1, 1, -1, 1, -1 }; // empty: holds nothing
+  if (!emptyPiece)
+  {
+    // The bounds of the cells' points (a piece may hold unused points).
+    bounds[0] = bounds[2] = bounds[4] = std::numeric_limits<double>::infinity();
+    bounds[1] = bounds[3] = bounds[5] = -std::numeric_limits<double>::infinity();
+    vtkPoints* points = piece->GetPoints();
+    for (vtkIdType c = 0; c < piece->GetNumberOfCells(); ++c)
+    {
+      vtkIdType count;
+      const vtkIdType* ids;
+      piece->GetCellPoints(c, count, ids);
+      for (vtkIdType k = 0; k < count; ++k)
+      {
+        double p[3];
+        points->GetPoint(ids[k], p);
+        for (int a = 0; a < 3; ++a)
+        {
+          bounds[2 * a] = std::min(bounds[2 * a], p[a]);
+          bounds[2 * a + 1] = std::max(bounds[2 * a + 1], p[a]);
+        }
+      }
+    }
+  }
+  std::vector<double> allBounds(6 * static_cast<std::size_t>(ranks));
+  if (ranks > 1)
+  {
+    controller->GetCommunicator()->AllGather(bounds, allBounds.data(), 6);
+    this->LastBytesSent += 6 * sizeof(double) * (ranks - 1);
+    this->LastBytesReceived += 6 * sizeof(double) * (ranks - 1);
+  }
+  else
+  {
+    std::copy(bounds, bounds + 6, allBounds.begin());
+  }
+  RoutingGrid grid;
+  grid.Resolution = this->RoutingGridResolution;
+  double whole[6] = { 0, 0, 0, 0, 0, 0 };
+  bool first = true;
+  for (int r = 0; r < ranks; ++r)
+  {
+    const double* b = &allBounds[6 * static_cast<std::size_t>(r)];
+    if (b[0] > b[1])
+    {
+      continue;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      whole[2 * a] = first ? b[2 * a] : std::min(whole[2 * a], b[2 * a]);
+      whole[2 * a + 1] = first ? b[2 * a + 1] : std::max(whole[2 * a + 1], b[2 * a + 1]);
+    }
+    first = false;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    grid.Low[a] = whole[2 * a];
+    grid.High[a] = whole[2 * a + 1];
+    const double extent = grid.High[a] - grid.Low[a];
+    grid.Scale[a] = extent > 0 ? grid.Resolution / extent : 0.0;
+  }
+  const std::size_t bitBytes = (grid.Bins() + 7) / 8;
+  std::vector<unsigned char> bits =
+    emptyPiece ? std::vector<unsigned char>(bitBytes, 0) : OccupiedBins(piece, grid);
+  std::vector<unsigned char> allBits(bitBytes * ranks);
+  if (ranks > 1)
+  {
+    controller->GetCommunicator()->AllGather(
+      bits.data(), allBits.data(), static_cast<vtkIdType>(bitBytes));
+    this->LastBytesSent += static_cast<vtkIdType>(bitBytes) * (ranks - 1);
+    this->LastBytesReceived += static_cast<vtkIdType>(bitBytes) * (ranks - 1);
+  }
+  else
+  {
+    allBits = bits;
+  }
+  // Per bin, the ranks whose pieces cover it (compressed rows).
+  std::vector<int> binStart(grid.Bins() + 1, 0);
+  for (std::size_t bin = 0; bin < grid.Bins(); ++bin)
+  {
+    for (int r = 0; r < ranks; ++r)
+    {
+      binStart[bin + 1] += (allBits[r * bitBytes + (bin >> 3)] >> (bin & 7)) & 1;
+    }
+    binStart[bin + 1] += binStart[bin];
+  }
+  std::vector<int> binRanks(binStart.back());
+  for (std::size_t bin = 0; bin < grid.Bins(); ++bin)
+  {
+    int at = binStart[bin];
+    for (int r = 0; r < ranks; ++r)
+    {
+      if ((allBits[r * bitBytes + (bin >> 3)] >> (bin & 7)) & 1)
+      {
+        binRanks[at++] = r;
+      }
+    }
+  }
+
+  const vtkIdType n = input->GetNumberOfPoints();
+  std::vector<std::vector<vtkIdType>> routed(ranks); // local point ids sent to each rank
+  std::vector<std::vector<char>> outgoing(ranks), incoming;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    double p[3];
+    input->GetPoint(i, p);
+    if (!InBox(whole, p))
+    {
+      continue;
+    }
+    const std::size_t bin = grid.Bin(p);
+    for (int at = binStart[bin]; at < binStart[bin + 1]; ++at)
+    {
+      const int r = binRanks[at];
+      if (InBox(&allBounds[6 * static_cast<std::size_t>(r)], p))
+      {
+        routed[r].push_back(i);
+        Append(outgoing[r], p, 3);
+      }
+    }
+  }
+  for (int r = 0; r < ranks; ++r)
+  {
+    this->LastNumberOfRoutedPoints += static_cast<vtkIdType>(routed[r].size());
+  }
+  exchangeSeconds += Since(routeStart);
+  routeStart = Clock::now();
+  ExchangeBuffers(
+    controller, QueryTag, outgoing, incoming, this->LastBytesSent, this->LastBytesReceived);
+  exchangeSeconds += Since(routeStart);
+  this->UpdateProgress(0.3);
+
+  // 3. Locate and interpolate the points this rank received, in its piece.
+  std::vector<vtkIdType> receivedOffsets(ranks + 1, 0);
+  for (int r = 0; r < ranks; ++r)
+  {
+    receivedOffsets[r + 1] =
+      receivedOffsets[r] + static_cast<vtkIdType>(incoming[r].size() / (3 * sizeof(double)));
+  }
+  const vtkIdType received = receivedOffsets[ranks];
+  this->LastNumberOfReceivedPoints = received;
+  problem.clear();
+  vtkPointData* answers = nullptr;
+  vtkIdTypeArray* localCells = nullptr;
+  std::vector<vtkDataArray*> answeredArrays;
+  if (!emptyPiece)
+  {
+    vtkNew<vtkDoubleArray> coordinates;
+    coordinates->SetNumberOfComponents(3);
+    coordinates->SetNumberOfTuples(received);
+    for (int r = 0; r < ranks; ++r)
+    {
+      if (!incoming[r].empty())
+      {
+        std::memcpy(
+          coordinates->GetPointer(3 * receivedOffsets[r]), incoming[r].data(), incoming[r].size());
+      }
+    }
+    vtkNew<vtkPoints> points;
+    points->SetData(coordinates);
+    vtkNew<vtkPolyData> queries;
+    queries->SetPoints(points);
+    vtkMatrixTreeProbeFilter* local = in.Local;
+    local->SetLocatorPrototype(this->LocatorPrototype);
+    local->OutputCellIdsOn();
+    local->SetInputData(queries);
+    local->SetSourceData(in.Sorted);
+    local->Update();
+    answers = local->GetOutput() ? local->GetOutput()->GetPointData() : nullptr;
+    localCells = answers ? vtkIdTypeArray::SafeDownCast(answers->GetArray("vtkCellId")) : nullptr;
+    if (local->GetErrorCode() != vtkErrorCode::NoError || !localCells ||
+      localCells->GetNumberOfTuples() != received)
+    {
+      problem = "no matrix tree could be built on its piece (the locator's error is printed on "
+                "that rank)";
+    }
+    for (std::size_t a = 0; a < probed.size() && problem.empty(); ++a)
+    {
+      answeredArrays.push_back(answers->GetArray(probed[a].Name.c_str()));
+      if (!answeredArrays.back() ||
+        answeredArrays.back()->GetNumberOfComponents() != probed[a].Components ||
+        answeredArrays.back()->GetDataType() != probed[a].Type)
+      {
+        problem = "the probe of its piece has no array \"" + probed[a].Name + "\" as expected";
+      }
+    }
+    this->NumberOfLocatorBuilds = local->GetNumberOfLocatorBuilds();
+    this->LastBuildSeconds = local->GetLastBuildSeconds();
+    this->LastLocateSeconds = local->GetLastLocateSeconds();
+    this->LastInterpolateSeconds = local->GetLastInterpolateSeconds();
+    this->SetLastBackendUsed(local->GetLastBackendUsed());
+  }
+  else
+  {
+    this->LastBuildSeconds = this->LastLocateSeconds = this->LastInterpolateSeconds = 0.0;
+    this->SetLastBackendUsed("none");
+  }
+  auto agreeStart = Clock::now();
+  verdicts = AllGatherStrings(controller, problem.empty() ? std::string() : 'E' + problem,
+    this->LastBytesSent, this->LastBytesReceived);
+  for (int r = 0; r < ranks; ++r)
+  {
+    if (!verdicts[r].empty())
+    {
+      errors << (errors.tellp() > 0 ? "; " : "") << "rank " << r << ": " << verdicts[r].substr(1);
+    }
+  }
+  if (errors.tellp() > 0)
+  {
+    vtkErrorMacro("Cannot probe on rank " << me << " of " << ranks << ": " << errors.str());
+    this->SetErrorCode(vtkErrorCode::UserError);
+    return 0;
+  }
+  exchangeSeconds += Since(agreeStart);
+  this->UpdateProgress(0.7);
+
+  // 4. Answer: per asking rank, the global cell id of each of its points (-1: not here), then
+  // each probed array's tuples of the points found, as raw bytes of the array's own type.
+  outgoing.assign(ranks, {});
+  if (!emptyPiece)
+  {
+    for (int r = 0; r < ranks; ++r)
+    {
+      const vtkIdType begin = receivedOffsets[r], end = receivedOffsets[r + 1];
+      std::vector<long long> ids(end - begin);
+      vtkNew<vtkIdList> found;
+      for (vtkIdType q = begin; q < end; ++q)
+      {
+        const vtkIdType cell = localCells->GetValue(q);
+        ids[q - begin] = cell < 0 ? -1 : in.SortedGlobalIds[cell];
+        if (cell >= 0)
+        {
+          found->InsertNextId(q);
+        }
+      }
+      Append(outgoing[r], ids.data(), ids.size());
+      vtkNew<vtkIdList> compact;
+      compact->SetNumberOfIds(found->GetNumberOfIds());
+      std::iota(compact->begin(), compact->end(), 0);
+      for (std::size_t a = 0; a < probed.size(); ++a)
+      {
+        vtkSmartPointer<vtkDataArray> tuples =
+          vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(probed[a].Type));
+        tuples->SetNumberOfComponents(probed[a].Components);
+        tuples->SetNumberOfTuples(found->GetNumberOfIds());
+        if (found->GetNumberOfIds() > 0)
+        {
+          tuples->InsertTuples(compact, found, answeredArrays[a]);
+          Append(outgoing[r], static_cast<const char*>(tuples->GetVoidPointer(0)),
+            static_cast<std::size_t>(tuples->GetNumberOfValues()) * tuples->GetDataTypeSize());
+        }
+      }
+    }
+  }
+  routeStart = Clock::now();
+  ExchangeBuffers(
+    controller, AnswerTag, outgoing, incoming, this->LastBytesSent, this->LastBytesReceived);
+  exchangeSeconds += Since(routeStart);
+  this->LastExchangeSeconds = exchangeSeconds;
+
+  // The answer of smallest global id per point: which rank gave it, and its tuple there.
+  std::vector<long long> bestCell(n, -1);
+  std::vector<int> bestRank(n, -1);
+  std::vector<vtkIdType> bestTuple(n, -1);
+  std::vector<std::vector<vtkSmartPointer<vtkDataArray>>> replies(ranks);
+  for (int r = 0; r < ranks; ++r)
+  {
+    const std::vector<vtkIdType>& asked = routed[r];
+    if (asked.empty())
+    {
+      continue;
+    }
+    const char* at = incoming[r].data();
+    std::vector<long long> ids(asked.size());
+    std::memcpy(ids.data(), at, ids.size() * sizeof(long long));
+    at += ids.size() * sizeof(long long);
+    vtkIdType foundCount = 0;
+    for (std::size_t q = 0; q < asked.size(); ++q)
+    {
+      if (ids[q] < 0)
+      {
+        continue;
+      }
+      const vtkIdType i = asked[q];
+      if (bestCell[i] < 0 || ids[q] < bestCell[i])
+      {
+        bestCell[i] = ids[q];
+        bestRank[i] = r;
+        bestTuple[i] = foundCount;
+      }
+      ++foundCount;
+    }
+    for (const ArrayLayout& l : probed)
+    {
+      vtkSmartPointer<vtkDataArray> tuples =
+        vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(l.Type));
+      tuples->SetNumberOfComponents(l.Components);
+      tuples->SetNumberOfTuples(foundCount);
+      const std::size_t bytes =
+        static_cast<std::size_t>(tuples->GetNumberOfValues()) * tuples->GetDataTypeSize();
+      if (bytes)
+      {
+        std::memcpy(tuples->GetVoidPointer(0), at, bytes);
+      }
+      at += bytes;
+      replies[r].push_back(tuples);
+    }
+  }
+
+  // The output, as the serial filter writes it: the input's structure, the probed arrays, the
+  // mask, and the global cell ids when asked.
+  output->CopyStructure(input);
+  if (this->PassPointArrays)
+  {
+    output->GetPointData()->PassData(input->GetPointData());
+  }
+  if (this->PassCellArrays)
+  {
+    output->GetCellData()->PassData(input->GetCellData());
+  }
+  if (this->PassFieldArrays)
+  {
+    output->GetFieldData()->PassData(input->GetFieldData());
+  }
+  vtkPointData* outPD = output->GetPointData();
+  for (std::size_t a = 0; a < probed.size(); ++a)
+  {
+    const ArrayLayout& l = probed[a];
+    vtkSmartPointer<vtkDataArray> out =
+      vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(l.Type));
+    out->SetName(l.Name.c_str());
+    out->SetNumberOfComponents(l.Components);
+    out->SetNumberOfTuples(n);
+    out->Fill(0.0);
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      if (bestRank[i] >= 0)
+      {
+        out->SetTuple(i, bestTuple[i], replies[bestRank[i]][a]);
+      }
+    }
+    if (outPD->HasArray(l.Name.c_str()))
+    {
+      outPD->RemoveArray(l.Name.c_str());
+    }
+    outPD->AddArray(out);
+    if (l.Attribute >= 0)
+    {
+      outPD->SetActiveAttribute(l.Name.c_str(), l.Attribute);
+    }
+  }
+  vtkNew<vtkCharArray> mask;
+  mask->SetName(
+    this->ValidPointMaskArrayName ? this->ValidPointMaskArrayName : "vtkValidPointMask");
+  mask->SetNumberOfTuples(n);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    mask->SetValue(i, bestCell[i] >= 0 ? 1 : 0);
+    if (bestCell[i] >= 0)
+    {
+      this->GetValidPoints()->InsertNextValue(i);
+    }
+  }
+  outPD->AddArray(mask);
+  if (this->OutputCellIds)
+  {
+    vtkNew<vtkIdTypeArray> cellIds;
+    cellIds->SetName("vtkCellId");
+    cellIds->SetNumberOfTuples(n);
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      cellIds->SetValue(i, static_cast<vtkIdType>(bestCell[i]));
+    }
+    outPD->AddArray(cellIds);
+  }
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+vtkIdType vtkMatrixTreePProbeFilter::GetLocatorMemorySize()
+{
+  return this->Internal->Local->GetLocatorMemorySize();
+}
+
+void vtkMatrixTreePProbeFilter::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Controller: " << (this->Controller ? this->Controller->GetClassName() : "(none)")
+     << "\n";
+  os << indent << "GlobalCellIdArrayName: "
+     << (this->GlobalCellIdArrayName ? this->GlobalCellIdArrayName : "(global ids attribute)")
+     << "\n";
+  os << indent << "RoutingGridResolution: " << this->RoutingGridResolution << "\n";
+  os << indent << "LastNumberOfRoutedPoints: " << this->LastNumberOfRoutedPoints << "\n";
+  os << indent << "LastBytesSent: " << this->LastBytesSent << "\n";
+}
