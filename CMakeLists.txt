@@ -156,6 +156,8 @@ endif ()
 # the sanitized test runs need; not the CLI, the benchmarks or the Python wrapping).
 if (MATRIXTREE_BUILD_TESTING)
   get_property(matrixtree_testing_targets DIRECTORY Testing PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(matrixtree_mpi_targets DIRECTORY Testing/MPI PROPERTY BUILDSYSTEM_TARGETS)
+  list(APPEND matrixtree_testing_targets ${matrixtree_mpi_targets})
   set(matrixtree_gtests)
   foreach (target IN LISTS matrixtree_testing_targets)
     get_target_property(type ${target} TYPE)

@@ -156,6 +156,11 @@ asan_suite() {
   echo "   rendering tests (Xvfb), leaks not checked"
   sanitized_ctest "$dir" ctest-rendering -L rendering "${excluded[@]}" ||
     failed "ASan+UBSan rendering tests ($dir/ctest-rendering.log)"
+  # The C++ MPI tests under mpirun (the ranks are sanitized processes; Open MPI is not
+  # instrumented and keeps its allocations to the end, so leaks are not checked).
+  echo "   C++ MPI tests (mpirun), leaks not checked"
+  sanitized_ctest "$dir" ctest-mpi -L mpi -R '^MPI\.PProbeFilter\.' "${excluded[@]}" ||
+    failed "ASan+UBSan MPI tests ($dir/ctest-mpi.log)"
   # /usr/bin/python3 is not instrumented: the runtimes are preloaded, and leaks are not checked
   # (the interpreter keeps its objects to the end by design).
   local runtimes

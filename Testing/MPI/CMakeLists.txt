@@ -28,3 +28,36 @@ foreach (ranks IN ITEMS 1 2 4)
   set_tests_properties(MPI.PProbeFilter.Ranks${ranks} PROPERTIES
     ENVIRONMENT "${MATRIXTREE_MPI_ENVIRONMENT}" LABELS mpi PROCESSORS ${ranks} TIMEOUT 600)
 endforeach ()
+
+# The example (Examples/Python/distributed_probe.py) as the README runs it, checking every rank's
+# output bit for bit against the serial filter: at 2 and 4 ranks on pieces made by
+# vtkPDistributedDataFilter (4 ranks also write them as a .pvtu), then on 2 and 3 ranks that read
+# the 4 pieces of that file piece by piece.
+if (MATRIXTREE_WRAP_PYTHON)
+  set(example "${PROJECT_SOURCE_DIR}/Examples/Python/distributed_probe.py")
+  set(pieces "${MATRIXTREE_TEST_OUTPUT_DIR}/distributed/channel.pvtu")
+  set(python_environment
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/${MATRIXTREE_PYTHON_DESTINATION}" ${MATRIXTREE_MPI_ENVIRONMENT})
+  foreach (ranks IN ITEMS 2 4)
+    set(extra)
+    if (ranks EQUAL 4)
+      set(extra --write-pieces "${pieces}")
+    endif ()
+    add_test(NAME MPI.Example.DistributedProbe.Ranks${ranks}
+      COMMAND ${MATRIXTREE_MPIEXEC} ${ranks} ${MATRIXTREE_MPIEXEC_FLAGS} "${Python3_EXECUTABLE}"
+        "${example}" --cells 20000 --points 20000 --check ${extra})
+    set_tests_properties(MPI.Example.DistributedProbe.Ranks${ranks} PROPERTIES
+      ENVIRONMENT "${python_environment}" LABELS mpi PROCESSORS ${ranks} TIMEOUT 600
+      PASS_REGULAR_EXPRESSION "bit for bit the serial filter")
+  endforeach ()
+  set_tests_properties(MPI.Example.DistributedProbe.Ranks4 PROPERTIES
+    FIXTURES_SETUP distributed_pieces)
+  foreach (ranks IN ITEMS 2 3)
+    add_test(NAME MPI.Example.DistributedProbe.ReadPieces.Ranks${ranks}
+      COMMAND ${MATRIXTREE_MPIEXEC} ${ranks} ${MATRIXTREE_MPIEXEC_FLAGS} "${Python3_EXECUTABLE}"
+        "${example}" --pvtu "${pieces}" --points 20000 --check)
+    set_tests_properties(MPI.Example.DistributedProbe.ReadPieces.Ranks${ranks} PROPERTIES
+      ENVIRONMENT "${python_environment}" LABELS mpi PROCESSORS ${ranks} TIMEOUT 600
+      FIXTURES_REQUIRED distributed_pieces PASS_REGULAR_EXPRESSION "bit for bit the serial filter")
+  endforeach ()
+endif ()

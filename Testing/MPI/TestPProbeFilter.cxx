@@ -216,6 +216,13 @@ vtkSmartPointer<vtkPolyData> ProbePoints(vtkUnstructuredGrid* mesh, unsigned see
   return cloud;
 }
 
+bool SameBytes(vtkDataArray* x, vtkDataArray* y)
+{
+  const std::size_t bytes = static_cast<std::size_t>(x->GetNumberOfValues()) * x->GetDataTypeSize();
+  return x->GetDataType() == y->GetDataType() && x->GetNumberOfValues() == y->GetNumberOfValues() &&
+    (bytes == 0 || std::memcmp(x->GetVoidPointer(0), y->GetVoidPointer(0), bytes) == 0);
+}
+
 vtkSmartPointer<vtkDataSet> SerialProbe(vtkDataSet* points, vtkUnstructuredGrid* mesh)
 {
   vtkNew<vtkMatrixTreeProbeFilter> serial;
@@ -243,10 +250,7 @@ void ExpectBitIdentical(vtkDataSet* serial, vtkDataSet* distributed, const char*
     ASSERT_TRUE(y) << what << ": no array " << x->GetName();
     ASSERT_EQ(x->GetDataType(), y->GetDataType()) << x->GetName();
     ASSERT_EQ(x->GetNumberOfValues(), y->GetNumberOfValues()) << x->GetName();
-    EXPECT_EQ(0,
-      std::memcmp(x->GetVoidPointer(0), y->GetVoidPointer(0),
-        static_cast<std::size_t>(x->GetNumberOfValues()) * x->GetDataTypeSize()))
-      << what << ": array " << x->GetName() << " differs";
+    EXPECT_TRUE(SameBytes(x, y)) << what << ": array " << x->GetName() << " differs";
     int index = -1;
     b->GetAbstractArray(x->GetName(), index);
     EXPECT_EQ(a->IsArrayAnAttribute(k), b->IsArrayAnAttribute(index)) << x->GetName();
@@ -356,10 +360,7 @@ TEST(PProbeFilter, PiecesFromvtkPDistributedDataFilter)
     vtkDataArray* y = distributed->GetPointData()->GetArray(x->GetName());
     ASSERT_TRUE(y) << x->GetName();
     ASSERT_EQ(x->GetDataType(), y->GetDataType());
-    EXPECT_EQ(0,
-      std::memcmp(x->GetVoidPointer(0), y->GetVoidPointer(0),
-        static_cast<std::size_t>(x->GetNumberOfValues()) * x->GetDataTypeSize()))
-      << x->GetName();
+    EXPECT_TRUE(SameBytes(x, y)) << x->GetName();
   }
 }
 
