@@ -460,7 +460,7 @@ int vtkMatrixTreeProbeFilter::RequestData(
   vtkPointData* outPD = output->GetPointData();
   vtkUnstructuredGrid* first = blocks[0];
   // Point arrays of the source (as named in the first block), then its cell arrays.
-  for (int kind = 0; kind < 2; ++kind)
+  for (int kind = 0; kind < (this->ProbeArrays ? 2 : 0); ++kind)
   {
     vtkDataSetAttributes* attributes =
       kind == 0 ? static_cast<vtkDataSetAttributes*>(first->GetPointData()) : first->GetCellData();
@@ -541,6 +541,18 @@ int vtkMatrixTreeProbeFilter::RequestData(
       outPD->AddArray(blockIds);
     }
   }
+  if (this->OutputParametricCoordinates)
+  {
+    vtkNew<vtkDoubleArray> parametric;
+    parametric->SetName("vtkParametricCoordinates");
+    parametric->SetNumberOfComponents(3);
+    parametric->SetNumberOfTuples(n);
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      parametric->SetTypedTuple(i, hits[i].W + 1); // (r, s, t) as located
+    }
+    outPD->AddArray(parametric);
+  }
   this->LastInterpolateSeconds = Since(interpolateStart);
   this->UpdateProgress(1.0);
   return 1;
@@ -552,6 +564,9 @@ void vtkMatrixTreeProbeFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PassPointArrays: " << this->PassPointArrays << "\n";
   os << indent << "PassCellArrays: " << this->PassCellArrays << "\n";
   os << indent << "PassFieldArrays: " << this->PassFieldArrays << "\n";
+  os << indent << "OutputCellIds: " << this->OutputCellIds << "\n";
+  os << indent << "ProbeArrays: " << this->ProbeArrays << "\n";
+  os << indent << "OutputParametricCoordinates: " << this->OutputParametricCoordinates << "\n";
   os << indent << "ValidPointMaskArrayName: "
      << (this->ValidPointMaskArrayName ? this->ValidPointMaskArrayName : "(none)") << "\n";
   os << indent << "LocatorPrototype: " << this->LocatorPrototype->GetTreeTypeAsString() << ", "

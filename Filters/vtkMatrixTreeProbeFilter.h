@@ -67,6 +67,24 @@ public:
   ///@}
 
   ///@{
+  /** Interpolate the source's arrays (on by default). Off, with OutputCellIds on, the filter is
+   * batch point location only: the mask, the cell ids, and with OutputParametricCoordinates the
+   * parametric coordinates. */
+  vtkSetMacro(ProbeArrays, bool);
+  vtkGetMacro(ProbeArrays, bool);
+  vtkBooleanMacro(ProbeArrays, bool);
+  ///@}
+
+  ///@{
+  /** Also write the parametric coordinates (r, s, t) of each point in its cell as the point
+   * array "vtkParametricCoordinates" (3 doubles, as FindCellsForPoints gives them; zeros
+   * outside). Off by default. */
+  vtkSetMacro(OutputParametricCoordinates, bool);
+  vtkGetMacro(OutputParametricCoordinates, bool);
+  vtkBooleanMacro(OutputParametricCoordinates, bool);
+  ///@}
+
+  ///@{
   /** The name of the mask array (default "vtkValidPointMask"). */
   vtkSetStringMacro(ValidPointMaskArrayName);
   vtkGetStringMacro(ValidPointMaskArrayName);
@@ -116,6 +134,8 @@ protected:
   bool PassCellArrays = false;
   bool PassFieldArrays = false;
   bool OutputCellIds = false;
+  bool ProbeArrays = true;
+  bool OutputParametricCoordinates = false;
   char* ValidPointMaskArrayName = nullptr;
   vtkSmartPointer<vtkMatrixTreeLocator> LocatorPrototype;
 

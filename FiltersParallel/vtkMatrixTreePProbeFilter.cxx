@@ -602,7 +602,7 @@ int vtkMatrixTreePProbeFilter::RequestData(
     {
       problem = CheckCells(piece, globalIds);
     }
-    layouts = EncodeLayouts(ProbedArrays(piece));
+    layouts = this->ProbeArrays ? EncodeLayouts(ProbedArrays(piece)) : std::string();
   }
   // "E<problem>" or "<resolution> <empty> <layouts>".
   std::string verdict = problem.empty()
@@ -661,7 +661,16 @@ int vtkMatrixTreePProbeFilter::RequestData(
     this->SetErrorCode(vtkErrorCode::UserError);
     return 0;
   }
-  const std::vector<ArrayLayout> probed = DecodeLayouts(referenceLayouts);
+  std::vector<ArrayLayout> probed = DecodeLayouts(referenceLayouts);
+  // The parametric coordinates travel as one more array, the last.
+  const std::size_t parametricEntry = probed.size();
+  if (this->OutputParametricCoordinates)
+  {
+    ArrayLayout parametric;
+    parametric.Name = "vtkParametricCoordinates";
+    parametric.Components = 3;
+    probed.push_back(parametric);
+  }
   exchangeSeconds += Since(exchangeStart);
   this->UpdateProgress(0.1);
 
@@ -846,6 +855,8 @@ int vtkMatrixTreePProbeFilter::RequestData(
     vtkMatrixTreeProbeFilter* local = in.Local;
     local->SetLocatorPrototype(this->LocatorPrototype);
     local->OutputCellIdsOn();
+    local->SetProbeArrays(this->ProbeArrays);
+    local->SetOutputParametricCoordinates(this->OutputParametricCoordinates);
     local->SetInputData(queries);
     local->SetSourceData(in.Sorted);
     local->Update();
@@ -1006,6 +1017,9 @@ int vtkMatrixTreePProbeFilter::RequestData(
     output->GetFieldData()->PassData(input->GetFieldData());
   }
   vtkPointData* outPD = output->GetPointData();
+  // The probed arrays, then the mask, the cell ids and the parametric coordinates (the serial
+  // filter's order).
+  std::vector<vtkSmartPointer<vtkDataArray>> outputs;
   for (std::size_t a = 0; a < probed.size(); ++a)
   {
     const ArrayLayout& l = probed[a];
@@ -1021,6 +1035,11 @@ int vtkMatrixTreePProbeFilter::RequestData(
       {
         out->SetTuple(i, bestTuple[i], replies[bestRank[i]][a]);
       }
+    }
+    if (a == parametricEntry)
+    {
+      outputs.push_back(out);
+      continue;
     }
     if (outPD->HasArray(l.Name.c_str()))
     {
@@ -1055,6 +1074,10 @@ int vtkMatrixTreePProbeFilter::RequestData(
       cellIds->SetValue(i, static_cast<vtkIdType>(bestCell[i]));
     }
     outPD->AddArray(cellIds);
+  }
+  for (vtkDataArray* out : outputs)
+  {
+    outPD->AddArray(out);
   }
   this->UpdateProgress(1.0);
   return 1;

@@ -42,6 +42,10 @@
  * VTK's parallel filters). A single process under mpirun with a non-MPI controller (a
  * vtkDummyController, or none) would silently probe only its own piece: that is an error.
  *
+ * Distributed batch point location: ProbeArraysOff, OutputCellIdsOn and
+ * OutputParametricCoordinatesOn give the global cell id and the parametric coordinates of each
+ * point, and only those travel.
+ *
  * Bytes per update: 24 per point and rank it is routed to (the query), 8 back per such pair
  * (the cell id), and the probed arrays' tuple sizes back per point found; plus the agreed tables
  * (6 doubles, RoutingGridResolution^3 bits and the array signature per rank). GetLastBytesSent

@@ -517,6 +517,47 @@ TEST(ProbeFilter, LocatorPrototypeSettingsReachTheLocatorsItBuilds)
   EXPECT_STREQ("kd-tree", representation->GetLocator()->GetTreeTypeAsString());
 }
 
+TEST(ProbeFilter, LocationOnlyGivesCellIdsAndParametricCoordinates)
+{
+  auto grid = Channel(5000);
+  auto cloud = RandomCloud(grid, 5000, 9);
+  vtkNew<vtkMatrixTreeProbeFilter> probe;
+  probe->SetInputData(cloud);
+  probe->SetSourceData(grid);
+  probe->ProbeArraysOff();
+  probe->OutputCellIdsOn();
+  probe->OutputParametricCoordinatesOn();
+  probe->Update();
+  vtkPointData* out = probe->GetOutput()->GetPointData();
+  // No source array: the mask, the cell ids, the parametric coordinates.
+  ASSERT_EQ(3, out->GetNumberOfArrays());
+  auto* cells = vtkIdTypeArray::SafeDownCast(out->GetArray("vtkCellId"));
+  auto* parametric = vtkDoubleArray::SafeDownCast(out->GetArray("vtkParametricCoordinates"));
+  ASSERT_TRUE(cells && parametric && out->GetArray("vtkValidPointMask"));
+  // The locator's own answers, to the bit.
+  vtkNew<vtkMatrixTreeLocator> locator;
+  locator->SetDataSet(grid);
+  locator->BuildLocator();
+  vtkNew<vtkIdTypeArray> expectedCells;
+  vtkNew<vtkDoubleArray> expectedParametric;
+  locator->FindCellsForPoints(cloud->GetPoints()->GetData(), expectedCells, expectedParametric);
+  vtkIdType inside = 0;
+  for (vtkIdType i = 0; i < cloud->GetNumberOfPoints(); ++i)
+  {
+    ASSERT_EQ(expectedCells->GetValue(i), cells->GetValue(i));
+    if (cells->GetValue(i) < 0)
+    {
+      continue;
+    }
+    ++inside;
+    for (int c = 0; c < 3; ++c)
+    {
+      EXPECT_EQ(expectedParametric->GetComponent(i, c), parametric->GetComponent(i, c));
+    }
+  }
+  EXPECT_GT(inside, 4000);
+}
+
 TEST(ProbeFilter, ReportsProgressAndClearErrors)
 {
   auto grid = Channel(5000);

@@ -295,6 +295,43 @@ TEST(PProbeFilter, BitIdenticalToTheSerialFilterWithSlabPieces)
   }
 }
 
+TEST(PProbeFilter, BatchPointLocationWithParametricCoordinates)
+{
+  // Locate only: global cell ids and parametric coordinates, no arrays shipped.
+  vtkUnstructuredGrid* mesh = WholeMesh();
+  auto piece = Slab(mesh, Rank(), Ranks());
+  auto points = ProbePoints(mesh, 700 + Rank(), Ranks());
+  vtkNew<vtkMatrixTreePProbeFilter> locate;
+  locate->SetInputData(points);
+  locate->SetSourceData(piece);
+  locate->OutputCellIdsOn();
+  locate->ProbeArraysOff();
+  locate->OutputParametricCoordinatesOn();
+  locate->Update();
+  EXPECT_EQ(locate->GetErrorCode(), 0);
+  vtkNew<vtkMatrixTreeProbeFilter> serial;
+  serial->SetInputData(points);
+  serial->SetSourceData(mesh);
+  serial->OutputCellIdsOn();
+  serial->ProbeArraysOff();
+  serial->OutputParametricCoordinatesOn();
+  serial->Update();
+  ExpectBitIdentical(serial->GetOutput(), locate->GetOutput(), "location only");
+  vtkPointData* out = locate->GetOutput()->GetPointData();
+  EXPECT_EQ(3, out->GetNumberOfArrays());
+  EXPECT_TRUE(out->GetArray("vtkParametricCoordinates") && out->GetArray("vtkCellId"));
+  // Fewer bytes than probing every array.
+  vtkNew<vtkMatrixTreePProbeFilter> probe;
+  probe->SetInputData(points);
+  probe->SetSourceData(piece);
+  probe->Update();
+  EXPECT_LE(Sum(locate->GetLastBytesSent()), Sum(probe->GetLastBytesSent()));
+  if (Ranks() > 1)
+  {
+    EXPECT_LT(Sum(locate->GetLastBytesSent()), Sum(probe->GetLastBytesSent()));
+  }
+}
+
 TEST(PProbeFilter, AnEmptyPieceAndARankWithoutPoints)
 {
   vtkUnstructuredGrid* mesh = WholeMesh();
@@ -349,6 +386,16 @@ TEST(PProbeFilter, PiecesFromvtkPDistributedDataFilter)
   probe->OutputCellIdsOn();
   probe->Update();
   EXPECT_EQ(probe->GetErrorCode(), 0);
+  // Each rank holds the tree of its piece only: vtkPDistributedDataFilter balances the cells,
+  // so the memory per rank shrinks about as 1/ranks.
+  vtkNew<vtkMatrixTreeProbeFilter> whole;
+  whole->SetInputData(points);
+  whole->SetSourceData(mesh);
+  whole->Update();
+  const double share =
+    static_cast<double>(probe->GetLocatorMemorySize()) / whole->GetLocatorMemorySize();
+  EXPECT_LT(share, 1.3 / Ranks()) << "memory of this rank's tree over the whole mesh's";
+  EXPECT_GT(share, 0.0);
   // vtkPDistributedDataFilter adds arrays of its own (ghost levels, point ids): compare the
   // serial filter's arrays, on a mesh carrying the same extra arrays, by building the serial
   // reference from the arrays both have.
