@@ -7,7 +7,8 @@ import unittest
 
 import numpy as np
 from vtkmodules.util import numpy_support
-from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPolyData
 from vtkmodules.vtkFiltersCore import vtkCleanPolyData, vtkTriangleFilter
 from vtkmodules.vtkFiltersSources import vtkCubeSource
 from vtkmodules.vtkIOImage import vtkPNGReader, vtkPNGWriter
@@ -107,6 +108,37 @@ class FiltersTest(unittest.TestCase):
             np.testing.assert_allclose(velocity[i], u, rtol=0, atol=1e-12)
             self.assertAlmostEqual(
                 pressure[i], vtkMatrixTreeTetSceneSource.EvaluateChannelPressure(x), delta=1e-12)
+
+    def test_distributed_probe_without_mpi_is_the_serial_probe(self):
+        # One process, no controller: the parallel filter probes its one piece, bit for bit as
+        # the serial filter does.
+        scene = vtkMatrixTreeTetSceneSource()
+        scene.SetSceneToChannel()
+        scene.SetTargetNumberOfCells(3000)
+        scene.Update()
+        mesh = scene.GetOutput()
+        rng = np.random.default_rng(5)
+        bounds = np.array(mesh.GetBounds())
+        xyz = bounds[0::2] + rng.uniform(-0.05, 1.05, (2000, 3)) * (bounds[1::2] - bounds[0::2])
+        cloud = vtkPolyData()
+        cloud.SetPoints(vtkPoints())
+        cloud.GetPoints().SetData(numpy_support.numpy_to_vtk(xyz, deep=1))
+        outputs = []
+        for probe in (matrixtree.vtkMatrixTreePProbeFilter(), matrixtree.vtkMatrixTreeProbeFilter()):
+            probe.SetInputData(cloud)
+            probe.SetSourceData(mesh)
+            probe.OutputCellIdsOn()
+            probe.Update()
+            self.assertEqual(probe.GetErrorCode(), 0)
+            outputs.append(probe.GetOutput().GetPointData())
+        ours, serial = outputs
+        self.assertEqual(ours.GetNumberOfArrays(), serial.GetNumberOfArrays())
+        for name in ("pressure", "velocity", "vtkValidPointMask", "vtkCellId"):
+            a = numpy_support.vtk_to_numpy(ours.GetArray(name))
+            b = numpy_support.vtk_to_numpy(serial.GetArray(name))
+            self.assertTrue(np.array_equal(a.view(np.uint8), b.view(np.uint8)), name)
+        self.assertGreater(int(numpy_support.vtk_to_numpy(ours.GetArray("vtkValidPointMask")).sum()),
+                           1000)
 
     def test_planar_surface_scene_has_zero_z_extent(self):
         scene = vtkMatrixTreeSurfaceSceneSource()
