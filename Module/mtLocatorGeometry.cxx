@@ -37,20 +37,38 @@ void TetrahedronPoints(
   }
 }
 
-// What is wrong with cell c of a tetrahedral mesh (ExtractTetrahedra rejected it).
-std::string DescribeBadTetrahedron(vtkUnstructuredGrid* grid, vtkIdType c)
+// Why cell c of a tetrahedral mesh cannot be used (it is not a tetrahedron).
+std::string DescribeNonTetrahedron(vtkUnstructuredGrid* grid, vtkIdType c)
 {
   std::ostringstream os;
   const int type = grid->GetCellType(c);
-  os << "Cell " << c;
-  if (type != VTK_TETRA)
+  os << "Cell " << c << " is a " << vtkCellTypes::GetClassNameFromTypeId(type) << " (type " << type
+     << "); a vtkUnstructuredGrid must hold tetrahedra only.";
+  return os.str();
+}
+
+// Counts the cells flagged degenerate (flag 2) and finds the first; `what` says why for the
+// message when every cell is.
+std::string CountSkipped(vtkMatrixTreeLocatorInternals& in, const std::vector<signed char>& flags,
+  vtkIdType numCells, const char* what)
+{
+  in.SkippedCells = 0;
+  in.FirstSkippedCell = -1;
+  for (vtkIdType c = 0; c < numCells; ++c)
   {
-    os << " is a " << vtkCellTypes::GetClassNameFromTypeId(type) << " (type " << type
-       << "); a vtkUnstructuredGrid must hold tetrahedra only.";
+    if (flags[c] == 2 && in.SkippedCells++ == 0)
+    {
+      in.FirstSkippedCell = c;
+    }
+  }
+  if (in.SkippedCells == numCells)
+  {
+    std::ostringstream os;
+    os << "Every cell (" << numCells << ") is degenerate (" << what
+       << ", exactly): there is nothing to locate, and no search structure was built.";
     return os.str();
   }
-  os << " is a degenerate tetrahedron (zero volume, exactly); no search structure was built.";
-  return os.str();
+  return std::string();
 }
 
 // Whether a triangle is flat: its three points collinear, exactly (every projection has zero
@@ -71,10 +89,11 @@ bool TriangleIsFlat(const double p[3][3])
 }
 
 // Extraction of a tetrahedral mesh (mtCheckMesh has passed it), in parallel: every cell
-// checked (a tetrahedron, not flat), its points stored positively oriented, the tetrahedra in Morton
-// order of their centroids (a leaf's tetrahedra then lie close together in memory, and the
-// build reads them in order) while leaves keep listing them in cell order (LeafRank), which is
-// the tie order. Returns an empty string, or what is wrong with the first offending cell.
+// checked (a tetrahedron; a flat one, of no volume exactly, is skipped and counted), its points
+// stored positively oriented, the tetrahedra in Morton order of their centroids (a leaf's
+// tetrahedra then lie close together in memory, and the build reads them in order) while
+// leaves keep listing them in cell order (LeafRank), which is the tie order. Returns an empty
+// string, or what is wrong with the first offending cell.
 std::string ExtractTetrahedra(vtkMatrixTreeLocatorInternals& in, vtkUnstructuredGrid* grid)
 {
   const vtkIdType numCells = grid->GetNumberOfCells();
@@ -117,18 +136,38 @@ std::string ExtractTetrahedra(vtkMatrixTreeLocatorInternals& in, vtkUnstructured
         codes[c] = MortonCode(f);
       }
     });
-  const auto bad = std::find(orientation.begin(), orientation.end(), 0);
-  if (bad != orientation.end())
+  // Orientation 0: not a tetrahedron (an error), or flat (skipped; flag 2 for CountSkipped).
+  std::vector<signed char>& skip = in.Fit(in.Scratch.Skip, numCells);
+  for (vtkIdType c = 0; c < numCells; ++c)
   {
-    return DescribeBadTetrahedron(grid, bad - orientation.begin());
+    if (orientation[c] == 0 && grid->GetCellType(c) != VTK_TETRA)
+    {
+      return DescribeNonTetrahedron(grid, c);
+    }
+    skip[c] = orientation[c] == 0 ? 2 : 0;
   }
-  mtHostRadixSort(codes.data(), order.data(), in.Fit(in.Scratch.Keys, numCells).data(),
-    in.Fit(in.Scratch.Values, numCells).data(), static_cast<std::size_t>(numCells), 30);
+  const std::string none = CountSkipped(in, skip, numCells, "zero volume");
+  if (!none.empty())
+  {
+    return none;
+  }
+  // The kept cells only, in cell order, then sorted by Morton code.
+  vtkIdType kept = 0;
+  for (vtkIdType c = 0; c < numCells; ++c)
+  {
+    if (!skip[c])
+    {
+      codes[kept] = codes[c];
+      order[kept++] = static_cast<std::uint32_t>(c);
+    }
+  }
+  mtHostRadixSort(codes.data(), order.data(), in.Fit(in.Scratch.Keys, kept).data(),
+    in.Fit(in.Scratch.Values, kept).data(), static_cast<std::size_t>(kept), 30);
   // The tetrahedra in that order, each ranked by its cell in leaf order.
-  in.Fit(in.Global, 12 * static_cast<std::size_t>(numCells));
-  in.Fit(in.PrimitiveCell, numCells);
-  in.Fit(in.LeafRank, numCells);
-  vtkSMPTools::For(0, numCells,
+  in.Fit(in.Global, 12 * static_cast<std::size_t>(kept));
+  in.Fit(in.PrimitiveCell, kept);
+  in.Fit(in.LeafRank, kept);
+  vtkSMPTools::For(0, kept,
     [&](vtkIdType begin, vtkIdType end)
     {
       vtkIdList* ids = lists.Local();
@@ -178,18 +217,26 @@ bool ExtractTriangles(vtkMatrixTreeLocatorInternals& in, vtkPolyData* surface, s
         {
           points->GetPoint(ids->GetId(k), p[k]);
         }
-        bad[c] = TriangleIsFlat(p) ? 1 : 0;
+        bad[c] = TriangleIsFlat(p) ? 2 : 0;
         std::copy(&p[0][0], &p[0][0] + 9, in.Global.data() + 9 * c);
         in.PrimitiveCell[c] = c;
       }
     });
-  const auto first = std::find_if(bad.begin(), bad.end(), [](signed char b) { return b != 0; });
-  if (first != bad.end())
+  problem = CountSkipped(in, bad, numCells, "zero area");
+  if (problem.empty() && in.SkippedCells > 0)
   {
-    std::ostringstream os;
-    const vtkIdType c = first - bad.begin();
-    os << "Cell " << c << " is degenerate (zero area, exactly); no search structure was built.";
-    problem = os.str();
+    // Leave the flat triangles out (in cell order).
+    std::size_t kept = 0;
+    for (vtkIdType c = 0; c < numCells; ++c)
+    {
+      if (!bad[c])
+      {
+        std::copy_n(in.Global.data() + 9 * c, 9, in.Global.data() + 9 * kept);
+        in.PrimitiveCell[kept++] = c;
+      }
+    }
+    in.Global.resize(9 * kept);
+    in.PrimitiveCell.resize(kept);
   }
   return true;
 }
@@ -232,6 +279,11 @@ std::string vtkMatrixTreeLocatorInternals::ExtractPrimitives(vtkDataSet* data)
       in.Global.reserve(static_cast<std::size_t>(numCells) * 9);
     }
   }
+  if (triangulate)
+  {
+    in.SkippedCells = 0;
+    in.FirstSkippedCell = -1;
+  }
   for (vtkIdType c = 0; triangulate && c < numCells; ++c)
   {
     const int type = data->GetCellType(c);
@@ -257,14 +309,10 @@ std::string vtkMatrixTreeLocatorInternals::ExtractPrimitives(vtkDataSet* data)
     {
       cell->Triangulate(0, ids, triangles);
     }
-    if (ids->GetNumberOfIds() == 0 || ids->GetNumberOfIds() % 3 != 0)
-    {
-      std::ostringstream os;
-      os << "Cell " << c << " (a " << vtkCellTypes::GetClassNameFromTypeId(type)
-         << ") could not be triangulated; it is degenerate.";
-      return os.str();
-    }
-    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); k += 3)
+    // A cell that cannot be triangulated, or whose triangles are all flat, has no area: it is
+    // skipped. Flat triangles of a cell that has others are left out too.
+    bool area = false;
+    for (vtkIdType k = 0; ids->GetNumberOfIds() % 3 == 0 && k < ids->GetNumberOfIds(); k += 3)
     {
       double p[3][3];
       for (int j = 0; j < 3; ++j)
@@ -273,18 +321,26 @@ std::string vtkMatrixTreeLocatorInternals::ExtractPrimitives(vtkDataSet* data)
       }
       if (TriangleIsFlat(p))
       {
-        std::ostringstream os;
-        os << "Cell " << c
-           << " is degenerate (zero area, exactly); no search structure was "
-              "built.";
-        return os.str();
+        continue;
       }
+      area = true;
       for (int j = 0; j < 3; ++j)
       {
         in.Global.insert(in.Global.end(), p[j], p[j] + 3);
       }
       in.PrimitiveCell.push_back(c);
     }
+    if (!area && in.SkippedCells++ == 0)
+    {
+      in.FirstSkippedCell = c;
+    }
+  }
+  if (triangulate && in.SkippedCells == numCells)
+  {
+    std::ostringstream os;
+    os << "Every cell (" << numCells << ") is degenerate (zero area, exactly): there is nothing "
+       << "to locate, and no search structure was built.";
+    return os.str();
   }
   return std::string();
 }

@@ -264,6 +264,14 @@ bool vtkMatrixTreeLocator::Build()
       vtkErrorMacro(<< problem);
       return false;
     }
+    if (in.SkippedCells > 0)
+    {
+      // Once per build: the queries that follow never return these cells.
+      vtkWarningMacro("Skipped " << in.SkippedCells << " of " << numCells << " cells: degenerate ("
+                                 << (in.N == 4 ? "zero volume" : "zero area")
+                                 << ", exactly; the first is cell " << in.FirstSkippedCell
+                                 << "). They are never returned.");
+    }
   }
 
   // The tree.
@@ -474,6 +482,11 @@ int vtkMatrixTreeLocator::GetLastBuildAllocations() const
   return this->Internals->Allocations;
 }
 
+vtkIdType vtkMatrixTreeLocator::GetNumberOfSkippedCells() const
+{
+  return this->Internals->SkippedCells;
+}
+
 vtkIdType vtkMatrixTreeLocator::GetNumberOfBuilds() const
 {
   return this->Internals->Builds;
@@ -543,6 +556,12 @@ void vtkMatrixTreeLocator::PrintSelf(ostream& os, vtkIndent indent)
   {
     os << indent << "Tree: (none)\n";
   }
+  os << indent << "Skipped Cells: " << in.SkippedCells;
+  if (in.SkippedCells > 0)
+  {
+    os << " (degenerate; the first is cell " << in.FirstSkippedCell << ")";
+  }
+  os << "\n";
   const auto last = in.GetLastBatch();
   os << indent << "Last Batch: " << last.Backend << ", certified in float " << last.CertifiedFloat
      << ", redone in double " << last.RedoneInDouble << ", decided exactly " << last.DecidedExactly

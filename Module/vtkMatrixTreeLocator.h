@@ -19,8 +19,10 @@
  *
  * Input: vtkPolyData of triangles, polygons and triangle strips (polygons and strips are
  * triangulated internally; answers name the original cell), or vtkUnstructuredGrid of
- * tetrahedra. Any other cell type, non-finite coordinates, degenerate cells or an empty data
- * set give an error naming the first offending cell or point, and no structure is built.
+ * tetrahedra. Degenerate cells (no volume or no area, exactly) are skipped with one warning and
+ * never returned (GetNumberOfSkippedCells). Any other cell type, non-finite coordinates, only
+ * degenerate cells or an empty data set give an error naming the first offending cell or point,
+ * and no structure is built.
  *
  * @warning Of vtkLocator's and vtkAbstractCellLocator's parameters, Tolerance (the tol2 of the
  * FindCell(x) form), Automatic and MaxLevel (MaxLevel bounds the height when Automatic is off),
@@ -261,6 +263,12 @@ public:
    * and the queries when it was stale). Queries on several threads that find the mesh modified
    * wait for one rebuild: this grows by one. */
   vtkIdType GetNumberOfBuilds() const;
+
+  /** Cells the last build left out because they are degenerate: tetrahedra of zero volume and
+   * triangles (or polygons, strips) of zero area, decided exactly. They are never returned; the
+   * build warns once with their number and the first one. A data set of degenerate cells only
+   * is an error. */
+  vtkIdType GetNumberOfSkippedCells() const;
 
   ///@{
   /** Figures of the last batch: queries decided by the fast (float) stage, by the double

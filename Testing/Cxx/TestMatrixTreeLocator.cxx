@@ -46,6 +46,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -1268,10 +1270,39 @@ TEST(MatrixTreeLocator, BadInputGetsAClearErrorAndNoCrash)
   const vtkIdType mid = flat->GetPoints()->InsertNextPoint(
     0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]));
   const vtkIdType degenerate[4] = { ids->GetId(0), ids->GetId(1), mid, ids->GetId(2) };
-  flat->InsertNextCell(VTK_TETRA, 4, degenerate);
+  const vtkIdType flatCell = flat->InsertNextCell(VTK_TETRA, 4, degenerate);
   locator->SetDataSet(flat);
+  // Skipped with one warning naming it; the rest of the mesh answers, and the flat cell is never
+  // returned, not even for its own points.
+  EXPECT_GE(locator->FindCell(x), 0);
+  EXPECT_EQ(0, errors->GetNumberOfErrors()) << errors->GetLastError();
+  EXPECT_EQ(1, errors->GetNumberOfWarnings());
+  EXPECT_NE(std::string::npos, errors->GetLastWarning().find("Skipped 1 of"))
+    << errors->GetLastWarning();
+  EXPECT_NE(std::string::npos,
+    errors->GetLastWarning().find("the first is cell " + std::to_string(flatCell)))
+    << errors->GetLastWarning();
+  EXPECT_EQ(1, locator->GetNumberOfSkippedCells());
+  for (vtkIdType p : { ids->GetId(0), ids->GetId(1), mid, ids->GetId(2) })
+  {
+    double y[3];
+    flat->GetPoint(p, y);
+    EXPECT_NE(flatCell, locator->FindCell(y));
+    EXPECT_GE(locator->FindCell(y), 0) << "its points lie in the closure of other cells";
+  }
+  std::ostringstream printed;
+  locator->PrintSelf(printed, vtkIndent());
+  EXPECT_NE(std::string::npos, printed.str().find("Skipped Cells: 1")) << printed.str();
+  EXPECT_EQ(1, errors->GetNumberOfWarnings()) << "one warning per build, not per query";
+  // Only degenerate cells: an error.
+  errors->Clear();
+  vtkNew<vtkUnstructuredGrid> allFlat;
+  allFlat->SetPoints(flat->GetPoints());
+  allFlat->InsertNextCell(VTK_TETRA, 4, degenerate);
+  locator->SetDataSet(allFlat);
   EXPECT_EQ(-1, locator->FindCell(x));
-  EXPECT_NE(std::string::npos, errors->GetLastError().find("degenerate")) << errors->GetLastError();
+  EXPECT_NE(std::string::npos, errors->GetLastError().find("Every cell (1) is degenerate"))
+    << errors->GetLastError();
 
   // Bad batch arrays.
   errors->Clear();
@@ -1294,6 +1325,98 @@ TEST(MatrixTreeLocator, BadInputGetsAClearErrorAndNoCrash)
   locator->FindCellsForPoints(query, out);
   EXPECT_GE(out->GetValue(0), 0);
   EXPECT_EQ(-1, out->GetValue(1));
+  EXPECT_EQ(1, errors->GetNumberOfWarnings());
+}
+
+//------------------------------------------------------------------------------
+TEST(MatrixTreeLocator, ARefusedMeshIsCheckedOnceUntilItChanges)
+{
+  // A mesh the locator refuses (a point id out of range): one error, then every query answers
+  // "not found" at once, without checking or logging again, until the mesh changes.
+  vtkNew<mt::test::ErrorRecorder> errors;
+  vtkNew<vtkMatrixTreeLocator> locator;
+  errors->Watch(locator);
+  auto mesh = mt::test::BadTetrahedralMeshes()[0].Data;
+  locator->SetDataSet(mesh);
+  double x[3] = { 0.25, 0.25, 0.25 };
+  vtkNew<vtkGenericCell> cell;
+  double pcoords[3], weights[4];
+  for (int q = 0; q < 2000; ++q)
+  {
+    ASSERT_EQ(-1, locator->FindCell(x, 0.0, cell, pcoords, weights));
+  }
+  vtkNew<vtkDoubleArray> points;
+  points->SetNumberOfComponents(3);
+  points->InsertNextTuple(x);
+  vtkNew<vtkIdTypeArray> cells;
+  locator->FindCellsForPoints(points, cells);
+  EXPECT_EQ(-1, cells->GetValue(0));
+  EXPECT_EQ(1, errors->GetNumberOfErrors());
+  EXPECT_EQ(1, locator->GetNumberOfBuilds());
+  // A change is looked at again (and refused again).
+  mesh->Modified();
+  EXPECT_EQ(-1, locator->FindCell(x));
+  EXPECT_EQ(2, errors->GetNumberOfErrors());
+  EXPECT_EQ(2, locator->GetNumberOfBuilds());
+}
+
+TEST(MatrixTreeLocator, DegenerateTrianglesAreSkippedAndNeverHit)
+{
+  // A sphere plus two flat triangles (three collinear points; a repeated point) in its middle
+  // and across its surface: skipped with one warning, never returned by rays or FindCell.
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetThetaResolution(24);
+  sphere->SetPhiResolution(12);
+  sphere->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
+  sphere->Update();
+  vtkNew<vtkPolyData> surface;
+  surface->DeepCopy(sphere->GetOutput());
+  surface->GetPointData()->Initialize(); // the added points have no normals
+  vtkPoints* points = surface->GetPoints();
+  const vtkIdType a = points->InsertNextPoint(-1, 0, 0), b = points->InsertNextPoint(0, 0, 0),
+                  c = points->InsertNextPoint(1, 0, 0);
+  const vtkIdType collinear[3] = { a, b, c };
+  const vtkIdType repeated[3] = { 0, 0, 1 };
+  const vtkIdType first = surface->InsertNextCell(VTK_TRIANGLE, 3, collinear);
+  const vtkIdType second = surface->InsertNextCell(VTK_TRIANGLE, 3, repeated);
+  vtkNew<mt::test::ErrorRecorder> errors;
+  vtkNew<vtkMatrixTreeLocator> locator;
+  errors->Watch(locator);
+  locator->SetDataSet(surface);
+  locator->BuildLocator();
+  EXPECT_EQ(0, errors->GetNumberOfErrors()) << errors->GetLastError();
+  EXPECT_EQ(1, errors->GetNumberOfWarnings());
+  EXPECT_NE(std::string::npos,
+    errors->GetLastWarning().find("Skipped 2 of " + std::to_string(surface->GetNumberOfCells())))
+    << errors->GetLastWarning();
+  EXPECT_EQ(2, locator->GetNumberOfSkippedCells());
+  // Rays along the flat triangle's line and through the sphere: they hit the sphere.
+  vtkNew<vtkDoubleArray> origins, directions;
+  origins->SetNumberOfComponents(3);
+  directions->SetNumberOfComponents(3);
+  for (int k = 0; k < 50; ++k)
+  {
+    origins->InsertNextTuple3(-3.0, 0.0, 0.0);
+    directions->InsertNextTuple3(1.0, 0.0, 0.02 * (k - 25) / 25.0);
+    origins->InsertNextTuple3(0.016 * (k - 25), 0.0, -3.0); // inside the silhouette
+    directions->InsertNextTuple3(0.0, 0.0, 1.0);
+  }
+  vtkNew<vtkIdTypeArray> hits;
+  vtkNew<vtkDoubleArray> t;
+  locator->IntersectRays(origins, directions, 10.0, hits, t);
+  for (vtkIdType r = 0; r < hits->GetNumberOfTuples(); ++r)
+  {
+    EXPECT_GE(hits->GetValue(r), 0);
+    EXPECT_NE(first, hits->GetValue(r));
+    EXPECT_NE(second, hits->GetValue(r));
+  }
+  double closest[3], dist2;
+  vtkIdType cellId;
+  int subId;
+  const double center[3] = { 0.0, 0.0, 0.0 };
+  locator->FindClosestPoint(center, closest, cellId, subId, dist2);
+  EXPECT_NE(first, cellId);
+  EXPECT_NE(second, cellId);
   EXPECT_EQ(1, errors->GetNumberOfWarnings());
 }
 

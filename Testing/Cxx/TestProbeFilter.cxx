@@ -29,6 +29,7 @@
 #include "vtkPolyData.h"
 #include "vtkProbeFilter.h"
 #include "vtkStaticCellLocator.h"
+#include "vtkStringOutputWindow.h"
 #include "vtkTrivialProducer.h"
 #include "vtkUnstructuredGrid.h"
 
@@ -556,6 +557,62 @@ TEST(ProbeFilter, LocationOnlyGivesCellIdsAndParametricCoordinates)
     }
   }
   EXPECT_GT(inside, 4000);
+}
+
+TEST(ProbeFilter, AFewDegenerateCellsWarnOnceAndTheRestAnswers)
+{
+  auto clean = Channel(20000);
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->DeepCopy(clean);
+  // Three flat tetrahedra (a repeated point; four coplanar points) appended to the mesh.
+  vtkIdType n;
+  const vtkIdType* pts;
+  grid->GetCellPoints(10, n, pts);
+  const vtkIdType repeated[4] = { pts[0], pts[0], pts[1], pts[2] };
+  const vtkIdType twice[4] = { pts[1], pts[2], pts[3], pts[3] };
+  grid->InsertNextCell(VTK_TETRA, 4, repeated);
+  grid->InsertNextCell(VTK_TETRA, 4, twice);
+  grid->InsertNextCell(VTK_TETRA, 4, repeated);
+  auto cloud = RandomCloud(clean, 20000, 11);
+  vtkNew<vtkStringOutputWindow> messages;
+  vtkSmartPointer<vtkOutputWindow> previous = vtkOutputWindow::GetInstance();
+  vtkOutputWindow::SetInstance(messages);
+  vtkNew<vtkMatrixTreeProbeFilter> probe;
+  probe->SetInputData(cloud);
+  probe->SetSourceData(grid);
+  probe->OutputCellIdsOn();
+  probe->Update();
+  cloud->Modified(); // a second update reuses the locator: no second warning
+  probe->Update();
+  vtkOutputWindow::SetInstance(previous);
+  const std::string text = messages->GetOutput();
+  std::size_t warnings = 0;
+  for (std::size_t at = text.find("Skipped 3 of"); at != std::string::npos;
+       at = text.find("Skipped 3 of", at + 1))
+  {
+    ++warnings;
+  }
+  EXPECT_EQ(1u, warnings) << text;
+  EXPECT_EQ(std::string::npos, text.find("ERROR")) << text;
+  EXPECT_EQ(0u, probe->GetErrorCode());
+  // The answers of the clean mesh, bit for bit: the flat cells are never returned.
+  vtkNew<vtkMatrixTreeProbeFilter> reference;
+  reference->SetInputData(cloud);
+  reference->SetSourceData(clean);
+  reference->OutputCellIdsOn();
+  reference->Update();
+  for (const char* name : { "vtkValidPointMask", "vtkCellId", "pressure", "velocity" })
+  {
+    vtkDataArray* a = probe->GetOutput()->GetPointData()->GetArray(name);
+    vtkDataArray* b = reference->GetOutput()->GetPointData()->GetArray(name);
+    ASSERT_TRUE(a && b) << name;
+    for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
+    {
+      ASSERT_EQ(a->GetComponent(i / a->GetNumberOfComponents(), i % a->GetNumberOfComponents()),
+        b->GetComponent(i / b->GetNumberOfComponents(), i % b->GetNumberOfComponents()))
+        << name << " " << i;
+    }
+  }
 }
 
 TEST(ProbeFilter, ReportsProgressAndClearErrors)
