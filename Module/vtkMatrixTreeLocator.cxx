@@ -24,6 +24,7 @@
 #include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkOutputWindow.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
 #include "vtkUnstructuredGrid.h"
@@ -31,6 +32,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 vtkStandardNewMacro(vtkMatrixTreeLocator);
 
@@ -91,6 +93,15 @@ const char* vtkMatrixTreeLocator::GetBackendAsString(int backend)
 {
   static const char* names[] = { "auto", "opencl", "host" };
   return backend >= AUTO && backend <= HOST ? names[backend] : "?";
+}
+
+vtkObjectBase* vtkMatrixTreeLocator::NewInstanceInternal() const
+{
+  auto* self = const_cast<vtkMatrixTreeLocator*>(this); // VTK's getters are not const
+  vtkMatrixTreeLocator* copy = vtkMatrixTreeLocator::New();
+  copy->CopySettings(self);
+  copy->SetDebug(self->GetDebug());
+  return copy;
 }
 
 void vtkMatrixTreeLocator::CopySettings(vtkMatrixTreeLocator* other)
@@ -368,6 +379,18 @@ bool vtkMatrixTreeLocator::Build()
   in.BuiltSettings = this->StructureSettings();
   in.BuildSeconds = std::chrono::duration<double>(Clock::now() - start).count();
   this->BuildTime.Modified();
+  if (this->Debug)
+  {
+    // In every build type (vtkDebugMacro is compiled out of release builds): with Debug on, a
+    // locator says what it built, also a clone that VTK made of a prototype.
+    std::ostringstream os;
+    os << this->GetClassName() << " (" << static_cast<void*>(this) << "): Built a "
+       << this->GetTreeTypeAsString() << " (precision " << this->GetPrecisionAsString()
+       << ", backend " << this->GetBackendAsString() << ", leaf budget " << this->LeafBudget
+       << ", max height " << this->MaxHeight << ") over " << primitives << " primitives of "
+       << numCells << " cells in " << in.BuildSeconds << " s: " << in.Tree.Describe() << "\n";
+    vtkOutputWindowDisplayDebugText(os.str().c_str());
+  }
 
   return true;
 }

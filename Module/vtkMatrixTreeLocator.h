@@ -57,7 +57,8 @@ class VTKMATRIXTREECORE_EXPORT vtkMatrixTreeLocator : public vtkAbstractCellLoca
 {
 public:
   static vtkMatrixTreeLocator* New();
-  vtkTypeMacro(vtkMatrixTreeLocator, vtkAbstractCellLocator);
+  // NewInstance copies the settings (NewInstanceInternal, below): not vtkTypeMacro's plain New().
+  vtkAbstractTypeMacro(vtkMatrixTreeLocator, vtkAbstractCellLocator);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum TreeTypes
@@ -157,6 +158,12 @@ public:
    * how the filters and mappers that build locators of their own take a prototype's settings.
    * A setting that is already equal is not set again, so a built structure stays. */
   void CopySettings(vtkMatrixTreeLocator* other);
+
+  /* Prototypes. VTK's filters clone a locator prototype with NewInstance() (vtkProbeFilter's
+   * SetCellLocatorPrototype, vtkCellLocatorInterpolatedVelocityField's, vtkCellLocatorStrategy
+   * copies): NewInstance() of a vtkMatrixTreeLocator is a new locator with this one's settings
+   * (CopySettings, and the Debug flag), with no data set and no structure, so the settings set
+   * on a prototype reach the locator VTK builds. New() gives the defaults, as always. */
 
   using vtkAbstractCellLocator::FindCell;
   using vtkAbstractCellLocator::FindClosestPoint;
@@ -298,6 +305,7 @@ public:
 
 protected:
   vtkMatrixTreeLocator();
+  vtkObjectBase* NewInstanceInternal() const override;
   ~vtkMatrixTreeLocator() override;
 
   int TreeType = OCTREE;

@@ -110,7 +110,7 @@ matrixtree_add_gtest(TestChildProcessRead
   SOURCES Cxx/TestChildProcessRead.cxx
   LIBRARIES mtCliSupport VTK::ParallelCore)
 matrixtree_add_gtest(TestProbeFilter SOURCES Cxx/TestProbeFilter.cxx
-  LIBRARIES VTK::FiltersCore VTK::FiltersGeneral TIMEOUT 1200)
+  LIBRARIES VTK::FiltersCore VTK::FiltersGeneral VTK::FiltersFlowPaths TIMEOUT 1200)
 matrixtree_add_gtest(TestRenderingHarness
   SOURCES Cxx/TestRenderingHarness.cxx
   LIBRARIES mtImageComparison MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::FiltersGeometry

@@ -6,6 +6,7 @@
 #include "mtTestSupport.h"
 
 #include "vtkCallbackCommand.h"
+#include "vtkCellLocatorInterpolatedVelocityField.h"
 #include "vtkCellData.h"
 #include "vtkCharArray.h"
 #include "vtkCommand.h"
@@ -29,6 +30,7 @@
 #include "vtkPolyData.h"
 #include "vtkProbeFilter.h"
 #include "vtkStaticCellLocator.h"
+#include "vtkStreamTracer.h"
 #include "vtkStringOutputWindow.h"
 #include "vtkTrivialProducer.h"
 #include "vtkUnstructuredGrid.h"
@@ -613,6 +615,79 @@ TEST(ProbeFilter, AFewDegenerateCellsWarnOnceAndTheRestAnswers)
         << name << " " << i;
     }
   }
+}
+
+// The debug lines of the builds of every vtkMatrixTreeLocator while `run` runs (a clone of a
+// prototype with Debug on says what it was built with).
+template <typename Run>
+std::string BuildMessages(Run run)
+{
+  vtkNew<vtkStringOutputWindow> messages;
+  vtkSmartPointer<vtkOutputWindow> previous = vtkOutputWindow::GetInstance();
+  vtkOutputWindow::SetInstance(messages);
+  run();
+  vtkOutputWindow::SetInstance(previous);
+  return messages->GetOutput();
+}
+
+TEST(LocatorPrototype, SettingsReachTheLocatorsThatVTKFiltersClone)
+{
+  auto grid = Channel(5000);
+  auto cloud = RandomCloud(grid, 500, 3);
+  vtkNew<vtkMatrixTreeLocator> prototype;
+  prototype->SetTreeType(vtkMatrixTreeLocator::KD_TREE);
+  prototype->SetPrecision(vtkMatrixTreeLocator::FLOAT64);
+  prototype->SetBackend(vtkMatrixTreeLocator::HOST);
+  prototype->SetLeafBudget(7);
+  prototype->SetMaxHeight(9);
+  prototype->DebugOn();
+  const std::string built = "Built a kd-tree (precision float64, backend host, leaf budget 7, "
+                            "max height 9)";
+
+  // NewInstance: the settings, no data set, no structure.
+  vtkSmartPointer<vtkAbstractCellLocator> clone =
+    vtkSmartPointer<vtkAbstractCellLocator>::Take(prototype->NewInstance());
+  auto* copy = vtkMatrixTreeLocator::SafeDownCast(clone);
+  ASSERT_TRUE(copy);
+  EXPECT_EQ(vtkMatrixTreeLocator::KD_TREE, copy->GetTreeType());
+  EXPECT_EQ(vtkMatrixTreeLocator::FLOAT64, copy->GetPrecision());
+  EXPECT_EQ(vtkMatrixTreeLocator::HOST, copy->GetBackend());
+  EXPECT_EQ(7, copy->GetLeafBudget());
+  EXPECT_EQ(9, copy->GetMaxHeight());
+  EXPECT_EQ(nullptr, copy->GetDataSet());
+  EXPECT_EQ(0, copy->GetNumberOfNodes());
+  // New() still gives the defaults.
+  vtkNew<vtkMatrixTreeLocator> fresh;
+  EXPECT_EQ(vtkMatrixTreeLocator::OCTREE, fresh->GetTreeType());
+
+  // vtkProbeFilter clones the prototype: the clone it builds has the prototype's settings.
+  vtkNew<vtkProbeFilter> probe;
+  probe->SetInputData(cloud);
+  probe->SetSourceData(grid);
+  probe->SetCellLocatorPrototype(prototype);
+  const std::string probed = BuildMessages([&] { probe->Update(); });
+  EXPECT_NE(std::string::npos, probed.find(built)) << probed;
+  EXPECT_EQ(0, prototype->GetNumberOfBuilds()) << "the prototype itself is not built";
+  EXPECT_GT(probe->GetValidPoints()->GetNumberOfTuples(), 300);
+
+  // vtkStreamTracer through vtkCellLocatorInterpolatedVelocityField: the same.
+  vtkNew<vtkCellLocatorInterpolatedVelocityField> field;
+  field->SetCellLocatorPrototype(prototype);
+  vtkNew<vtkStreamTracer> tracer;
+  tracer->SetInputData(grid);
+  vtkNew<vtkPolyData> seeds;
+  vtkNew<vtkPoints> seedPoints;
+  seedPoints->InsertNextPoint(1.0, 4.0, 2.0);
+  seedPoints->InsertNextPoint(1.0, 3.0, 2.0);
+  seeds->SetPoints(seedPoints);
+  tracer->SetSourceData(seeds);
+  tracer->SetInterpolatorPrototype(field);
+  tracer->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "velocity");
+  tracer->SetMaximumPropagation(10.0);
+  tracer->SetIntegrationDirectionToForward();
+  const std::string traced = BuildMessages([&] { tracer->Update(); });
+  EXPECT_NE(std::string::npos, traced.find(built)) << traced;
+  EXPECT_GT(tracer->GetOutput()->GetNumberOfPoints(), 10);
 }
 
 TEST(ProbeFilter, ReportsProgressAndClearErrors)
