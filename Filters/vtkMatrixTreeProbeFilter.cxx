@@ -8,6 +8,7 @@
 #include "vtkDataObjectTreeIterator.h"
 #include "vtkDoubleArray.h"
 #include "vtkErrorCode.h"
+#include "vtkHexahedron.h"
 #include "vtkIdTypeArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -17,9 +18,12 @@
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
+#include "vtkPyramid.h"
 #include "vtkSMPTools.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnstructuredGrid.h"
+#include "vtkVoxel.h"
+#include "vtkWedge.h"
 
 #include <algorithm>
 #include <chrono>
@@ -37,13 +41,42 @@ double Since(Clock::time_point start)
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Where each probe point landed: the block, the cell, and the four barycentric weights.
+// Where each probe point landed: the block, the cell, its parametric coordinates, and the
+// interpolation weights of the cell's points (4 of a tetrahedron, up to 8 of a hexahedron).
 struct Hit
 {
   int Block = -1;
   vtkIdType Cell = -1;
-  double W[4] = { 0, 0, 0, 0 };
+  double R[3] = { 0, 0, 0 };
+  double W[8] = { 0, 0, 0, 0, 0, 0, 0, 0 };
 };
+
+// The interpolation weights of a linear cell at parametric coordinates r (VTK's functions).
+void InterpolationWeights(int type, const double r[3], double* w)
+{
+  double pcoords[3] = { r[0], r[1], r[2] };
+  switch (type)
+  {
+    case VTK_PYRAMID:
+      vtkPyramid::InterpolationFunctions(pcoords, w);
+      break;
+    case VTK_WEDGE:
+      vtkWedge::InterpolationFunctions(pcoords, w);
+      break;
+    case VTK_HEXAHEDRON:
+      vtkHexahedron::InterpolationFunctions(pcoords, w);
+      break;
+    case VTK_VOXEL:
+      vtkVoxel::InterpolationFunctions(pcoords, w);
+      break;
+    default: // vtkTetra's
+      w[0] = 1.0 - r[0] - r[1] - r[2];
+      w[1] = r[0];
+      w[2] = r[1];
+      w[3] = r[2];
+      break;
+  }
+}
 
 // out[i] = sum_k w_k src[cell point k] for the points that landed in `block` (zeros
 // elsewhere are left as they are: the output starts at zero). `get(point, component)` reads the
@@ -69,7 +102,7 @@ void InterpolateWith(Get get, Set set, int components, bool integral, const std:
         for (int c = 0; c < components; ++c)
         {
           double v = 0.0;
-          for (int k = 0; k < 4; ++k)
+          for (vtkIdType k = 0; k < n; ++k)
           {
             v += h.W[k] * get(pts[k], c);
           }
@@ -427,11 +460,8 @@ int vtkMatrixTreeProbeFilter::RequestData(
       const double* r = pcoords->GetPointer(3 * static_cast<vtkIdType>(q));
       h.Block = static_cast<int>(b);
       h.Cell = cell;
-      // vtkTetra's interpolation functions.
-      h.W[0] = 1.0 - r[0] - r[1] - r[2];
-      h.W[1] = r[0];
-      h.W[2] = r[1];
-      h.W[3] = r[2];
+      std::copy(r, r + 3, h.R);
+      InterpolationWeights(blocks[b]->GetCellType(cell), r, h.W);
     }
     pending.swap(still);
     if (this->GetAbortExecute())
@@ -549,7 +579,7 @@ int vtkMatrixTreeProbeFilter::RequestData(
     parametric->SetNumberOfTuples(n);
     for (vtkIdType i = 0; i < n; ++i)
     {
-      parametric->SetTypedTuple(i, hits[i].W + 1); // (r, s, t) as located
+      parametric->SetTypedTuple(i, hits[i].R); // (r, s, t) as located
     }
     outPD->AddArray(parametric);
   }

@@ -446,8 +446,8 @@ std::string ReadGlobalIds(
   return {};
 }
 
-// Why the piece cannot be probed, or nothing. Until the locator takes mixed cells, anything but
-// linear tetrahedra is named here, with its ids, rather than as a failed build on one rank.
+// Why the piece cannot be probed, or nothing: every point id in range (the cell types are the
+// locator's to judge, at its build).
 std::string CheckCells(vtkUnstructuredGrid* piece, const std::vector<long long>& globalIds)
 {
   const vtkIdType points = piece->GetNumberOfPoints();
@@ -464,12 +464,6 @@ std::string CheckCells(vtkUnstructuredGrid* piece, const std::vector<long long>&
           ") of its piece names point " + std::to_string(ids[k]) + ", and the piece has " +
           std::to_string(points) + " points";
       }
-    }
-    if (piece->GetCellType(c) != VTK_TETRA)
-    {
-      return "cell " + std::to_string(c) + " (global id " + std::to_string(globalIds[c]) +
-        ") of its piece is not a linear tetrahedron (VTK cell type " +
-        std::to_string(piece->GetCellType(c)) + "); the matrix tree takes VTK_TETRA cells only";
     }
   }
   return {};

@@ -5,7 +5,7 @@
  *          hold them, and the answers come back in the input's order.
  *
  * Input (port 0, on every rank): the points to probe, any number on any rank (none is fine).
- * Source (port 1, on every rank): this rank's piece, a vtkUnstructuredGrid of linear tetrahedra
+ * Source (port 1, on every rank): this rank's piece, a vtkUnstructuredGrid of linear volume cells (tetrahedra, pyramids, wedges, hexahedra, voxels)
  * (an empty piece is fine), whose cells carry a global cell id: the cell data's global ids
  * (vtkDataSetAttributes::GetGlobalIds, as vtkGenerateGlobalIds or vtkPDistributedDataFilter
  * give), or the integer array named by GlobalCellIdArrayName. On one rank the local ids serve.

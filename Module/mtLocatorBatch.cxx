@@ -8,14 +8,17 @@
 #include "mtLocateSource.h"
 #include "mtLocatorLadder.h"
 
+#include "vtkCellType.h"
 #include "vtkDataArray.h"
 #include "vtkDataSet.h"
 #include "vtkDoubleArray.h"
+#include "vtkGenericCell.h"
 #include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
 #include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkNew.h"
 #include "vtkObject.h"
+#include "vtkSMPThreadLocalObject.h"
 #include "vtkSMPTools.h"
 
 #include <algorithm>
@@ -646,17 +649,30 @@ void mt::locator::FindCellsForPoints(vtkObject* self, vtkMatrixTreeLocatorIntern
   PointQuery q(in, sorted.data(), local.data(), result.data(), device);
   RunLadder(q, n, plan, counts);
 
-  // Cell ids, and parametric coordinates (Eigen, in double, in the cell's own point order).
+  // Cell ids, and parametric coordinates: of a tetrahedron by Eigen, in double, in the cell's
+  // own point order; of another cell (split into tetrahedra for the search) by its own
+  // EvaluatePosition.
+  vtkSMPThreadLocalObject<vtkGenericCell> cells;
   vtkSMPTools::For(0, n,
     [&](vtkIdType b, vtkIdType e)
     {
       vtkNew<vtkIdList> ids;
+      vtkGenericCell* generic = cells.Local();
       for (vtkIdType i = b; i < e; ++i)
       {
         const mt_i32 primitive = result[i];
         const vtkIdType cell = primitive >= 0 ? in.PrimitiveCell[primitive] : -1;
         cellIds->SetValue(order[i], cell);
-        if (pcoords && cell >= 0)
+        if (pcoords && cell >= 0 && data->GetCellType(cell) != VTK_TETRA)
+        {
+          data->GetCell(cell, generic);
+          double x[3] = { sorted[3 * i], sorted[3 * i + 1], sorted[3 * i + 2] };
+          double closest[3], r[3], dist2, weights[VTK_CELL_SIZE];
+          int subId;
+          generic->EvaluatePosition(x, closest, subId, r, dist2, weights);
+          pcoords->SetTypedTuple(order[i], r);
+        }
+        else if (pcoords && cell >= 0)
         {
           data->GetCellPoints(cell, ids);
           double p[4][3];

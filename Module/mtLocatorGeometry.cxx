@@ -26,24 +26,113 @@ namespace
 using Vec3 = mt::locator::Vec3;
 using mt::locator::MortonCode;
 
-// The four points of tetrahedron c (mtCheckMesh has checked its ids).
-void TetrahedronPoints(
-  vtkCellArray* cells, vtkPoints* points, vtkIdType c, vtkIdList* ids, double p[4][3])
+// Linear volume cells as tetrahedra, conforming: a quadrilateral face is split along the diagonal
+// through its vertex of smallest point id, so the two cells sharing it split it alike. The cell
+// is the cone from its vertex m of smallest point id over its faces that do not hold m (each
+// convex cell is star-shaped from a vertex); the faces that do hold m are then split through m,
+// as the rule says. Tetrahedra stay as they are. Counts: pyramid 2, wedge 3, hexahedron and
+// voxel 6.
+int TetrahedraPerCell(int type)
 {
-  cells->GetCellAtId(c, ids);
-  for (int k = 0; k < 4; ++k)
+  switch (type)
   {
-    points->GetPoint(ids->GetId(k), p[k]);
+    case VTK_TETRA:
+      return 1;
+    case VTK_PYRAMID:
+      return 2;
+    case VTK_WEDGE:
+      return 3;
+    case VTK_HEXAHEDRON:
+    case VTK_VOXEL:
+      return 6;
+    default:
+      return 0;
   }
 }
 
-// Why cell c of a tetrahedral mesh cannot be used (it is not a tetrahedron).
-std::string DescribeNonTetrahedron(vtkUnstructuredGrid* grid, vtkIdType c)
+// The faces of a cell type in its local point numbering (VTK's), -1 ending a triangle; 0 faces
+// for a tetrahedron (no split).
+int CellFaces(int type, const int (*&faces)[4])
+{
+  static const int pyramid[5][4] = { { 0, 3, 2, 1 }, { 0, 1, 4, -1 }, { 1, 2, 4, -1 },
+    { 2, 3, 4, -1 }, { 3, 0, 4, -1 } };
+  static const int wedge[5][4] = { { 0, 1, 2, -1 }, { 3, 5, 4, -1 }, { 0, 3, 4, 1 }, { 1, 4, 5, 2 },
+    { 2, 5, 3, 0 } };
+  static const int hexahedron[6][4] = { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4 },
+    { 3, 7, 6, 2 }, { 0, 3, 2, 1 }, { 4, 5, 6, 7 } };
+  static const int voxel[6][4] = { { 0, 4, 6, 2 }, { 1, 3, 7, 5 }, { 0, 1, 5, 4 }, { 2, 6, 7, 3 },
+    { 0, 2, 3, 1 }, { 4, 5, 7, 6 } };
+  switch (type)
+  {
+    case VTK_PYRAMID:
+      faces = pyramid;
+      return 5;
+    case VTK_WEDGE:
+      faces = wedge;
+      return 5;
+    case VTK_HEXAHEDRON:
+      faces = hexahedron;
+      return 6;
+    case VTK_VOXEL:
+      faces = voxel;
+      return 6;
+    default:
+      return 0;
+  }
+}
+
+// The point ids of the tetrahedra of a cell (TetrahedraPerCell(type) of them, 4 ids each).
+void SplitCell(int type, const vtkIdType* ids, vtkIdType* tets)
+{
+  const int(*faces)[4] = nullptr;
+  const int numFaces = CellFaces(type, faces);
+  if (numFaces == 0)
+  {
+    std::copy(ids, ids + 4, tets);
+    return;
+  }
+  const int points = type == VTK_PYRAMID ? 5 : (type == VTK_WEDGE ? 6 : 8);
+  int m = 0;
+  for (int k = 1; k < points; ++k)
+  {
+    m = ids[k] < ids[m] ? k : m;
+  }
+  int at = 0;
+  for (int f = 0; f < numFaces; ++f)
+  {
+    const int* face = faces[f];
+    const int corners = face[3] < 0 ? 3 : 4;
+    if (std::find(face, face + corners, m) != face + corners)
+    {
+      continue;
+    }
+    if (corners == 3)
+    {
+      const vtkIdType t[4] = { ids[m], ids[face[0]], ids[face[1]], ids[face[2]] };
+      std::copy(t, t + 4, tets + 4 * at++);
+      continue;
+    }
+    int k = 0; // the face's corner of smallest id: the diagonal goes through it
+    for (int j = 1; j < 4; ++j)
+    {
+      k = ids[face[j]] < ids[face[k]] ? j : k;
+    }
+    const vtkIdType a = ids[face[k]], b = ids[face[(k + 1) % 4]], c = ids[face[(k + 2) % 4]],
+                    d = ids[face[(k + 3) % 4]];
+    const vtkIdType t0[4] = { ids[m], a, b, c }, t1[4] = { ids[m], a, c, d };
+    std::copy(t0, t0 + 4, tets + 4 * at++);
+    std::copy(t1, t1 + 4, tets + 4 * at++);
+  }
+}
+
+// Why cell c of a volume mesh cannot be used (a volume cell the locator does not split).
+std::string DescribeUnsupportedCell(vtkUnstructuredGrid* grid, vtkIdType c)
 {
   std::ostringstream os;
   const int type = grid->GetCellType(c);
   os << "Cell " << c << " is a " << vtkCellTypes::GetClassNameFromTypeId(type) << " (type " << type
-     << "); a vtkUnstructuredGrid must hold tetrahedra only.";
+     << "); a vtkUnstructuredGrid must hold linear tetrahedra, pyramids, wedges, hexahedra or "
+        "voxels (cells of lower dimension are ignored).";
   return os.str();
 }
 
@@ -88,16 +177,16 @@ bool TriangleIsFlat(const double p[3][3])
   return true;
 }
 
-// Extraction of a tetrahedral mesh (mtCheckMesh has passed it), in parallel: every cell
-// checked (a tetrahedron; a flat one, of no volume exactly, is skipped and counted), its points
-// stored positively oriented, the tetrahedra in Morton order of their centroids (a leaf's
-// tetrahedra then lie close together in memory, and the build reads them in order) while
-// leaves keep listing them in cell order (LeafRank), which is the tie order. Returns an empty
-// string, or what is wrong with the first offending cell.
+// Extraction of a volume mesh (mtCheckMesh has passed it), in parallel: every linear volume
+// cell as its tetrahedra (SplitCell), each stored positively oriented; a flat tetrahedron (no
+// volume, exactly) is left out, and a cell all of whose tetrahedra are flat is skipped and
+// counted. Cells of lower dimension (vertices, lines, polygons) are ignored and counted. The
+// tetrahedra lie in Morton order of their centroids (a leaf's tetrahedra then lie close together
+// in memory, and the build reads them in order) while leaves list them in cell order (LeafRank,
+// the tie order). Returns an empty string, or what is wrong with the first offending cell.
 std::string ExtractTetrahedra(vtkMatrixTreeLocatorInternals& in, vtkUnstructuredGrid* grid)
 {
   const vtkIdType numCells = grid->GetNumberOfCells();
-  vtkCellArray* cells = grid->GetCells();
   vtkPoints* points = grid->GetPoints();
   double bounds[6];
   points->GetBounds(bounds);
@@ -107,82 +196,135 @@ std::string ExtractTetrahedra(vtkMatrixTreeLocatorInternals& in, vtkUnstructured
     scale = std::max(scale, bounds[2 * a + 1] - bounds[2 * a]);
   }
   scale = scale > 0.0 ? 1.0 / scale : 0.0;
-  // Per cell: its Morton code, and its orientation (0: rejected).
-  std::vector<std::uint64_t>& codes = in.Fit(in.Scratch.Codes, numCells);
-  std::vector<std::uint32_t>& order = in.Fit(in.Scratch.Order, numCells);
-  std::vector<signed char>& orientation = in.Fit(in.Scratch.Flags, numCells);
-  vtkSMPThreadLocalObject<vtkIdList> lists;
+  // The cells' first tetrahedra (an exclusive scan of their counts), and the cells ignored.
+  std::vector<vtkIdType>& first = in.Fit(in.Scratch.FirstTetrahedron, numCells + 1);
+  first[0] = 0;
+  in.IgnoredCells = 0;
+  int dimension[256]; // of the cell types met, -1 before (VTK 9.1's vtkCellTypes has no table)
+  std::fill(dimension, dimension + 256, -1);
+  for (vtkIdType c = 0; c < numCells; ++c)
+  {
+    const int type = grid->GetCellType(c);
+    const int count = TetrahedraPerCell(type);
+    if (count == 0)
+    {
+      if (dimension[type & 255] < 0)
+      {
+        vtkCell* cell = vtkGenericCell::InstantiateCell(type);
+        dimension[type & 255] = cell ? cell->GetCellDimension() : 3;
+        if (cell)
+        {
+          cell->Delete();
+        }
+      }
+      if (dimension[type & 255] == 3)
+      {
+        return DescribeUnsupportedCell(grid, c);
+      }
+      ++in.IgnoredCells;
+    }
+    first[c + 1] = first[c] + count;
+  }
+  const vtkIdType total = first[numCells];
+  // Per tetrahedron: its point ids, Morton code, and orientation (0: flat).
+  std::vector<vtkIdType>& tetIds = in.Fit(in.Scratch.TetrahedronIds, 4 * total);
+  std::vector<std::uint64_t>& codes = in.Fit(in.Scratch.Codes, total);
+  std::vector<std::uint32_t>& order = in.Fit(in.Scratch.Order, total);
+  std::vector<signed char>& orientation = in.Fit(in.Scratch.Flags, total);
   vtkSMPTools::For(0, numCells,
     [&](vtkIdType begin, vtkIdType end)
     {
-      vtkIdList* ids = lists.Local();
       for (vtkIdType c = begin; c < end; ++c)
       {
-        double p[4][3];
-        orientation[c] = 0;
-        codes[c] = 0;
-        order[c] = static_cast<std::uint32_t>(c);
-        if (grid->GetCellType(c) != VTK_TETRA)
+        if (first[c + 1] == first[c])
         {
           continue;
         }
-        TetrahedronPoints(cells, points, c, ids, p);
-        orientation[c] = static_cast<signed char>(mtTetrahedronOrientation(p[0], p[1], p[2], p[3]));
-        double f[3];
-        for (int a = 0; a < 3; ++a)
+        vtkIdType n;
+        const vtkIdType* ids;
+        grid->GetCellPoints(c, n, ids);
+        SplitCell(grid->GetCellType(c), ids, &tetIds[4 * first[c]]);
+        for (vtkIdType t = first[c]; t < first[c + 1]; ++t)
         {
-          f[a] = (0.25 * (p[0][a] + p[1][a] + p[2][a] + p[3][a]) - bounds[2 * a]) * scale;
+          double p[4][3];
+          for (int k = 0; k < 4; ++k)
+          {
+            points->GetPoint(tetIds[4 * t + k], p[k]);
+          }
+          orientation[t] =
+            static_cast<signed char>(mtTetrahedronOrientation(p[0], p[1], p[2], p[3]));
+          double f[3];
+          for (int a = 0; a < 3; ++a)
+          {
+            f[a] = (0.25 * (p[0][a] + p[1][a] + p[2][a] + p[3][a]) - bounds[2 * a]) * scale;
+          }
+          codes[t] = MortonCode(f);
         }
-        codes[c] = MortonCode(f);
       }
     });
-  // Orientation 0: not a tetrahedron (an error), or flat (skipped; flag 2 for CountSkipped).
+  // Cells with volume but no tetrahedron of volume are degenerate (flag 2 for CountSkipped).
   std::vector<signed char>& skip = in.Fit(in.Scratch.Skip, numCells);
   for (vtkIdType c = 0; c < numCells; ++c)
   {
-    if (orientation[c] == 0 && grid->GetCellType(c) != VTK_TETRA)
+    bool volume = first[c + 1] == first[c]; // ignored cells are not counted as degenerate
+    for (vtkIdType t = first[c]; t < first[c + 1] && !volume; ++t)
     {
-      return DescribeNonTetrahedron(grid, c);
+      volume = orientation[t] != 0;
     }
-    skip[c] = orientation[c] == 0 ? 2 : 0;
+    skip[c] = volume ? 0 : 2;
   }
   const std::string none = CountSkipped(in, skip, numCells, "zero volume");
   if (!none.empty())
   {
     return none;
   }
-  // The kept cells only, in cell order, then sorted by Morton code.
+  if (in.SkippedCells + in.IgnoredCells == numCells)
+  {
+    return "The unstructured grid has no volume cells (" + std::to_string(in.IgnoredCells) +
+      " cells of lower dimension, " + std::to_string(in.SkippedCells) +
+      " degenerate): there is nothing to locate, and no search structure was built.";
+  }
+  // The tetrahedra kept, ranked in cell order (their place in leaf order), then sorted by code.
+  std::vector<std::uint32_t>& rankOf = in.Fit(in.Scratch.Values, total);
+  std::vector<vtkIdType>& cellOf = in.Fit(in.Scratch.CellOf, total);
   vtkIdType kept = 0;
   for (vtkIdType c = 0; c < numCells; ++c)
   {
-    if (!skip[c])
+    for (vtkIdType t = first[c]; t < first[c + 1]; ++t)
     {
-      codes[kept] = codes[c];
-      order[kept++] = static_cast<std::uint32_t>(c);
+      cellOf[t] = c;
+      if (orientation[t] != 0)
+      {
+        rankOf[t] = static_cast<std::uint32_t>(kept);
+        codes[kept] = codes[t];
+        order[kept++] = static_cast<std::uint32_t>(t);
+      }
     }
   }
+  std::vector<std::uint32_t>& sortValues = in.Fit(in.Scratch.SortValues, kept);
   mtHostRadixSort(codes.data(), order.data(), in.Fit(in.Scratch.Keys, kept).data(),
-    in.Fit(in.Scratch.Values, kept).data(), static_cast<std::size_t>(kept), 30);
-  // The tetrahedra in that order, each ranked by its cell in leaf order.
+    sortValues.data(), static_cast<std::size_t>(kept), 30);
   in.Fit(in.Global, 12 * static_cast<std::size_t>(kept));
   in.Fit(in.PrimitiveCell, kept);
   in.Fit(in.LeafRank, kept);
   vtkSMPTools::For(0, kept,
     [&](vtkIdType begin, vtkIdType end)
     {
-      vtkIdList* ids = lists.Local();
       for (vtkIdType m = begin; m < end; ++m)
       {
-        const vtkIdType c = order[m];
+        const vtkIdType t = order[m];
         double p[4][3];
-        TetrahedronPoints(cells, points, c, ids, p);
-        if (orientation[c] < 0)
+        for (int k = 0; k < 4; ++k)
+        {
+          points->GetPoint(tetIds[4 * t + k], p[k]);
+        }
+        if (orientation[t] < 0)
         {
           std::swap(p[0], p[1]); // every tetrahedron positively oriented
         }
         std::copy(&p[0][0], &p[0][0] + 12, in.Global.data() + 12 * m);
-        in.PrimitiveCell[m] = c;
-        in.LeafRank[m] = static_cast<mt_u32>(c);
+        in.PrimitiveCell[m] = cellOf[t];
+        in.LeafRank[m] = rankOf[t];
       }
     });
   return std::string();
@@ -246,6 +388,7 @@ bool ExtractTriangles(vtkMatrixTreeLocatorInternals& in, vtkPolyData* surface, s
 std::string vtkMatrixTreeLocatorInternals::ExtractPrimitives(vtkDataSet* data)
 {
   auto& in = *this;
+  in.IgnoredCells = 0;
   vtkPolyData* surface = vtkPolyData::SafeDownCast(data);
   vtkUnstructuredGrid* volume = vtkUnstructuredGrid::SafeDownCast(data);
   const vtkIdType numCells = data->GetNumberOfCells();

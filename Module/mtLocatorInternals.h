@@ -121,12 +121,18 @@ struct vtkMatrixTreeLocatorInternals
     std::vector<std::uint32_t> Order, Values;
     std::vector<signed char> Flags; // per cell: orientation, or what is wrong with it
     std::vector<signed char> Skip;  // per cell: 2 where it is left out (degenerate)
+    // Volume meshes: each cell's first tetrahedron, the tetrahedra's point ids and cells, and
+    // the sort's working values.
+    std::vector<vtkIdType> FirstTetrahedron, TetrahedronIds, CellOf;
+    std::vector<std::uint32_t> SortValues;
   } Scratch;
   int Allocations = 0; // arrays (of this object and the builder) that grew in the last build
   // Cells with no volume (tetrahedra) or no area (triangles), exactly: left out of the tree, so
   // never returned. Their number and the first one, of the last build.
   vtkIdType SkippedCells = 0;
   vtkIdType FirstSkippedCell = -1;
+  // Cells of a volume mesh with no volume by type (vertices, lines, polygons): ignored.
+  vtkIdType IgnoredCells = 0;
 
   // Resizes a kept array, counting the times it must grow (rebuilds of a deforming mesh reuse
   // every array: see GetLastBuildAllocations).

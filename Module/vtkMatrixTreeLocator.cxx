@@ -275,6 +275,12 @@ bool vtkMatrixTreeLocator::Build()
       vtkErrorMacro(<< problem);
       return false;
     }
+    if (in.IgnoredCells > 0)
+    {
+      vtkWarningMacro("Ignored " << in.IgnoredCells << " of " << numCells
+                                 << " cells: they have no volume by type (vertices, lines, "
+                                    "polygons in a volume mesh). They are never returned.");
+    }
     if (in.SkippedCells > 0)
     {
       // Once per build: the queries that follow never return these cells.

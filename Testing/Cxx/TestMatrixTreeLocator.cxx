@@ -1238,7 +1238,7 @@ TEST(MatrixTreeLocator, BadInputGetsAClearErrorAndNoCrash)
     EXPECT_NE(std::string::npos, errors->GetLastError().find("Point 7")) << errors->GetLastError();
   }
 
-  // Unsupported cells: a vtkImageData, and a hexahedron in an unstructured grid.
+  // Unsupported cells: a vtkImageData, and a quadratic tetrahedron in an unstructured grid.
   errors->Clear();
   vtkNew<vtkImageData> image;
   image->SetDimensions(3, 3, 3);
@@ -1249,11 +1249,11 @@ TEST(MatrixTreeLocator, BadInputGetsAClearErrorAndNoCrash)
 
   errors->Clear();
   auto mixed = TetScene(vtkMatrixTreeTetSceneSource::UNIT_CUBE, 200);
-  const vtkIdType hex[8] = { 0, 1, 2, 3, 4, 5, 6, 7 };
-  mixed->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
+  const vtkIdType quadratic[10] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9 };
+  mixed->InsertNextCell(VTK_QUADRATIC_TETRA, 10, quadratic);
   locator->SetDataSet(mixed);
   EXPECT_EQ(-1, locator->FindCell(x));
-  EXPECT_NE(std::string::npos, errors->GetLastError().find("vtkHexahedron"))
+  EXPECT_NE(std::string::npos, errors->GetLastError().find("vtkQuadraticTetra"))
     << errors->GetLastError();
   EXPECT_NE(std::string::npos,
     errors->GetLastError().find("Cell " + std::to_string(mixed->GetNumberOfCells() - 1)))

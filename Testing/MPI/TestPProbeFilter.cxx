@@ -482,13 +482,13 @@ TEST(PProbeFilter, BadInputIsAnErrorOnEveryRank)
     cases.push_back({ "mismatched arrays", piece,
       Ranks() > 1 ? "every piece must carry the same point and cell arrays" : "" });
   }
-  // A hexahedron in rank 0's piece.
+  // A quadratic tetrahedron (a cell the locator does not take) in rank 0's piece.
   {
     auto piece = Slab(mesh, Rank(), Ranks());
     if (Rank() == 0)
     {
-      const vtkIdType ids[8] = { 0, 1, 2, 3, 0, 1, 2, 3 };
-      piece->InsertNextCell(VTK_HEXAHEDRON, 8, ids);
+      const vtkIdType ids[10] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9 };
+      piece->InsertNextCell(VTK_QUADRATIC_TETRA, 10, ids);
       auto* gids = vtkIdTypeArray::SafeDownCast(piece->GetCellData()->GetGlobalIds());
       for (int a = 0; a < piece->GetCellData()->GetNumberOfArrays(); ++a)
       {
@@ -497,7 +497,7 @@ TEST(PProbeFilter, BadInputIsAnErrorOnEveryRank)
       }
       gids->SetValue(gids->GetNumberOfTuples() - 1, mesh->GetNumberOfCells() + 5);
     }
-    cases.push_back({ "a hexahedron", piece, "rank 0: cell" });
+    cases.push_back({ "a quadratic tetrahedron", piece, "rank 0: no matrix tree" });
   }
   // No global cell ids on more than one rank.
   if (Ranks() > 1)
