@@ -111,6 +111,8 @@ matrixtree_add_gtest(TestChildProcessRead
   LIBRARIES mtCliSupport VTK::ParallelCore)
 matrixtree_add_gtest(TestProbeFilter SOURCES Cxx/TestProbeFilter.cxx
   LIBRARIES VTK::FiltersCore VTK::FiltersGeneral VTK::FiltersFlowPaths TIMEOUT 1200)
+matrixtree_add_gtest(TestMixedCells SOURCES Cxx/TestMixedCells.cxx
+  LIBRARIES VTK::FiltersCore)
 matrixtree_add_gtest(TestRenderingHarness
   SOURCES Cxx/TestRenderingHarness.cxx
   LIBRARIES mtImageComparison MatrixTree::Rendering VTK::RenderingCore VTK::RenderingOpenGL2 VTK::FiltersGeometry

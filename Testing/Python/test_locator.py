@@ -69,6 +69,50 @@ class LocatorTest(unittest.TestCase):
             agree += (locator.FindCell(p.tolist()) >= 0) == (reference.FindCell(p.tolist()) >= 0)
         self.assertGreaterEqual(agree, 495)  # VTK's tolerance errs on a few boundary-layer points
 
+    def test_vtks_clipped_mandelbrot_case_answers_cell_209(self):
+        # VTK's TestStaticCellLocator.py: a clipped image gives tetrahedra and wedges; the line's
+        # first cell is 209, with vtkStaticCellLocator and with ours (mixed cells split inside).
+        from vtkmodules.vtkCommonCore import reference
+        from vtkmodules.vtkCommonDataModel import vtkSphere
+        from vtkmodules.vtkFiltersGeneral import vtkClipDataSet
+        from vtkmodules.vtkImagingSources import vtkImageMandelbrotSource
+        mandel = vtkImageMandelbrotSource()
+        mandel.SetWholeExtent(-15, 15, -15, 15, -15, 15)
+        mandel.Update()
+        sphere = vtkSphere()
+        sphere.SetCenter(mandel.GetOutput().GetCenter())
+        sphere.SetRadius(mandel.GetOutput().GetLength() / 4)
+        clipper = vtkClipDataSet()
+        clipper.SetInputConnection(mandel.GetOutputPort())
+        clipper.SetClipFunction(sphere)
+        clipper.InsideOutOn()
+        clipper.Update()
+        output = clipper.GetOutput()
+        types = {output.GetCellType(c) for c in range(output.GetNumberOfCells())}
+        self.assertEqual(types, {10, 13})  # VTK_TETRA and VTK_WEDGE
+        answers = []
+        for locator in (vtkStaticCellLocator(), vtkMatrixTreeLocator()):
+            locator.SetDataSet(output)
+            locator.BuildLocator()
+            t, x, pc = reference(0.0), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+            sub_id, cell_id = reference(0), reference(0)
+            hit = locator.IntersectWithLine([-7.5, -5, -5], [2.5, 2, 2.5], 0.001, t, x, pc, sub_id,
+                                            cell_id, vtkGenericCell())
+            self.assertEqual(hit, 1)
+            answers.append((int(cell_id), float(t), x))
+        self.assertEqual(answers[0][0], 209)
+        self.assertEqual(answers[1][0], 209)
+        self.assertAlmostEqual(answers[0][1], answers[1][1], delta=1e-12)
+        # Every cell center is found in its own cell.
+        locator = vtkMatrixTreeLocator()
+        locator.SetDataSet(output)
+        cell = vtkGenericCell()
+        for c in range(0, output.GetNumberOfCells(), 97):
+            output.GetCell(c, cell)
+            center = np.mean([cell.GetPoints().GetPoint(k)
+                              for k in range(cell.GetNumberOfPoints())], axis=0)
+            self.assertEqual(locator.FindCell(list(center)), c)
+
     def test_rays_with_numpy(self):
         sphere = vtkMatrixTreeSurfaceSceneSource()
         sphere.SetSceneToSphere()
