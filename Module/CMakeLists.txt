@@ -37,12 +37,12 @@ vtk_module_add_module(MatrixTree::Core
   CLASSES ${classes}
   SOURCES mtOpenCL.cxx mtOpenCLPrimitives.cxx mtExactPredicates.cxx mtMatrixTree.cxx
     mtMatrixTreeBuilder.cxx mtMatrixTreeDevice.cxx mtLocatorGeometry.cxx mtLocatorSearch.cxx
-    mtLocatorBatch.cxx vtkMatrixTreeLocatorQueries.cxx mtHostPrimitives.cxx mtMeshCheck.cxx mtTetGenTerminate.cxx
+    mtLocatorBatch.cxx vtkMatrixTreeLocatorQueries.cxx mtHostPrimitives.cxx mtMeshCheck.cxx mtCellSplit.cxx mtTetGenTerminate.cxx
     ${embedded_sources}
   # Internal headers: no public header includes them, so none is installed.
   PRIVATE_HEADERS mtOpenCL.h mtOpenCLPrimitives.h mtShared.h mtExactPredicates.h mtMatrixTree.h
     mtMatrixTreeBuilder.h mtMatrixTreeDevice.h mtBuildExecutors.h mtBuildPipeline.h mtLocatorInternals.h mtLocatorLadder.h
-    mtLocatorBatch.h mtPrecision.h mtHostPrimitives.h mtMeshCheck.h
+    mtLocatorBatch.h mtPrecision.h mtHostPrimitives.h mtMeshCheck.h mtCellSplit.h
     ${shared_kernel_headers} ${embedded_headers})
 vtk_module_link(MatrixTree::Core
   PUBLIC OpenCL::OpenCL

@@ -1,6 +1,7 @@
 // The primitives of a data set for vtkMatrixTreeLocator: tetrahedra (checked, oriented, in
 // Morton order of their centroids, leaves listing them in cell order) or triangles (of
 // triangles, polygons and strips, in cell order), in parallel where the cells are uniform.
+#include "mtCellSplit.h"
 #include "mtExactPredicates.h"
 #include "mtHostPrimitives.h"
 #include "mtLocatorInternals.h"
@@ -25,105 +26,6 @@ namespace
 {
 using Vec3 = mt::locator::Vec3;
 using mt::locator::MortonCode;
-
-// Linear volume cells as tetrahedra, conforming: a quadrilateral face is split along the diagonal
-// through its vertex of smallest point id, so the two cells sharing it split it alike. The cell
-// is the cone from its vertex m of smallest point id over its faces that do not hold m (each
-// convex cell is star-shaped from a vertex); the faces that do hold m are then split through m,
-// as the rule says. Tetrahedra stay as they are. Counts: pyramid 2, wedge 3, hexahedron and
-// voxel 6.
-int TetrahedraPerCell(int type)
-{
-  switch (type)
-  {
-    case VTK_TETRA:
-      return 1;
-    case VTK_PYRAMID:
-      return 2;
-    case VTK_WEDGE:
-      return 3;
-    case VTK_HEXAHEDRON:
-    case VTK_VOXEL:
-      return 6;
-    default:
-      return 0;
-  }
-}
-
-// The faces of a cell type in its local point numbering (VTK's), -1 ending a triangle; 0 faces
-// for a tetrahedron (no split).
-int CellFaces(int type, const int (*&faces)[4])
-{
-  static const int pyramid[5][4] = { { 0, 3, 2, 1 }, { 0, 1, 4, -1 }, { 1, 2, 4, -1 },
-    { 2, 3, 4, -1 }, { 3, 0, 4, -1 } };
-  static const int wedge[5][4] = { { 0, 1, 2, -1 }, { 3, 5, 4, -1 }, { 0, 3, 4, 1 }, { 1, 4, 5, 2 },
-    { 2, 5, 3, 0 } };
-  static const int hexahedron[6][4] = { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4 },
-    { 3, 7, 6, 2 }, { 0, 3, 2, 1 }, { 4, 5, 6, 7 } };
-  static const int voxel[6][4] = { { 0, 4, 6, 2 }, { 1, 3, 7, 5 }, { 0, 1, 5, 4 }, { 2, 6, 7, 3 },
-    { 0, 2, 3, 1 }, { 4, 5, 7, 6 } };
-  switch (type)
-  {
-    case VTK_PYRAMID:
-      faces = pyramid;
-      return 5;
-    case VTK_WEDGE:
-      faces = wedge;
-      return 5;
-    case VTK_HEXAHEDRON:
-      faces = hexahedron;
-      return 6;
-    case VTK_VOXEL:
-      faces = voxel;
-      return 6;
-    default:
-      return 0;
-  }
-}
-
-// The point ids of the tetrahedra of a cell (TetrahedraPerCell(type) of them, 4 ids each).
-void SplitCell(int type, const vtkIdType* ids, vtkIdType* tets)
-{
-  const int(*faces)[4] = nullptr;
-  const int numFaces = CellFaces(type, faces);
-  if (numFaces == 0)
-  {
-    std::copy(ids, ids + 4, tets);
-    return;
-  }
-  const int points = type == VTK_PYRAMID ? 5 : (type == VTK_WEDGE ? 6 : 8);
-  int m = 0;
-  for (int k = 1; k < points; ++k)
-  {
-    m = ids[k] < ids[m] ? k : m;
-  }
-  int at = 0;
-  for (int f = 0; f < numFaces; ++f)
-  {
-    const int* face = faces[f];
-    const int corners = face[3] < 0 ? 3 : 4;
-    if (std::find(face, face + corners, m) != face + corners)
-    {
-      continue;
-    }
-    if (corners == 3)
-    {
-      const vtkIdType t[4] = { ids[m], ids[face[0]], ids[face[1]], ids[face[2]] };
-      std::copy(t, t + 4, tets + 4 * at++);
-      continue;
-    }
-    int k = 0; // the face's corner of smallest id: the diagonal goes through it
-    for (int j = 1; j < 4; ++j)
-    {
-      k = ids[face[j]] < ids[face[k]] ? j : k;
-    }
-    const vtkIdType a = ids[face[k]], b = ids[face[(k + 1) % 4]], c = ids[face[(k + 2) % 4]],
-                    d = ids[face[(k + 3) % 4]];
-    const vtkIdType t0[4] = { ids[m], a, b, c }, t1[4] = { ids[m], a, c, d };
-    std::copy(t0, t0 + 4, tets + 4 * at++);
-    std::copy(t1, t1 + 4, tets + 4 * at++);
-  }
-}
 
 // Why cell c of a volume mesh cannot be used (a volume cell the locator does not split).
 std::string DescribeUnsupportedCell(vtkUnstructuredGrid* grid, vtkIdType c)
@@ -178,7 +80,7 @@ bool TriangleIsFlat(const double p[3][3])
 }
 
 // Extraction of a volume mesh (mtCheckMesh has passed it), in parallel: every linear volume
-// cell as its tetrahedra (SplitCell), each stored positively oriented; a flat tetrahedron (no
+// cell as its tetrahedra (mtSplitCell), each stored positively oriented; a flat tetrahedron (no
 // volume, exactly) is left out, and a cell all of whose tetrahedra are flat is skipped and
 // counted. Cells of lower dimension (vertices, lines, polygons) are ignored and counted. The
 // tetrahedra lie in Morton order of their centroids (a leaf's tetrahedra then lie close together
@@ -200,24 +102,13 @@ std::string ExtractTetrahedra(vtkMatrixTreeLocatorInternals& in, vtkUnstructured
   std::vector<vtkIdType>& first = in.Fit(in.Scratch.FirstTetrahedron, numCells + 1);
   first[0] = 0;
   in.IgnoredCells = 0;
-  int dimension[256]; // of the cell types met, -1 before (VTK 9.1's vtkCellTypes has no table)
-  std::fill(dimension, dimension + 256, -1);
   for (vtkIdType c = 0; c < numCells; ++c)
   {
     const int type = grid->GetCellType(c);
-    const int count = TetrahedraPerCell(type);
+    const int count = mtTetrahedraPerCell(type);
     if (count == 0)
     {
-      if (dimension[type & 255] < 0)
-      {
-        vtkCell* cell = vtkGenericCell::InstantiateCell(type);
-        dimension[type & 255] = cell ? cell->GetCellDimension() : 3;
-        if (cell)
-        {
-          cell->Delete();
-        }
-      }
-      if (dimension[type & 255] == 3)
+      if (mtCellDimension(type) == 3)
       {
         return DescribeUnsupportedCell(grid, c);
       }
@@ -243,7 +134,7 @@ std::string ExtractTetrahedra(vtkMatrixTreeLocatorInternals& in, vtkUnstructured
         vtkIdType n;
         const vtkIdType* ids;
         grid->GetCellPoints(c, n, ids);
-        SplitCell(grid->GetCellType(c), ids, &tetIds[4 * first[c]]);
+        mtSplitCell(grid->GetCellType(c), ids, &tetIds[4 * first[c]]);
         for (vtkIdType t = first[c]; t < first[c + 1]; ++t)
         {
           double p[4][3];

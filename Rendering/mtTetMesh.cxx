@@ -1,5 +1,7 @@
 #include "mtTetMesh.h"
 
+#include "mtCellSplit.h"
+
 #include "mtMeshCheck.h"
 
 #include "vtkCellArray.h"
@@ -37,36 +39,57 @@ bool mtTetMesh::Build(vtkUnstructuredGrid* grid, std::string& error)
   {
     return false;
   }
-  this->Tets.resize(4 * cells);
-  vtkIdType nonTets = 0, firstBad = -1;
+  // Linear volume cells as tetrahedra (mtCellSplit.h: the locator's conforming rule), each
+  // remembering its cell; cells of lower dimension are left out, other cells refused.
+  vtkIdType total = 0, unsupported = 0, firstBad = -1;
   for (vtkIdType c = 0; c < cells; ++c)
   {
-    if (grid->GetCellType(c) != VTK_TETRA)
+    const int type = grid->GetCellType(c);
+    const int count = mtTetrahedraPerCell(type);
+    if (count == 0 && mtCellDimension(type) == 3 && unsupported++ == 0)
     {
-      if (nonTets++ == 0)
-      {
-        firstBad = c;
-      }
+      firstBad = c;
+    }
+    total += count;
+  }
+  if (unsupported)
+  {
+    error = std::to_string(unsupported) + " of " + std::to_string(cells) +
+      " cells are not linear volume cells (cell " + std::to_string(firstBad) + " has VTK type " +
+      std::to_string(grid->GetCellType(firstBad)) +
+      "); tetrahedra, pyramids, wedges, hexahedra and voxels are; tetrahedralize others first, "
+      "e.g. with vtkDataSetTriangleFilter.";
+    return false;
+  }
+  if (total == 0)
+  {
+    error = "the input has no volume cells.";
+    return false;
+  }
+  this->Tets.resize(4 * total);
+  this->TetCells.resize(total);
+  vtkIdType at = 0;
+  for (vtkIdType c = 0; c < cells; ++c)
+  {
+    const int type = grid->GetCellType(c);
+    const int count = mtTetrahedraPerCell(type);
+    if (count == 0)
+    {
       continue;
     }
     vtkIdType n;
     const vtkIdType* pts;
     grid->GetCellPoints(c, n, pts);
-    std::copy(pts, pts + 4, &this->Tets[4 * c]);
+    mtSplitCell(type, pts, &this->Tets[4 * at]);
+    std::fill(this->TetCells.begin() + at, this->TetCells.begin() + at + count, c);
+    at += count;
   }
-  if (nonTets)
-  {
-    error = std::to_string(nonTets) + " of " + std::to_string(cells) +
-      " cells are not linear tetrahedra (cell " + std::to_string(firstBad) + " has VTK type " +
-      std::to_string(grid->GetCellType(firstBad)) +
-      "); tetrahedralize first, e.g. with vtkDataSetTriangleFilter.";
-    return false;
-  }
+  const vtkIdType numTets = total;
   this->UpdatePoints(grid);
 
   // Faces sorted by their vertex triples: equal neighbors are the two sides of one face.
-  std::vector<FaceKey> faces(4 * cells);
-  vtkSMPTools::For(0, cells,
+  std::vector<FaceKey> faces(4 * numTets);
+  vtkSMPTools::For(0, numTets,
     [&](vtkIdType b, vtkIdType e)
     {
       for (vtkIdType t = b; t < e; ++t)
@@ -82,7 +105,7 @@ bool mtTetMesh::Build(vtkUnstructuredGrid* grid, std::string& error)
       }
     });
   vtkSMPTools::Sort(faces.begin(), faces.end());
-  this->Neighbors.assign(4 * cells, -1);
+  this->Neighbors.assign(4 * numTets, -1);
   this->BoundaryFaces.clear();
   for (std::size_t i = 0; i < faces.size();)
   {

@@ -3,7 +3,9 @@
  * @brief A tetrahedral mesh prepared for ray walking: face adjacency, the boundary triangles
  *        (for the matrix tree's first hits) and the walk of a ray through the tetrahedra.
  *
- * Face f of a tetrahedron is the face opposite its vertex f. The walk enters a tetrahedron
+ * Linear volume cells other than tetrahedra are split by the locator's conforming rule
+ * (mtCellSplit.h); cells of lower dimension are left out. Face f of a tetrahedron is the face
+ * opposite its vertex f. The walk enters a tetrahedron
  * through a face, leaves through the face whose plane the ray crosses first, and follows the
  * neighbor across it: exact per-tetrahedron segments, each with the barycentric weights of
  * its end points.
@@ -24,7 +26,8 @@ class mtTetMesh
 {
 public:
   /** Topology (adjacency and boundary) from the grid's cells, and its points. False with an
-   * error when a cell is not a tetrahedron or the grid is empty. */
+   * error when a volume cell is not linear (or not one mtCellSplit takes) or the grid has no
+   * volume cells. */
   bool Build(vtkUnstructuredGrid* grid, std::string& error);
 
   /** Points only (same cells): the deforming-mesh path. */
@@ -57,10 +60,13 @@ public:
 
   const double* Point(vtkIdType p) const { return &this->Points[3 * p]; }
   const vtkIdType* Tet(vtkIdType t) const { return &this->Tets[4 * t]; }
+  /** The grid's cell that tetrahedron t is part of (cells other than tetrahedra are split). */
+  vtkIdType CellOfTet(vtkIdType t) const { return this->TetCells[t]; }
 
 private:
   std::vector<double> Points;
   std::vector<vtkIdType> Tets;
+  std::vector<vtkIdType> TetCells;
   std::vector<vtkIdType> Neighbors; // tet * 4 + face -> neighbor tet, -1 on the boundary
   std::vector<vtkIdType> BoundaryFaces;
   vtkSmartPointer<vtkPolyData> Boundary;

@@ -342,7 +342,7 @@ bool vtkMatrixTreeVolumeRayCastMapper::TraceImage(vtkRenderer* renderer, vtkVolu
     double s0, s1;
     if (cellScalars)
     {
-      s0 = s1 = scalar[s.Tet];
+      s0 = s1 = scalar[in.Mesh.CellOfTet(s.Tet)];
     }
     else
     {

@@ -2,8 +2,10 @@
  * @class   vtkMatrixTreeVolumeRayCastMapper
  * @brief   Ray casts tetrahedral meshes through a matrix tree inside a VTK render window.
  *
- * A vtkUnstructuredGridVolumeMapper for linear tetrahedra with point or cell scalars (the
- * scalar mode and array selection of vtkAbstractVolumeMapper). One ray per pixel from the
+ * A vtkUnstructuredGridVolumeMapper for linear volume cells (tetrahedra; pyramids, wedges,
+ * hexahedra and voxels split into tetrahedra by the locator's conforming rule, cells of lower
+ * dimension left out) with point or cell scalars (the scalar mode and array selection of
+ * vtkAbstractVolumeMapper). Point scalars are interpolated linearly in each tetrahedron. One ray per pixel from the
  * active camera finds its entry into the mesh as the first hit on the mesh's boundary
  * triangles (vtkMatrixTreeLocator::IntersectRays, OpenCL or host as Backend says), then walks
  * the tetrahedra by face adjacency (re-entering through the tree where a non-convex mesh is

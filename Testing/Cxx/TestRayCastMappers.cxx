@@ -9,6 +9,7 @@
 #include "mtTestSupport.h"
 
 #include "vtkActor.h"
+#include "vtkAppendFilter.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkCellData.h"
@@ -16,6 +17,7 @@
 #include "vtkCommand.h"
 #include "vtkCubeSource.h"
 #include "vtkDataSetSurfaceFilter.h"
+#include "vtkDataSetTriangleFilter.h"
 #include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
 #include "vtkHexahedron.h"
@@ -752,19 +754,19 @@ TEST(VolumeRayCastMapper, DeformingMeshRebuildsTheTreeButNotTheAdjacency)
   }
 }
 
-TEST(VolumeRayCastMapper, RejectsNonTetrahedraClearly)
+TEST(VolumeRayCastMapper, RejectsNonLinearCellsClearly)
 {
   vtkNew<vtkUnstructuredGrid> grid;
   vtkNew<vtkPoints> points;
-  for (int k = 0; k < 8; ++k)
+  for (int k = 0; k < 10; ++k)
   {
     points->InsertNextPoint(k & 1, (k >> 1) & 1, (k >> 2) & 1);
   }
   grid->SetPoints(points);
-  const vtkIdType hex[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
-  grid->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
+  const vtkIdType quadratic[10] = { 0, 1, 2, 4, 3, 5, 6, 7, 8, 9 };
+  grid->InsertNextCell(VTK_QUADRATIC_TETRA, 10, quadratic);
   vtkNew<vtkDoubleArray> s;
-  s->SetNumberOfTuples(8);
+  s->SetNumberOfTuples(10);
   s->Fill(0.5);
   grid->GetPointData()->SetScalars(s);
   Window window;
@@ -784,6 +786,83 @@ TEST(VolumeRayCastMapper, RejectsNonTetrahedraClearly)
   {
     ASSERT_EQ(0.0f, v) << "something was drawn for a rejected input";
   }
+}
+
+// Mixed cells: a grid of voxels and the same grid of hexahedra render, with a linear scalar field
+// and exact segments, as VTK's own tetrahedralization of it (vtkDataSetTriangleFilter, other
+// diagonals: a linear field is linear in any tetrahedron, so only rounding differs).
+TEST(VolumeRayCastMapper, HexahedraAndVoxelsRenderAsTheirTetrahedra)
+{
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(7, 6, 5);
+  image->SetSpacing(0.5, 0.6, 0.7);
+  vtkNew<vtkDoubleArray> field;
+  for (vtkIdType p = 0; p < image->GetNumberOfPoints(); ++p)
+  {
+    const double* x = image->GetPoint(p);
+    field->InsertNextValue(0.1 + 0.2 * x[0] + 0.15 * x[1] + 0.2 * x[2]);
+  }
+  image->GetPointData()->SetScalars(field);
+  vtkNew<vtkAppendFilter> voxels; // an unstructured grid of VTK_VOXEL cells
+  voxels->SetInputData(image);
+  voxels->Update();
+  // The same cells as hexahedra (VTK's other point order).
+  vtkNew<vtkUnstructuredGrid> hexahedra;
+  hexahedra->SetPoints(voxels->GetOutput()->GetPoints());
+  hexahedra->GetPointData()->ShallowCopy(voxels->GetOutput()->GetPointData());
+  for (vtkIdType c = 0; c < voxels->GetOutput()->GetNumberOfCells(); ++c)
+  {
+    vtkIdType n;
+    const vtkIdType* v;
+    voxels->GetOutput()->GetCellPoints(c, n, v);
+    const vtkIdType hex[8] = { v[0], v[1], v[3], v[2], v[4], v[5], v[7], v[6] };
+    hexahedra->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
+  }
+  vtkNew<vtkDataSetTriangleFilter> tetrahedralize;
+  tetrahedralize->SetInputData(image);
+  tetrahedralize->Update();
+  auto trace = [](vtkDataSet* grid, std::vector<float>& rgba)
+  {
+    Window window;
+    vtkNew<vtkMatrixTreeVolumeRayCastMapper> ours;
+    ours->SetInputData(grid);
+    ErrorCounter errors(ours);
+    vtkNew<vtkVolume> volume;
+    vtkNew<vtkVolumeProperty> property;
+    vtkNew<vtkColorTransferFunction> color;
+    color->AddRGBPoint(0.0, 0.1, 0.2, 1.0);
+    color->AddRGBPoint(1.5, 1.0, 0.3, 0.1);
+    vtkNew<vtkPiecewiseFunction> opacity;
+    opacity->AddPoint(0.0, 0.0);
+    opacity->AddPoint(1.5, 0.8);
+    property->SetColor(color);
+    property->SetScalarOpacity(opacity);
+    property->SetScalarOpacityUnitDistance(1.0);
+    property->ShadeOff();
+    volume->SetProperty(property);
+    volume->SetMapper(ours);
+    window.Renderer->AddVolume(volume);
+    window.Renderer->ResetCamera();
+    window.Renderer->GetActiveCamera()->Elevation(25.0);
+    window.Renderer->GetActiveCamera()->Azimuth(35.0);
+    window.Renderer->ResetCamera();
+    int w = 0, h = 0;
+    EXPECT_TRUE(ours->TraceImage(window.Renderer, volume, {}, rgba, w, h));
+    EXPECT_EQ(0, errors.Count);
+  };
+  std::vector<float> reference, fromVoxels, fromHexahedra;
+  trace(tetrahedralize->GetOutput(), reference);
+  trace(voxels->GetOutput(), fromVoxels);
+  trace(hexahedra, fromHexahedra);
+  ASSERT_EQ(reference.size(), fromVoxels.size());
+  double mean = 0.0;
+  for (float v : reference)
+  {
+    mean += v / reference.size();
+  }
+  EXPECT_GT(mean, 0.02) << "the volume is visible";
+  EXPECT_LT(Rmse(reference, fromVoxels), 1e-5);
+  EXPECT_LT(Rmse(reference, fromHexahedra), 1e-5);
 }
 
 // Bad connectivity (ids out of range, wrong cell sizes, short arrays): an error and the error
