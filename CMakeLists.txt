@@ -26,7 +26,7 @@ set(matrixtree_vtk_components
   IOCore IOLegacy IOXML IOImage IOGeometry IOPLY
   ImagingCore RenderingCore RenderingOpenGL2 RenderingFreeType InteractionStyle CommonMath
   RenderingVolume RenderingVolumeOpenGL2 ParallelCore ParallelMPI FiltersParallel
-  FiltersParallelGeometry IOParallelXML FiltersFlowPaths)
+  FiltersParallelGeometry IOParallelXML FiltersFlowPaths CommonTransforms)
 find_package(VTK 9.1 REQUIRED COMPONENTS ${matrixtree_vtk_components})
 string(REPLACE ";" " " matrixtree_vtk_public_components "${matrixtree_vtk_components}")
 find_package(OpenCL REQUIRED)

@@ -15,7 +15,8 @@ add_executable(matrixtree matrixtree.cxx mtCliCommands.cxx)
 target_link_libraries(matrixtree PRIVATE mtCliSupport
   MatrixTree::Core MatrixTree::Filters MatrixTree::Rendering
   VTK::CommonCore VTK::CommonDataModel VTK::CommonSystem VTK::FiltersVerdict VTK::FiltersCore
-  VTK::FiltersGeometry VTK::FiltersGeneral VTK::FiltersSources VTK::RenderingCore
+  VTK::FiltersGeometry VTK::FiltersGeneral VTK::FiltersSources VTK::FiltersFlowPaths
+  VTK::CommonTransforms VTK::RenderingCore
   VTK::RenderingVolume VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 vtk_module_autoinit(TARGETS matrixtree MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
   VTK::InteractionStyle)

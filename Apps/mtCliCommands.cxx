@@ -3,14 +3,20 @@
 #include "mtCliSupport.h"
 
 #include "vtkActor.h"
+#include "vtkAppendPolyData.h"
 #include "vtkCamera.h"
 #include "vtkCellLocator.h"
+#include "vtkCellLocatorInterpolatedVelocityField.h"
 #include "vtkCellTreeLocator.h"
 #include "vtkCharArray.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCutter.h"
+#include "vtkCylinderSource.h"
 #include "vtkDataSetSurfaceFilter.h"
 #include "vtkDoubleArray.h"
 #include "vtkIdTypeArray.h"
+#include "vtkLineSource.h"
+#include "vtkLookupTable.h"
 #include "vtkMatrixTreeLocator.h"
 #include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkMatrixTreeProbeFilter.h"
@@ -19,6 +25,7 @@
 #include "vtkMatrixTreeVolumeRayCastMapper.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
+#include "vtkPlane.h"
 #include "vtkPlaneSource.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -29,6 +36,10 @@
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkStaticCellLocator.h"
+#include "vtkStreamTracer.h"
+#include "vtkTransform.h"
+#include "vtkTransformPolyDataFilter.h"
+#include "vtkTubeFilter.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
@@ -301,6 +312,144 @@ double RenderVolume(
   if (mapper->GetErrorCode() != 0)
   {
     throw mtCliError{ 1, "volume rendering failed" };
+  }
+  mtWritePng(window, file);
+  return seconds;
+}
+
+// The channel as a CFD user looks at it: the mid-height plane colored by speed, the cylinder,
+// and streamlines seeded upstream, traced through our locator (vtkStreamTracer with a
+// vtkCellLocatorInterpolatedVelocityField whose prototype is a vtkMatrixTreeLocator), all ray
+// traced by our surface mapper. Returns the seconds of the frame.
+double RenderFlow(
+  vtkUnstructuredGrid* grid, const RenderSettings& settings, const std::string& file)
+{
+  vtkDataArray* velocity = grid->GetPointData()->GetArray("velocity");
+  if (!velocity || velocity->GetNumberOfComponents() != 3)
+  {
+    throw mtCliError{ 1, "the flow picture needs a 3-component point array \"velocity\"" };
+  }
+  vtkNew<vtkUnstructuredGrid> flow;
+  flow->ShallowCopy(grid);
+  vtkNew<vtkDoubleArray> speed;
+  speed->SetName("speed");
+  speed->SetNumberOfTuples(velocity->GetNumberOfTuples());
+  for (vtkIdType p = 0; p < velocity->GetNumberOfTuples(); ++p)
+  {
+    const double* u = velocity->GetTuple3(p);
+    speed->SetValue(p, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+  }
+  flow->GetPointData()->AddArray(speed);
+  double bounds[6];
+  flow->GetBounds(bounds);
+  const double midZ = 0.5 * (bounds[4] + bounds[5]);
+  // The slice.
+  vtkNew<vtkPlane> plane;
+  plane->SetOrigin(0.0, 0.0, midZ);
+  plane->SetNormal(0.0, 0.0, 1.0);
+  vtkNew<vtkCutter> cutter;
+  cutter->SetInputData(flow);
+  cutter->SetCutFunction(plane);
+  // Streamlines from a rake upstream, slightly above the slice, as tubes.
+  vtkNew<vtkLineSource> rake;
+  const double x0 = bounds[0] + 0.05 * (bounds[1] - bounds[0]);
+  rake->SetPoint1(x0, bounds[2] + 0.2 * (bounds[3] - bounds[2]), midZ + 0.6);
+  rake->SetPoint2(x0, bounds[2] + 0.8 * (bounds[3] - bounds[2]), midZ + 0.6);
+  rake->SetResolution(10);
+  vtkNew<vtkMatrixTreeLocator> prototype;
+  vtkNew<vtkCellLocatorInterpolatedVelocityField> field;
+  field->SetCellLocatorPrototype(prototype);
+  vtkNew<vtkStreamTracer> tracer;
+  tracer->SetInputData(flow);
+  tracer->SetSourceConnection(rake->GetOutputPort());
+  tracer->SetInterpolatorPrototype(field);
+  tracer->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "velocity");
+  tracer->SetIntegrationDirectionToForward();
+  tracer->SetIntegratorTypeToRungeKutta45();
+  tracer->SetMaximumPropagation(2.0 * (bounds[1] - bounds[0]));
+  tracer->SetInitialIntegrationStep(0.2);
+  // The streamlines in a light neutral color over the colored slice: their speed is NaN, the
+  // lookup table's NaN color.
+  tracer->Update();
+  vtkNew<vtkPolyData> lines;
+  lines->ShallowCopy(tracer->GetOutput());
+  vtkNew<vtkDoubleArray> blank;
+  blank->SetName("speed");
+  blank->SetNumberOfTuples(lines->GetNumberOfPoints());
+  blank->Fill(std::nan(""));
+  lines->GetPointData()->Initialize();
+  lines->GetPointData()->AddArray(blank);
+  vtkNew<vtkTubeFilter> tubes;
+  tubes->SetInputData(lines);
+  tubes->SetRadius(0.007 * (bounds[3] - bounds[2]));
+  tubes->SetNumberOfSides(10);
+  tubes->CappingOn();
+  // The cylinder (radius 0.5 about (5, 4), along z), in the neutral color too.
+  vtkNew<vtkCylinderSource> cylinder;
+  cylinder->SetRadius(0.5);
+  cylinder->SetHeight(bounds[5] - bounds[4]);
+  cylinder->SetResolution(72);
+  vtkNew<vtkTransform> alongZ;
+  alongZ->Translate(5.0, 4.0, midZ);
+  alongZ->RotateX(90.0);
+  vtkNew<vtkTransformPolyDataFilter> placed;
+  placed->SetInputConnection(cylinder->GetOutputPort());
+  placed->SetTransform(alongZ);
+  placed->Update();
+  vtkNew<vtkPolyData> wall;
+  wall->ShallowCopy(placed->GetOutput());
+  vtkNew<vtkDoubleArray> still;
+  still->SetName("speed");
+  still->SetNumberOfTuples(wall->GetNumberOfPoints());
+  still->Fill(std::nan(""));
+  wall->GetPointData()->Initialize();
+  wall->GetPointData()->AddArray(still);
+  vtkNew<vtkAppendPolyData> scene;
+  scene->AddInputConnection(cutter->GetOutputPort());
+  scene->AddInputConnection(tubes->GetOutputPort());
+  scene->AddInputData(wall);
+  vtkNew<vtkPolyDataNormals> normals;
+  normals->SetInputConnection(scene->GetOutputPort());
+  normals->SetFeatureAngle(60.0);
+  normals->Update();
+  double range[2];
+  speed->GetRange(range);
+  vtkNew<vtkLookupTable> cool;
+  cool->SetHueRange(0.667, 0.0); // blue (still) to red (fast)
+  cool->SetTableRange(range);
+  cool->SetNanColor(0.85, 0.85, 0.82, 1.0);
+  cool->Build();
+  vtkNew<vtkMatrixTreeSurfaceRayCastMapper> mapper;
+  mapper->SetInputConnection(normals->GetOutputPort());
+  mapper->SetLookupTable(cool);
+  mapper->SetScalarModeToUsePointFieldData();
+  mapper->SelectColorArray("speed");
+  mapper->SetScalarRange(range);
+  mapper->ScalarVisibilityOn();
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetSpecular(0.2);
+  actor->GetProperty()->SetSpecularPower(20);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddActor(actor);
+  renderer->SetBackground(0.12, 0.12, 0.16);
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(settings.Width, settings.Height);
+  window->AddRenderer(renderer);
+  renderer->ResetCamera();
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->Elevation(-30.0); // from above the mid-plane, tilted toward the inlet
+  camera->OrthogonalizeViewUp();
+  renderer->ResetCamera();
+  camera->Zoom(1.6);
+  renderer->ResetCameraClippingRange();
+  const auto start = Clock::now();
+  window->Render();
+  const double seconds = Since(start);
+  if (mapper->GetErrorCode() != 0)
+  {
+    throw mtCliError{ 1, "rendering the flow picture failed" };
   }
   mtWritePng(window, file);
   return seconds;
@@ -790,6 +939,11 @@ int mtMainJob(const std::vector<std::string>& args)
       settings.Array = "pressure";
       settings.Mode = "both";
       Render(grid, settings, outDir + "/channel.png");
+      const std::string flowPicture = outDir + "/channel-flow.png";
+      const double s = RenderFlow(grid, settings, flowPicture);
+      std::printf("wrote %s (mid-plane speed, streamlines traced with vtkMatrixTreeLocator, "
+                  "surface ray cast, %.3f s)\n",
+        flowPicture.c_str(), s);
     }
   }
   return 0;
