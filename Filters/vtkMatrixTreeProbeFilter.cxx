@@ -9,6 +9,7 @@
 #include "vtkDoubleArray.h"
 #include "vtkErrorCode.h"
 #include "vtkHexahedron.h"
+#include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -19,6 +20,7 @@
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
 #include "vtkPyramid.h"
+#include "vtkSMPThreadLocalObject.h"
 #include "vtkSMPTools.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnstructuredGrid.h"
@@ -86,9 +88,13 @@ template <typename Get, typename Set>
 void InterpolateWith(Get get, Set set, int components, bool integral, const std::vector<Hit>& hits,
   int block, vtkUnstructuredGrid* grid)
 {
+  // A list per thread: the pointer form of GetCellPoints copies into one shared temporary when
+  // the cell array's storage is not shareable (32-bit ids).
+  vtkSMPThreadLocalObject<vtkIdList> lists;
   vtkSMPTools::For(0, static_cast<vtkIdType>(hits.size()),
     [&](vtkIdType b, vtkIdType e)
     {
+      vtkIdList* ids = lists.Local();
       for (vtkIdType i = b; i < e; ++i)
       {
         const Hit& h = hits[i];
@@ -96,9 +102,9 @@ void InterpolateWith(Get get, Set set, int components, bool integral, const std:
         {
           continue;
         }
-        vtkIdType n;
-        const vtkIdType* pts;
-        grid->GetCellPoints(h.Cell, n, pts);
+        grid->GetCellPoints(h.Cell, ids);
+        const vtkIdType n = ids->GetNumberOfIds();
+        const vtkIdType* pts = ids->GetPointer(0);
         for (int c = 0; c < components; ++c)
         {
           double v = 0.0;

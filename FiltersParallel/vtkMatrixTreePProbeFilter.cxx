@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -282,7 +283,8 @@ struct RoutingGrid
   int Axis(double x, int a) const
   {
     const double t = (x - this->Low[a]) * this->Scale[a];
-    return t <= 0 ? 0 : (t >= this->Resolution ? this->Resolution - 1 : static_cast<int>(t));
+    // !(t > 0) also takes NaN to bin 0 (the points are checked finite; this is a guard).
+    return !(t > 0) ? 0 : (t >= this->Resolution ? this->Resolution - 1 : static_cast<int>(t));
   }
   std::size_t Bin(const double p[3]) const
   {
@@ -346,8 +348,37 @@ std::vector<unsigned char> OccupiedBins(vtkUnstructuredGrid* piece, const Routin
   return bits;
 }
 
-// The piece's cells reordered by global id (points and point data shared), so that the
-// locator's tie rule, smallest local id, names the smallest global id.
+// `to` gets every array of `from`, tuple k of each being tuple order[k] of the original, with
+// the same attribute roles.
+void PermuteAttributes(
+  vtkDataSetAttributes* from, vtkDataSetAttributes* to, const std::vector<vtkIdType>& order)
+{
+  vtkNew<vtkIdList> sourceIds;
+  sourceIds->SetNumberOfIds(static_cast<vtkIdType>(order.size()));
+  std::copy(order.begin(), order.end(), sourceIds->begin());
+  for (int a = 0; a < from->GetNumberOfArrays(); ++a)
+  {
+    vtkAbstractArray* array = from->GetAbstractArray(a);
+    vtkSmartPointer<vtkAbstractArray> copy =
+      vtkSmartPointer<vtkAbstractArray>::Take(array->NewInstance());
+    copy->SetName(array->GetName());
+    copy->SetNumberOfComponents(array->GetNumberOfComponents());
+    copy->SetNumberOfTuples(static_cast<vtkIdType>(order.size())); // GetTuples writes into it
+    array->GetTuples(sourceIds, copy);
+    to->AddArray(copy);
+    const int attribute = from->IsArrayAnAttribute(a);
+    if (attribute >= 0 && array->GetName())
+    {
+      to->SetActiveAttribute(array->GetName(), attribute);
+    }
+  }
+}
+
+// The piece with its cells in global id order, so that the locator's tie rule, smallest local
+// id, names the smallest global id; and, when the points carry global ids, its points in that
+// order too, so that the locator's split of a cell that is not a tetrahedron (through its
+// smallest point id) is the split the whole mesh gets, also for faces that are not planar.
+// The piece itself when both are in order already.
 vtkSmartPointer<vtkUnstructuredGrid> SortedByGlobalId(vtkUnstructuredGrid* piece,
   const std::vector<long long>& globalIds, std::vector<long long>& sorted)
 {
@@ -361,43 +392,75 @@ vtkSmartPointer<vtkUnstructuredGrid> SortedByGlobalId(vtkUnstructuredGrid* piece
   {
     sorted[k] = globalIds[order[k]];
   }
-  if (std::is_sorted(globalIds.begin(), globalIds.end()))
+  const bool cellsInOrder = std::is_sorted(globalIds.begin(), globalIds.end());
+  // The points' global ids, when there are usable ones.
+  const vtkIdType numPoints = piece->GetNumberOfPoints();
+  std::vector<vtkIdType> pointOrder, newPointId;
+  vtkDataArray* pointIds = piece->GetPointData()->GetGlobalIds();
+  if (pointIds && pointIds->GetNumberOfComponents() == 1 &&
+    pointIds->GetNumberOfTuples() == numPoints && pointIds->GetDataType() != VTK_FLOAT &&
+    pointIds->GetDataType() != VTK_DOUBLE)
+  {
+    std::vector<long long> g(numPoints);
+    for (vtkIdType p = 0; p < numPoints; ++p)
+    {
+      g[p] = static_cast<long long>(pointIds->GetComponent(p, 0));
+    }
+    if (!std::is_sorted(g.begin(), g.end()))
+    {
+      pointOrder.resize(numPoints);
+      std::iota(pointOrder.begin(), pointOrder.end(), 0);
+      std::stable_sort(pointOrder.begin(), pointOrder.end(),
+        [&](vtkIdType a, vtkIdType b) { return g[a] < g[b]; });
+      newPointId.resize(numPoints);
+      for (vtkIdType k = 0; k < numPoints; ++k)
+      {
+        newPointId[pointOrder[k]] = k;
+      }
+    }
+  }
+  if (cellsInOrder && pointOrder.empty())
   {
     return piece;
   }
   auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  grid->SetPoints(piece->GetPoints());
-  grid->GetPointData()->ShallowCopy(piece->GetPointData());
+  if (pointOrder.empty())
+  {
+    grid->SetPoints(piece->GetPoints());
+    grid->GetPointData()->ShallowCopy(piece->GetPointData());
+  }
+  else
+  {
+    vtkSmartPointer<vtkPoints> points =
+      vtkSmartPointer<vtkPoints>::Take(piece->GetPoints()->NewInstance());
+    points->SetDataType(piece->GetPoints()->GetDataType());
+    points->SetNumberOfPoints(numPoints);
+    for (vtkIdType k = 0; k < numPoints; ++k)
+    {
+      points->SetPoint(k, piece->GetPoint(pointOrder[k]));
+    }
+    grid->SetPoints(points);
+    PermuteAttributes(piece->GetPointData(), grid->GetPointData(), pointOrder);
+  }
   grid->GetFieldData()->ShallowCopy(piece->GetFieldData());
   grid->Allocate(n);
-  vtkNew<vtkIdList> sourceIds;
-  sourceIds->SetNumberOfIds(n);
+  std::vector<vtkIdType> mapped;
   for (vtkIdType k = 0; k < n; ++k)
   {
     vtkIdType count;
     const vtkIdType* ids;
     piece->GetCellPoints(order[k], count, ids);
-    grid->InsertNextCell(piece->GetCellType(order[k]), count, ids);
-    sourceIds->SetId(k, order[k]);
-  }
-  vtkCellData* from = piece->GetCellData();
-  vtkCellData* to = grid->GetCellData();
-  for (int a = 0; a < from->GetNumberOfArrays(); ++a)
-  {
-    vtkAbstractArray* array = from->GetAbstractArray(a);
-    vtkSmartPointer<vtkAbstractArray> copy =
-      vtkSmartPointer<vtkAbstractArray>::Take(array->NewInstance());
-    copy->SetName(array->GetName());
-    copy->SetNumberOfComponents(array->GetNumberOfComponents());
-    copy->SetNumberOfTuples(n); // GetTuples writes into an allocated array
-    array->GetTuples(sourceIds, copy);
-    to->AddArray(copy);
-    const int attribute = from->IsArrayAnAttribute(a);
-    if (attribute >= 0 && array->GetName())
+    mapped.assign(ids, ids + count);
+    if (!newPointId.empty())
     {
-      to->SetActiveAttribute(array->GetName(), attribute);
+      for (vtkIdType& id : mapped)
+      {
+        id = newPointId[id];
+      }
     }
+    grid->InsertNextCell(piece->GetCellType(order[k]), count, mapped.data());
   }
+  PermuteAttributes(piece->GetCellData(), grid->GetCellData(), order);
   return grid;
 }
 
@@ -446,11 +509,25 @@ std::string ReadGlobalIds(
   return {};
 }
 
-// Why the piece cannot be probed, or nothing: every point id in range (the cell types are the
-// locator's to judge, at its build).
+// Why the piece cannot be probed, or nothing: every point finite, with an extent the routing grid
+// can divide, every point id in range (the cell types are the locator's to judge, at its build).
 std::string CheckCells(vtkUnstructuredGrid* piece, const std::vector<long long>& globalIds)
 {
   const vtkIdType points = piece->GetNumberOfPoints();
+  for (vtkIdType p = 0; p < points; ++p)
+  {
+    double x[3];
+    piece->GetPoint(p, x);
+    for (double v : x)
+    {
+      // Finite and below 2^1000: the union of the pieces' bounds then has a finite extent.
+      if (!(std::abs(v) < 1e300))
+      {
+        return "point " + std::to_string(p) + " of its piece has a coordinate " +
+          std::to_string(v) + " (not finite, or beyond 1e300)";
+      }
+    }
+  }
   for (vtkIdType c = 0; c < piece->GetNumberOfCells(); ++c)
   {
     vtkIdType count;
@@ -478,6 +555,7 @@ struct vtkMatrixTreePProbeFilter::Internals
   vtkMTimeType SortedStamp = 0;
   vtkSmartPointer<vtkUnstructuredGrid> Sorted;
   std::vector<long long> SortedGlobalIds;
+  std::string SortedIdArray;
 };
 
 //------------------------------------------------------------------------------
@@ -599,8 +677,11 @@ int vtkMatrixTreePProbeFilter::RequestData(
     layouts = this->ProbeArrays ? EncodeLayouts(ProbedArrays(piece)) : std::string();
   }
   // "E<problem>" or "<resolution> <empty> <layouts>".
+  // The settings that shape the messages go in too: every rank must pack what the others unpack.
+  const int layoutFlags = (this->ProbeArrays ? 1 : 0) + (this->OutputParametricCoordinates ? 2 : 0);
   std::string verdict = problem.empty()
-    ? std::to_string(this->RoutingGridResolution) + ' ' + (emptyPiece ? '1' : '0') + ' ' + layouts
+    ? std::to_string(this->RoutingGridResolution * 4 + layoutFlags) + ' ' +
+      (emptyPiece ? '1' : '0') + ' ' + layouts
     : 'E' + problem;
   std::vector<std::string> verdicts =
     AllGatherStrings(controller, verdict, this->LastBytesSent, this->LastBytesReceived);
@@ -619,11 +700,14 @@ int vtkMatrixTreePProbeFilter::RequestData(
     int resolution = 0;
     int empty = 1;
     s >> resolution >> empty;
-    if (resolution != this->RoutingGridResolution)
+    if (resolution != this->RoutingGridResolution * 4 + layoutFlags)
     {
-      errors << (errors.tellp() > 0 ? "; " : "") << "rank " << r << " has RoutingGridResolution "
-             << resolution << ", rank " << me << " " << this->RoutingGridResolution
-             << " (it must be the same on every rank)";
+      errors << (errors.tellp() > 0 ? "; " : "") << "rank " << r
+             << " has other settings (RoutingGridResolution " << resolution / 4 << ", ProbeArrays "
+             << (resolution & 1) << ", OutputParametricCoordinates " << ((resolution >> 1) & 1)
+             << ") than rank " << me << " (" << this->RoutingGridResolution << ", "
+             << this->ProbeArrays << ", " << this->OutputParametricCoordinates
+             << "): they must be the same on every rank";
       continue;
     }
     if (empty)
@@ -669,11 +753,15 @@ int vtkMatrixTreePProbeFilter::RequestData(
   this->UpdateProgress(0.1);
 
   // This rank's piece sorted by global id (kept while the piece is unchanged).
-  if (!emptyPiece && (in.SortedFrom != piece || in.SortedStamp != piece->GetMTime() || !in.Sorted))
+  const std::string idArray = this->GlobalCellIdArrayName ? this->GlobalCellIdArrayName : "";
+  if (!emptyPiece &&
+    (in.SortedFrom != piece || in.SortedStamp != piece->GetMTime() || !in.Sorted ||
+      in.SortedIdArray != idArray))
   {
     in.Sorted = SortedByGlobalId(piece, globalIds, in.SortedGlobalIds);
     in.SortedFrom = piece;
     in.SortedStamp = piece->GetMTime();
+    in.SortedIdArray = idArray;
   }
   else if (emptyPiece)
   {
@@ -761,7 +849,7 @@ int vtkMatrixTreePProbeFilter::RequestData(
     allBits = bits;
   }
   // Per bin, the ranks whose pieces cover it (compressed rows).
-  std::vector<int> binStart(grid.Bins() + 1, 0);
+  std::vector<std::size_t> binStart(grid.Bins() + 1, 0);
   for (std::size_t bin = 0; bin < grid.Bins(); ++bin)
   {
     for (int r = 0; r < ranks; ++r)
@@ -773,7 +861,7 @@ int vtkMatrixTreePProbeFilter::RequestData(
   std::vector<int> binRanks(binStart.back());
   for (std::size_t bin = 0; bin < grid.Bins(); ++bin)
   {
-    int at = binStart[bin];
+    std::size_t at = binStart[bin];
     for (int r = 0; r < ranks; ++r)
     {
       if ((allBits[r * bitBytes + (bin >> 3)] >> (bin & 7)) & 1)
@@ -795,7 +883,7 @@ int vtkMatrixTreePProbeFilter::RequestData(
       continue;
     }
     const std::size_t bin = grid.Bin(p);
-    for (int at = binStart[bin]; at < binStart[bin + 1]; ++at)
+    for (std::size_t at = binStart[bin]; at < binStart[bin + 1]; ++at)
     {
       const int r = binRanks[at];
       if (InBox(&allBounds[6 * static_cast<std::size_t>(r)], p))
@@ -959,7 +1047,15 @@ int vtkMatrixTreePProbeFilter::RequestData(
       continue;
     }
     const char* at = incoming[r].data();
+    const char* const last = at + incoming[r].size();
     std::vector<long long> ids(asked.size());
+    if (ids.size() * sizeof(long long) > incoming[r].size())
+    {
+      // Cannot happen when every rank runs this code with agreed settings; never read past it.
+      vtkErrorMacro("Rank " << r << " answered " << incoming[r].size() << " bytes for "
+                            << asked.size() << " points: the answers are dropped.");
+      continue;
+    }
     std::memcpy(ids.data(), at, ids.size() * sizeof(long long));
     at += ids.size() * sizeof(long long);
     vtkIdType foundCount = 0;
@@ -986,7 +1082,14 @@ int vtkMatrixTreePProbeFilter::RequestData(
       tuples->SetNumberOfTuples(foundCount);
       const std::size_t bytes =
         static_cast<std::size_t>(tuples->GetNumberOfValues()) * tuples->GetDataTypeSize();
-      if (bytes)
+      if (bytes > static_cast<std::size_t>(last - at))
+      {
+        vtkErrorMacro("Rank " << r << "'s answer is short for array \"" << l.Name
+                              << "\": its values are left zero.");
+        tuples->Fill(0.0);
+        at = last;
+      }
+      else if (bytes)
       {
         std::memcpy(tuples->GetVoidPointer(0), at, bytes);
       }

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace
@@ -117,24 +118,31 @@ std::string ExtractTetrahedra(vtkMatrixTreeLocatorInternals& in, vtkUnstructured
     first[c + 1] = first[c] + count;
   }
   const vtkIdType total = first[numCells];
+  if (total > static_cast<vtkIdType>(std::numeric_limits<std::uint32_t>::max()))
+  {
+    return "The mesh splits into " + std::to_string(total) +
+      " tetrahedra, more than a matrix tree indexes (2^32 - 1).";
+  }
   // Per tetrahedron: its point ids, Morton code, and orientation (0: flat).
   std::vector<vtkIdType>& tetIds = in.Fit(in.Scratch.TetrahedronIds, 4 * total);
   std::vector<std::uint64_t>& codes = in.Fit(in.Scratch.Codes, total);
   std::vector<std::uint32_t>& order = in.Fit(in.Scratch.Order, total);
   std::vector<signed char>& orientation = in.Fit(in.Scratch.Flags, total);
+  // A list per thread: vtkCellArray's pointer form of GetCellAtId copies into one shared
+  // temporary unless the storage is shareable (32-bit ids), which threads would overwrite.
+  vtkSMPThreadLocalObject<vtkIdList> lists;
   vtkSMPTools::For(0, numCells,
     [&](vtkIdType begin, vtkIdType end)
     {
+      vtkIdList* ids = lists.Local();
       for (vtkIdType c = begin; c < end; ++c)
       {
         if (first[c + 1] == first[c])
         {
           continue;
         }
-        vtkIdType n;
-        const vtkIdType* ids;
-        grid->GetCellPoints(c, n, ids);
-        mtSplitCell(grid->GetCellType(c), ids, &tetIds[4 * first[c]]);
+        grid->GetCellPoints(c, ids);
+        mtSplitCell(grid->GetCellType(c), ids->GetPointer(0), &tetIds[4 * first[c]]);
         for (vtkIdType t = first[c]; t < first[c + 1]; ++t)
         {
           double p[4][3];

@@ -332,6 +332,110 @@ TEST(PProbeFilter, BatchPointLocationWithParametricCoordinates)
   }
 }
 
+TEST(PProbeFilter, TwistedHexahedraAcrossPiecesAreSplitAsInTheWholeMesh)
+{
+  // Hexahedra with jittered interior points (faces not planar), their points numbered at random:
+  // a piece numbers its points its own way, yet splits every face as the whole mesh does (the
+  // filter orders each piece's points by their global ids), so the answers stay the serial ones.
+  const int n = 8;
+  std::mt19937_64 rng(21);
+  const vtkIdType numPoints = static_cast<vtkIdType>(n + 1) * (n + 1) * (n + 1);
+  std::vector<vtkIdType> id(numPoints);
+  std::iota(id.begin(), id.end(), 0);
+  std::shuffle(id.begin(), id.end(), rng);
+  auto lattice = [&](int i, int j, int k)
+  { return (static_cast<vtkIdType>(k) * (n + 1) + j) * (n + 1) + i; };
+  auto mesh = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(numPoints);
+  std::uniform_int_distribution<int> step(-5, 5);
+  for (int k = 0; k <= n; ++k)
+  {
+    for (int j = 0; j <= n; ++j)
+    {
+      for (int i = 0; i <= n; ++i)
+      {
+        const bool interior = i > 0 && i < n && j > 0 && j < n && k > 0 && k < n;
+        const double d = interior ? 0.06 : 0.0;
+        points->SetPoint(id[lattice(i, j, k)], 0.25 * (i + d * step(rng)),
+          0.25 * (j + d * step(rng)), 0.25 * (k + d * step(rng)));
+      }
+    }
+  }
+  mesh->SetPoints(points);
+  for (int k = 0; k < n; ++k)
+  {
+    for (int j = 0; j < n; ++j)
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        const vtkIdType v[8] = { id[lattice(i, j, k)], id[lattice(i + 1, j, k)],
+          id[lattice(i + 1, j + 1, k)], id[lattice(i, j + 1, k)], id[lattice(i, j, k + 1)],
+          id[lattice(i + 1, j, k + 1)], id[lattice(i + 1, j + 1, k + 1)],
+          id[lattice(i, j + 1, k + 1)] };
+        mesh->InsertNextCell(VTK_HEXAHEDRON, 8, v);
+      }
+    }
+  }
+  vtkNew<vtkDoubleArray> field;
+  field->SetName("field");
+  vtkNew<vtkIdTypeArray> pointIds;
+  pointIds->SetName("GlobalPointIds");
+  for (vtkIdType p = 0; p < numPoints; ++p)
+  {
+    const double* x = mesh->GetPoint(p);
+    field->InsertNextValue(x[0] * x[0] - 2.0 * x[1] + x[2] * x[0]);
+    pointIds->InsertNextValue(p);
+  }
+  mesh->GetPointData()->AddArray(field);
+  mesh->GetPointData()->SetGlobalIds(pointIds);
+  vtkNew<vtkIdTypeArray> cellIds;
+  cellIds->SetName("GlobalCellIds");
+  for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+  {
+    cellIds->InsertNextValue(c);
+  }
+  mesh->GetCellData()->SetGlobalIds(cellIds);
+  auto piece = Slab(mesh, Rank(), Ranks());
+  // Points everywhere inside, and every lattice point (on the pieces' boundaries too).
+  vtkNew<vtkPoints> where;
+  where->SetDataTypeToDouble();
+  std::uniform_real_distribution<double> unit(1e-3, 0.25 * n - 1e-3);
+  for (int r = 0; r < 3000; ++r)
+  {
+    where->InsertNextPoint(unit(rng), unit(rng), unit(rng));
+  }
+  for (vtkIdType p = Rank(); p < numPoints; p += Ranks())
+  {
+    where->InsertNextPoint(mesh->GetPoint(p));
+  }
+  vtkNew<vtkPolyData> cloud;
+  cloud->SetPoints(where);
+  vtkNew<vtkMatrixTreePProbeFilter> probe;
+  probe->SetInputData(cloud);
+  probe->SetSourceData(piece);
+  probe->OutputCellIdsOn();
+  probe->OutputParametricCoordinatesOn();
+  probe->Update();
+  EXPECT_EQ(probe->GetErrorCode(), 0);
+  vtkNew<vtkMatrixTreeProbeFilter> serial;
+  serial->SetInputData(cloud);
+  serial->SetSourceData(mesh);
+  serial->OutputCellIdsOn();
+  serial->OutputParametricCoordinatesOn();
+  serial->Update();
+  ExpectBitIdentical(serial->GetOutput(), probe->GetOutput(), "twisted hexahedra");
+  vtkDataArray* mask = probe->GetOutput()->GetPointData()->GetArray("vtkValidPointMask");
+  ASSERT_TRUE(mask);
+  vtkIdType misses = 0;
+  for (vtkIdType i = 0; i < 3000; ++i)
+  {
+    misses += mask->GetComponent(i, 0) == 0;
+  }
+  EXPECT_EQ(0, misses) << "points inside the lattice found in no piece";
+}
+
 TEST(PProbeFilter, AnEmptyPieceAndARankWithoutPoints)
 {
   vtkUnstructuredGrid* mesh = WholeMesh();
