@@ -35,6 +35,7 @@
 #include "vtkProperty.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkRendererCollection.h"
 #include "vtkStaticCellLocator.h"
 #include "vtkStreamTracer.h"
 #include "vtkTransform.h"
@@ -202,6 +203,25 @@ void StandardView(vtkRenderer* renderer)
   renderer->ResetCameraClippingRange();
 }
 
+// A renderer with one actor of `mapper` (a little specular), in an offscreen window of the
+// settings' size.
+vtkSmartPointer<vtkRenderWindow> SurfaceWindow(
+  vtkMapper* mapper, const RenderSettings& settings, double specular, double power)
+{
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetSpecular(specular);
+  actor->GetProperty()->SetSpecularPower(power);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddActor(actor);
+  renderer->SetBackground(0.12, 0.12, 0.16);
+  auto window = vtkSmartPointer<vtkRenderWindow>::New();
+  window->SetOffScreenRendering(1);
+  window->SetSize(settings.Width, settings.Height);
+  window->AddRenderer(renderer);
+  return window;
+}
+
 // Returns the seconds of the frame.
 double RenderSurface(vtkDataSet* data, const RenderSettings& settings, const std::string& file)
 {
@@ -231,18 +251,8 @@ double RenderSurface(vtkDataSet* data, const RenderSettings& settings, const std
   {
     mapper->ScalarVisibilityOff();
   }
-  vtkNew<vtkActor> actor;
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetSpecular(0.3);
-  actor->GetProperty()->SetSpecularPower(25);
-  vtkNew<vtkRenderer> renderer;
-  renderer->AddActor(actor);
-  renderer->SetBackground(0.12, 0.12, 0.16);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(settings.Width, settings.Height);
-  window->AddRenderer(renderer);
-  StandardView(renderer);
+  vtkSmartPointer<vtkRenderWindow> window = SurfaceWindow(mapper, settings, 0.3, 25);
+  StandardView(window->GetRenderers()->GetFirstRenderer());
   const auto start = Clock::now();
   window->Render();
   const double seconds = Since(start);
@@ -426,17 +436,8 @@ double RenderFlow(
   mapper->SelectColorArray("speed");
   mapper->SetScalarRange(range);
   mapper->ScalarVisibilityOn();
-  vtkNew<vtkActor> actor;
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetSpecular(0.2);
-  actor->GetProperty()->SetSpecularPower(20);
-  vtkNew<vtkRenderer> renderer;
-  renderer->AddActor(actor);
-  renderer->SetBackground(0.12, 0.12, 0.16);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(settings.Width, settings.Height);
-  window->AddRenderer(renderer);
+  vtkSmartPointer<vtkRenderWindow> window = SurfaceWindow(mapper, settings, 0.2, 20);
+  vtkRenderer* renderer = window->GetRenderers()->GetFirstRenderer();
   renderer->ResetCamera();
   vtkCamera* camera = renderer->GetActiveCamera();
   camera->Elevation(-30.0); // from above the mid-plane, tilted toward the inlet

@@ -251,6 +251,12 @@ const char* vtkMatrixTreeProbeFilter::GetLastBackendUsed() const
   return this->Internal->LastBackend.c_str();
 }
 
+void vtkMatrixTreeProbeFilter::GetSourcePiece(int& piece, int& pieces)
+{
+  piece = 0;
+  pieces = 1;
+}
+
 void vtkMatrixTreeProbeFilter::SetLastBackendUsed(const char* backend)
 {
   this->Internal->LastBackend = backend ? backend : "none";
@@ -296,14 +302,16 @@ int vtkMatrixTreeProbeFilter::RequestInformation(
 int vtkMatrixTreeProbeFilter::RequestUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  // All of the source, whatever piece of the input is asked for.
+  // The source's piece (GetSourcePiece: all of it), whatever piece of the input is asked for.
   vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
   vtkInformation* sourceInfo = inputVector[1]->GetInformationObject(0);
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   if (sourceInfo)
   {
-    sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
-    sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+    int piece = 0, pieces = 1;
+    this->GetSourcePiece(piece, pieces);
+    sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), piece);
+    sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), pieces);
     sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
   }
   inInfo->CopyEntry(outInfo, vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());

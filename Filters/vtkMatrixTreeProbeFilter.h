@@ -127,6 +127,10 @@ protected:
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
+  /** The piece of the source to ask for: all of it (0 of 1) here; a distributed subclass asks
+   * for its rank's. */
+  virtual void GetSourcePiece(int& piece, int& pieces);
+
   /** For subclasses that locate elsewhere (vtkMatrixTreePProbeFilter). */
   void SetLastBackendUsed(const char* backend);
 

@@ -1,2 +1,1 @@
-vtk_module_add_module(MatrixTree::FiltersParallel
-  CLASSES vtkMatrixTreePProbeFilter)
+vtk_module_add_module(MatrixTree::FiltersParallel CLASSES vtkMatrixTreePProbeFilter)

@@ -17,7 +17,6 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
-#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
@@ -584,29 +583,11 @@ int vtkMatrixTreePProbeFilter::FillInputPortInformation(int port, vtkInformation
   return this->Superclass::FillInputPortInformation(port, info);
 }
 
-int vtkMatrixTreePProbeFilter::RequestUpdateExtent(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+void vtkMatrixTreePProbeFilter::GetSourcePiece(int& piece, int& pieces)
 {
-  // This rank's piece of the source (a partitioned reader reads its own), the input as asked.
-  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
-  vtkInformation* sourceInfo = inputVector[1]->GetInformationObject(0);
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  const int ranks = this->Controller ? this->Controller->GetNumberOfProcesses() : 1;
-  const int me = this->Controller ? this->Controller->GetLocalProcessId() : 0;
-  if (sourceInfo)
-  {
-    sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), me);
-    sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), ranks);
-    sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
-  }
-  inInfo->CopyEntry(outInfo, vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());
-  inInfo->CopyEntry(outInfo, vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES());
-  inInfo->CopyEntry(outInfo, vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS());
-  if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
-  {
-    inInfo->CopyEntry(outInfo, vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT());
-  }
-  return 1;
+  // This rank's piece of the source: a partitioned reader reads its own.
+  piece = this->Controller ? this->Controller->GetLocalProcessId() : 0;
+  pieces = this->Controller ? this->Controller->GetNumberOfProcesses() : 1;
 }
 
 //------------------------------------------------------------------------------

@@ -116,7 +116,7 @@ protected:
   ~vtkMatrixTreePProbeFilter() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  void GetSourcePiece(int& piece, int& pieces) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   vtkMultiProcessController* Controller = nullptr;
