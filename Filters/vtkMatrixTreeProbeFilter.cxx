@@ -251,6 +251,23 @@ const char* vtkMatrixTreeProbeFilter::GetLastBackendUsed() const
   return this->Internal->LastBackend.c_str();
 }
 
+void vtkMatrixTreeProbeFilter::CopyInputStructure(vtkDataSet* input, vtkDataSet* output)
+{
+  output->CopyStructure(input);
+  if (this->PassPointArrays)
+  {
+    output->GetPointData()->PassData(input->GetPointData());
+  }
+  if (this->PassCellArrays)
+  {
+    output->GetCellData()->PassData(input->GetCellData());
+  }
+  if (this->PassFieldArrays)
+  {
+    output->GetFieldData()->PassData(input->GetFieldData());
+  }
+}
+
 void vtkMatrixTreeProbeFilter::GetSourcePiece(int& piece, int& pieces)
 {
   piece = 0;
@@ -488,19 +505,7 @@ int vtkMatrixTreeProbeFilter::RequestData(
 
   // The output: the input's structure, the probed arrays, the mask.
   const auto interpolateStart = Clock::now();
-  output->CopyStructure(input);
-  if (this->PassPointArrays)
-  {
-    output->GetPointData()->PassData(input->GetPointData());
-  }
-  if (this->PassCellArrays)
-  {
-    output->GetCellData()->PassData(input->GetCellData());
-  }
-  if (this->PassFieldArrays)
-  {
-    output->GetFieldData()->PassData(input->GetFieldData());
-  }
+  this->CopyInputStructure(input, output);
   vtkPointData* outPD = output->GetPointData();
   vtkUnstructuredGrid* first = blocks[0];
   // Point arrays of the source (as named in the first block), then its cell arrays.

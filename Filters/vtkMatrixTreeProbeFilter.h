@@ -131,6 +131,10 @@ protected:
    * for its rank's. */
   virtual void GetSourcePiece(int& piece, int& pieces);
 
+  /** The output's structure: the input's, and its point, cell and field arrays as the Pass
+   * settings say. */
+  void CopyInputStructure(vtkDataSet* input, vtkDataSet* output);
+
   /** For subclasses that locate elsewhere (vtkMatrixTreePProbeFilter). */
   void SetLastBackendUsed(const char* backend);
 

@@ -1,1 +1,2 @@
-vtk_module_add_module(MatrixTree::FiltersParallel CLASSES vtkMatrixTreePProbeFilter)
+vtk_module_add_module(MatrixTree::FiltersParallel
+  CLASSES vtkMatrixTreePProbeFilter)

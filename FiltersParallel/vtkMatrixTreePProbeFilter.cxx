@@ -1081,19 +1081,7 @@ int vtkMatrixTreePProbeFilter::RequestData(
 
   // The output, as the serial filter writes it: the input's structure, the probed arrays, the
   // mask, and the global cell ids when asked.
-  output->CopyStructure(input);
-  if (this->PassPointArrays)
-  {
-    output->GetPointData()->PassData(input->GetPointData());
-  }
-  if (this->PassCellArrays)
-  {
-    output->GetCellData()->PassData(input->GetCellData());
-  }
-  if (this->PassFieldArrays)
-  {
-    output->GetFieldData()->PassData(input->GetFieldData());
-  }
+  this->CopyInputStructure(input, output);
   vtkPointData* outPD = output->GetPointData();
   // The probed arrays, then the mask, the cell ids and the parametric coordinates (the serial
   // filter's order).
