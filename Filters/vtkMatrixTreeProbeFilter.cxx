@@ -15,12 +15,12 @@
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
 #include "vtkMatrixTreeLocator.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
 #include "vtkPyramid.h"
-#include "vtkSMPThreadLocalObject.h"
 #include "vtkSMPTools.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnstructuredGrid.h"
@@ -88,13 +88,12 @@ template <typename Get, typename Set>
 void InterpolateWith(Get get, Set set, int components, bool integral, const std::vector<Hit>& hits,
   int block, vtkUnstructuredGrid* grid)
 {
-  // A list per thread: the pointer form of GetCellPoints copies into one shared temporary when
+  // A list per chunk: the pointer form of GetCellPoints copies into one shared temporary when
   // the cell array's storage is not shareable (32-bit ids).
-  vtkSMPThreadLocalObject<vtkIdList> lists;
   vtkSMPTools::For(0, static_cast<vtkIdType>(hits.size()),
     [&](vtkIdType b, vtkIdType e)
     {
-      vtkIdList* ids = lists.Local();
+      vtkNew<vtkIdList> ids;
       for (vtkIdType i = b; i < e; ++i)
       {
         const Hit& h = hits[i];

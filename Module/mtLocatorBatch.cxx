@@ -18,7 +18,6 @@
 #include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkNew.h"
 #include "vtkObject.h"
-#include "vtkSMPThreadLocalObject.h"
 #include "vtkSMPTools.h"
 
 #include <algorithm>
@@ -652,12 +651,13 @@ void mt::locator::FindCellsForPoints(vtkObject* self, vtkMatrixTreeLocatorIntern
   // Cell ids, and parametric coordinates: of a tetrahedron by Eigen, in double, in the cell's
   // own point order; of another cell (split into tetrahedra for the search) by its own
   // EvaluatePosition.
-  vtkSMPThreadLocalObject<vtkGenericCell> cells;
+  // Per chunk, not vtkSMPThreadLocalObject: batches may run on several threads at once, and
+  // TBB's thread-local constructor is not for that.
   vtkSMPTools::For(0, n,
     [&](vtkIdType b, vtkIdType e)
     {
       vtkNew<vtkIdList> ids;
-      vtkGenericCell* generic = cells.Local();
+      vtkNew<vtkGenericCell> generic;
       for (vtkIdType i = b; i < e; ++i)
       {
         const mt_i32 primitive = result[i];
