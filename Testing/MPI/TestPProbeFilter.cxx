@@ -142,7 +142,7 @@ vtkSmartPointer<vtkUnstructuredGrid> Slab(vtkUnstructuredGrid* mesh, int slab, i
     vtkIdType n;
     const vtkIdType* ids;
     mesh->GetCellPoints(c, n, ids);
-    vtkIdType mine[4];
+    std::vector<vtkIdType> mine(n);
     for (vtkIdType k = 0; k < n; ++k)
     {
       auto it = local.find(ids[k]);
@@ -153,7 +153,7 @@ vtkSmartPointer<vtkUnstructuredGrid> Slab(vtkUnstructuredGrid* mesh, int slab, i
       }
       mine[k] = it->second;
     }
-    const vtkIdType added = piece->InsertNextCell(mesh->GetCellType(c), n, mine);
+    const vtkIdType added = piece->InsertNextCell(mesh->GetCellType(c), n, mine.data());
     piece->GetCellData()->CopyData(mesh->GetCellData(), c, added);
   }
   return piece;
