@@ -1,5 +1,7 @@
 #include "vtkMatrixTreePProbeFilter.h"
 
+#include "mtMeshCheck.h"
+
 #include "vtkCellData.h"
 #include "vtkCharArray.h"
 #include "vtkCommunicator.h"
@@ -305,30 +307,38 @@ bool InBox(const double* box, const double p[3])
     p[2] <= box[5];
 }
 
+// The bounding box of cell c's points (a piece may also hold points no cell uses).
+void CellBounds(vtkUnstructuredGrid* piece, vtkIdType c, double low[3], double high[3])
+{
+  vtkIdType count;
+  const vtkIdType* ids;
+  piece->GetCellPoints(c, count, ids);
+  for (int a = 0; a < 3; ++a)
+  {
+    low[a] = std::numeric_limits<double>::infinity();
+    high[a] = -std::numeric_limits<double>::infinity();
+  }
+  for (vtkIdType k = 0; k < count; ++k)
+  {
+    double p[3];
+    piece->GetPoints()->GetPoint(ids[k], p);
+    for (int a = 0; a < 3; ++a)
+    {
+      low[a] = std::min(low[a], p[a]);
+      high[a] = std::max(high[a], p[a]);
+    }
+  }
+}
+
 // The bins a piece's cells cover, one bit each.
 std::vector<unsigned char> OccupiedBins(vtkUnstructuredGrid* piece, const RoutingGrid& grid)
 {
   std::vector<unsigned char> bits((grid.Bins() + 7) / 8, 0);
   const int n = grid.Resolution;
-  vtkPoints* points = piece->GetPoints();
   for (vtkIdType c = 0; c < piece->GetNumberOfCells(); ++c)
   {
-    vtkIdType count;
-    const vtkIdType* ids;
-    piece->GetCellPoints(c, count, ids);
-    double low[3] = { std::numeric_limits<double>::infinity(),
-      std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity() };
-    double high[3] = { -low[0], -low[1], -low[2] };
-    for (vtkIdType k = 0; k < count; ++k)
-    {
-      double p[3];
-      points->GetPoint(ids[k], p);
-      for (int a = 0; a < 3; ++a)
-      {
-        low[a] = std::min(low[a], p[a]);
-        high[a] = std::max(high[a], p[a]);
-      }
-    }
+    double low[3], high[3];
+    CellBounds(piece, c, low, high);
     const int i0 = grid.Axis(low[0], 0), i1 = grid.Axis(high[0], 0);
     const int j0 = grid.Axis(low[1], 1), j1 = grid.Axis(high[1], 1);
     const int k0 = grid.Axis(low[2], 2), k1 = grid.Axis(high[2], 2);
@@ -508,42 +518,6 @@ std::string ReadGlobalIds(
   return {};
 }
 
-// Why the piece cannot be probed, or nothing: every point finite, with an extent the routing grid
-// can divide, every point id in range (the cell types are the locator's to judge, at its build).
-std::string CheckCells(vtkUnstructuredGrid* piece, const std::vector<long long>& globalIds)
-{
-  const vtkIdType points = piece->GetNumberOfPoints();
-  for (vtkIdType p = 0; p < points; ++p)
-  {
-    double x[3];
-    piece->GetPoint(p, x);
-    for (double v : x)
-    {
-      // Finite and below 2^1000: the union of the pieces' bounds then has a finite extent.
-      if (!(std::abs(v) < 1e300))
-      {
-        return "point " + std::to_string(p) + " of its piece has a coordinate " +
-          std::to_string(v) + " (not finite, or beyond 1e300)";
-      }
-    }
-  }
-  for (vtkIdType c = 0; c < piece->GetNumberOfCells(); ++c)
-  {
-    vtkIdType count;
-    const vtkIdType* ids;
-    piece->GetCellPoints(c, count, ids);
-    for (vtkIdType k = 0; k < count; ++k)
-    {
-      if (ids[k] < 0 || ids[k] >= points)
-      {
-        return "cell " + std::to_string(c) + " (global id " + std::to_string(globalIds[c]) +
-          ") of its piece names point " + std::to_string(ids[k]) + ", and the piece has " +
-          std::to_string(points) + " points";
-      }
-    }
-  }
-  return {};
-}
 } // namespace
 
 struct vtkMatrixTreePProbeFilter::Internals
@@ -653,7 +627,9 @@ int vtkMatrixTreePProbeFilter::RequestData(
     problem = ReadGlobalIds(piece, this->GlobalCellIdArrayName, ranks, globalIds);
     if (problem.empty())
     {
-      problem = CheckCells(piece, globalIds);
+      // The locator's own check (finite points, ids in range, cell sizes, array lengths), here
+      // before anything reads the piece; the cell types are the locator's to judge at its build.
+      problem = mtCheckMesh(piece);
     }
     layouts = this->ProbeArrays ? EncodeLayouts(ProbedArrays(piece)) : std::string();
   }
@@ -757,24 +733,17 @@ int vtkMatrixTreePProbeFilter::RequestData(
   double bounds[6] = { 1, -1, 1, -1, 1, -1 }; // empty: holds nothing
   if (!emptyPiece)
   {
-    // The bounds of the cells' points (a piece may hold unused points).
+    // The union of the cells' bounds (a piece may hold unused points).
     bounds[0] = bounds[2] = bounds[4] = std::numeric_limits<double>::infinity();
     bounds[1] = bounds[3] = bounds[5] = -std::numeric_limits<double>::infinity();
-    vtkPoints* points = piece->GetPoints();
     for (vtkIdType c = 0; c < piece->GetNumberOfCells(); ++c)
     {
-      vtkIdType count;
-      const vtkIdType* ids;
-      piece->GetCellPoints(c, count, ids);
-      for (vtkIdType k = 0; k < count; ++k)
+      double low[3], high[3];
+      CellBounds(piece, c, low, high);
+      for (int a = 0; a < 3; ++a)
       {
-        double p[3];
-        points->GetPoint(ids[k], p);
-        for (int a = 0; a < 3; ++a)
-        {
-          bounds[2 * a] = std::min(bounds[2 * a], p[a]);
-          bounds[2 * a + 1] = std::max(bounds[2 * a + 1], p[a]);
-        }
+        bounds[2 * a] = std::min(bounds[2 * a], low[a]);
+        bounds[2 * a + 1] = std::max(bounds[2 * a + 1], high[a]);
       }
     }
   }
