@@ -11,7 +11,7 @@ target_link_libraries(mtCliSupport
 # The command-line tool: the main job (demo), the default scene, locate, probe, render, device
 # listing. It depends on the product modules and VTK only; `matrixtree bench` runs
 # matrixtree-bench when that sits beside it (a build with the tests and benchmarks).
-add_executable(matrixtree matrixtree.cxx mtCliCommands.cxx)
+add_executable(matrixtree matrixtree.cxx mtCliCommands.cxx mtCliRender.cxx)
 target_link_libraries(matrixtree PRIVATE mtCliSupport
   MatrixTree::Core MatrixTree::Filters MatrixTree::Rendering
   VTK::CommonCore VTK::CommonDataModel VTK::CommonSystem VTK::FiltersVerdict VTK::FiltersCore
