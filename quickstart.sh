@@ -193,10 +193,14 @@ tsan_suite() {
     failed "TSan threaded tests ($dir/ctest-threads.log)"
   # The host paths in parallel: vtkSMPTools on VTK's STDThread backend (std::threads, which TSan
   # sees start and join). Left out for time: the 16M-element primitives, and the primitives'
-  # device variants (PoCL's threads run uninstrumented kernels there).
+  # device variants (PoCL's threads run uninstrumented kernels there); for time too, the OpenCL
+  # first-use test (it starts its own threads and ran above, 110 s here), and two tests whose
+  # host paths others cover: the leaf-budget limit (one build that fails, 85 s) and any-hit rays
+  # over 24 configurations (76 s; the far-camera and grazing-ray tests trace the same code).
   echo "   host paths, SMP backend STDThread (not the 16M or device primitives)"
   VTK_SMP_BACKEND_IN_USE=STDThread sanitized_ctest "$dir" ctest-smp -L 'unit|rendering' \
-    -E "$(join_regex '16M' '/Device$' '^OpenCLPrimitivesDevice\.' "${tsan_known_bugs[@]}")" ||
+    -E "$(join_regex '16M' '/Device$' '^OpenCLPrimitivesDevice\.' 'FirstUseOnEightThreads' \
+      'AnUnreachableLeafBudget' 'AnyHitsOccludeExactlyWhereFirstHitsDo' "${tsan_known_bugs[@]}")" ||
     failed "TSan host paths ($dir/ctest-smp.log)"
 }
 
