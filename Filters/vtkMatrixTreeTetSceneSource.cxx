@@ -21,6 +21,7 @@
 
 #include "mtSceneMesh.h"
 
+#include "mtCellSplit.h"
 #include "mtExactPredicates.h"
 #include "vtkTetGenMesher.h"
 
@@ -41,11 +42,13 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <map>
 #include <string>
 #include <utility>
@@ -90,6 +93,42 @@ struct TetMesh : mtSceneMesh
   {
   }
 };
+
+// Cells of any linear type in VTK's flat layout (the hybrid boundary layer).
+struct MixedCells
+{
+  std::vector<unsigned char> Types;
+  std::vector<vtkIdType> Offsets{ 0 };
+  std::vector<vtkIdType> Connectivity;
+
+  void Add(int type, std::initializer_list<vtkIdType> ids)
+  {
+    this->Types.push_back(static_cast<unsigned char>(type));
+    this->Connectivity.insert(this->Connectivity.end(), ids);
+    this->Offsets.push_back(static_cast<vtkIdType>(this->Connectivity.size()));
+  }
+  vtkIdType GetNumberOfCells() const { return static_cast<vtkIdType>(this->Types.size()); }
+};
+
+// The exact orientation (-1, 0, 1) of every tetrahedron the locator splits these cells into
+// (mtSplitCell), in order: a cell turned over or flattened changes one of them.
+std::vector<signed char> SplitOrientations(const mtSceneMesh& mesh, const MixedCells& cells)
+{
+  std::vector<signed char> signs;
+  vtkIdType tets[4 * 6];
+  for (vtkIdType c = 0; c < cells.GetNumberOfCells(); ++c)
+  {
+    const int type = cells.Types[c];
+    mtSplitCell(type, cells.Connectivity.data() + cells.Offsets[c], tets);
+    for (int t = 0; t < mtTetrahedraPerCell(type); ++t)
+    {
+      const vtkIdType* ids = tets + 4 * t;
+      signs.push_back(static_cast<signed char>(mtTetrahedronOrientation(mesh.GetPoint(ids[0]),
+        mesh.GetPoint(ids[1]), mesh.GetPoint(ids[2]), mesh.GetPoint(ids[3]))));
+    }
+  }
+  return signs;
+}
 
 //------------------------------------------------------------------------------
 // `count` equal segments from a to b, both ends exact.
@@ -269,8 +308,118 @@ ChannelResolution ChooseChannelResolution(vtkIdType target)
 }
 
 //------------------------------------------------------------------------------
+// The hybrid boundary layer (vtkMatrixTreeTetSceneSource::HybridBoundaryLayer) over the layer
+// points: id(i, j, k) = layerIds[j * ringSize + k * nTheta + i % nTheta], angle i, radius j
+// (0 the wall, layers the outer surface that TetGen kept), height k. A hexahedron's faces of
+// constant radius split along the diagonal (i, k)-(i + 1, k + 1), as TetGen's surface is.
+bool AddHybridLayer(TetMesh& mesh, const std::vector<vtkIdType>& layerIds, std::size_t ringSize,
+  int nTheta, int nZ, int layers, MixedCells& cells, std::string& error)
+{
+  auto id = [&](int i, int j, int k) { return layerIds[j * ringSize + k * nTheta + i % nTheta]; };
+  auto point = [&](vtkIdType p) { return mesh.GetPoint(p); };
+  // (b - a) x (c - a) . (d - a): positive when d lies on the side the triangle abc faces.
+  auto facing = [&](vtkIdType a, vtkIdType b, vtkIdType c, vtkIdType d)
+  {
+    double u[3], v[3], w[3], n[3];
+    for (int x = 0; x < 3; ++x)
+    {
+      u[x] = point(b)[x] - point(a)[x];
+      v[x] = point(c)[x] - point(a)[x];
+      w[x] = point(d)[x] - point(a)[x];
+    }
+    vtkMath::Cross(u, v, n);
+    return vtkMath::Dot(n, w);
+  };
+  for (int j = 0; j < layers; ++j)
+  {
+    for (int k = 0; k < nZ; ++k)
+    {
+      for (int i = 0; i < nTheta; ++i)
+      {
+        // Corners on the inner (r_j) and outer (r_j+1) faces: a (i, k), b (i+1, k),
+        // c (i+1, k+1), d (i, k+1).
+        const vtkIdType a = id(i, j, k), b = id(i + 1, j, k), c = id(i + 1, j, k + 1),
+                        d = id(i, j, k + 1);
+        const vtkIdType A = id(i, j + 1, k), B = id(i + 1, j + 1, k), C = id(i + 1, j + 1, k + 1),
+                        D = id(i, j + 1, k + 1);
+        if (j + 1 < layers)
+        {
+          // Two prisms: VTK's wedge has its first triangle facing away from the second.
+          for (const auto& w : { std::array<vtkIdType, 6>{ a, b, c, A, B, C },
+                 std::array<vtkIdType, 6>{ a, c, d, A, C, D } })
+          {
+            if (facing(w[0], w[1], w[2], w[3]) < 0)
+            {
+              cells.Add(VTK_WEDGE, { w[0], w[1], w[2], w[3], w[4], w[5] });
+            }
+            else
+            {
+              cells.Add(VTK_WEDGE, { w[0], w[2], w[1], w[3], w[5], w[4] });
+            }
+          }
+          continue;
+        }
+        // The outermost layer: its center, 4 pyramids on the side faces, 4 tetrahedra.
+        double center[3] = { 0, 0, 0 };
+        for (vtkIdType corner : { a, b, c, d, A, B, C, D })
+        {
+          for (int x = 0; x < 3; ++x)
+          {
+            center[x] += 0.125 * point(corner)[x];
+          }
+        }
+        const vtkIdType m = mesh.GetNumberOfPoints();
+        mesh.Points.insert(mesh.Points.end(), center, center + 3);
+        // VTK's pyramid has its base facing its apex.
+        for (const auto& q :
+          { std::array<vtkIdType, 4>{ a, b, B, A }, std::array<vtkIdType, 4>{ d, c, C, D },
+            std::array<vtkIdType, 4>{ a, d, D, A }, std::array<vtkIdType, 4>{ b, c, C, B } })
+        {
+          if (facing(q[0], q[1], q[2], m) > 0)
+          {
+            cells.Add(VTK_PYRAMID, { q[0], q[1], q[2], q[3], m });
+          }
+          else
+          {
+            cells.Add(VTK_PYRAMID, { q[0], q[3], q[2], q[1], m });
+          }
+        }
+        for (const auto& t :
+          { std::array<vtkIdType, 3>{ a, b, c }, std::array<vtkIdType, 3>{ a, c, d },
+            std::array<vtkIdType, 3>{ A, B, C }, std::array<vtkIdType, 3>{ A, C, D } })
+        {
+          std::array<vtkIdType, 4> ids = { t[0], t[1], t[2], m };
+          const int orientation =
+            mtTetrahedronOrientation(point(ids[0]), point(ids[1]), point(ids[2]), point(ids[3]));
+          if (orientation == 0)
+          {
+            error = "a boundary layer tetrahedron is flat.";
+            return false;
+          }
+          if (orientation < 0)
+          {
+            std::swap(ids[0], ids[1]);
+          }
+          cells.Add(VTK_TETRA, { ids[0], ids[1], ids[2], ids[3] });
+        }
+      }
+    }
+  }
+  for (signed char sign : SplitOrientations(mesh, cells))
+  {
+    if (sign == 0)
+    {
+      error = "a boundary layer cell has a flat part.";
+      return false;
+    }
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
 // The channel: TetGen's surface, then TetGen, then the boundary layer.
-bool BuildChannel(vtkIdType target, vtkTetGenMesher* mesher, TetMesh& mesh, std::string& error)
+bool BuildChannel(vtkIdType target, bool hybrid, vtkTetGenMesher* mesher, TetMesh& mesh,
+  MixedCells& layerCells, std::string& error)
 {
   const ChannelResolution res = ChooseChannelResolution(target);
   const int nTheta = res.NTheta;
@@ -468,6 +617,10 @@ bool BuildChannel(vtkIdType target, vtkTetGenMesher* mesher, TetMesh& mesh, std:
       }
     }
   }
+  if (hybrid)
+  {
+    return AddHybridLayer(mesh, layerIds, ringSize, nTheta, res.NZ, res.Layers, layerCells, error);
+  }
   // Kuhn's split of each hexahedron (index offsets in theta, r, z): one tetrahedron per order of
   // the three axes, walking from corner (0,0,0) to (1,1,1); neighbours split shared faces alike.
   static const int orders[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 },
@@ -615,6 +768,7 @@ int vtkMatrixTreeTetSceneSource::RequestData(
   const vtkIdType target = this->TargetNumberOfCells;
   vtkNew<vtkTetGenMesher> mesher;
   TetMesh mesh;
+  MixedCells layerCells; // the hybrid boundary layer, after the tetrahedra of `mesh`
   std::string error;
   bool ok = true;
   vtkSmartPointer<vtkPolyData> sliverSurface;
@@ -627,7 +781,7 @@ int vtkMatrixTreeTetSceneSource::RequestData(
       ok = mtRunTetGen(mesher, UnitCubeSurface(), nullptr, mesh, error);
       break;
     case CHANNEL:
-      ok = BuildChannel(target, mesher, mesh, error);
+      ok = BuildChannel(target, this->HybridBoundaryLayer, mesher, mesh, layerCells, error);
       break;
     case SLIVERS:
     default:
@@ -699,7 +853,15 @@ int vtkMatrixTreeTetSceneSource::RequestData(
     }
     else
     {
+      const std::vector<signed char> layerSigns = SplitOrientations(mesh, layerCells);
       transform.Apply(mesh.Points.data(), mesh.GetNumberOfPoints());
+      if (SplitOrientations(mesh, layerCells) != layerSigns)
+      {
+        vtkErrorMacro("A boundary layer cell of the "
+          << this->GetSceneAsString()
+          << " scene turned over or flattened when moved to 1e6; refusing the mesh.");
+        return 0;
+      }
       for (vtkIdType t = 0; t < mesh.GetNumberOfCells(); ++t)
       {
         const vtkIdType* ids = mesh.Cells.data() + 4 * t;
@@ -718,7 +880,42 @@ int vtkMatrixTreeTetSceneSource::RequestData(
 
   // Copy out.
   output->SetPoints(mesh.NewPoints());
-  output->SetCells(VTK_TETRA, mesh.NewCells());
+  if (layerCells.GetNumberOfCells() == 0)
+  {
+    output->SetCells(VTK_TETRA, mesh.NewCells());
+  }
+  else
+  {
+    // TetGen's tetrahedra, then the boundary layer's cells.
+    const vtkIdType tets = mesh.GetNumberOfCells();
+    const vtkIdType total = tets + layerCells.GetNumberOfCells();
+    vtkNew<vtkUnsignedCharArray> types;
+    types->SetNumberOfValues(total);
+    vtkNew<vtkIdTypeArray> offsets;
+    offsets->SetNumberOfValues(total + 1);
+    vtkNew<vtkIdTypeArray> connectivity;
+    connectivity->SetNumberOfValues(
+      static_cast<vtkIdType>(mesh.Cells.size() + layerCells.Connectivity.size()));
+    std::copy(mesh.Cells.begin(), mesh.Cells.end(), connectivity->GetPointer(0));
+    std::copy(layerCells.Connectivity.begin(), layerCells.Connectivity.end(),
+      connectivity->GetPointer(0) + mesh.Cells.size());
+    for (vtkIdType c = 0; c < tets; ++c)
+    {
+      types->SetValue(c, VTK_TETRA);
+      offsets->SetValue(c, 4 * c);
+    }
+    for (vtkIdType c = 0; c <= layerCells.GetNumberOfCells(); ++c)
+    {
+      if (c < layerCells.GetNumberOfCells())
+      {
+        types->SetValue(tets + c, layerCells.Types[c]);
+      }
+      offsets->SetValue(tets + c, 4 * tets + layerCells.Offsets[c]);
+    }
+    vtkNew<vtkCellArray> cells;
+    cells->SetData(offsets, connectivity);
+    output->SetCells(types, cells);
+  }
   if (this->Scene == CHANNEL)
   {
     output->GetPointData()->AddArray(velocity);
@@ -736,4 +933,5 @@ void vtkMatrixTreeTetSceneSource::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Target Number Of Cells: " << this->TargetNumberOfCells << "\n";
   os << indent << "Seed: " << this->Seed << "\n";
   os << indent << "Far From Origin: " << (this->FarFromOrigin ? "On" : "Off") << "\n";
+  os << indent << "Hybrid Boundary Layer: " << (this->HybridBoundaryLayer ? "On" : "Off") << "\n";
 }

@@ -107,6 +107,23 @@ public:
 
   ///@{
   /**
+   * CHANNEL only: the boundary layer as a hybrid CFD mesh has it, in place of its Kuhn
+   * tetrahedra. Each hexahedron of every layer but the outermost becomes 2 prisms (VTK_WEDGE,
+   * their triangles on the cylinder-parallel surfaces, split along the same diagonal as the
+   * layer's outer surface, extruded outward), so the prisms' side faces along that diagonal are
+   * twisted (not planar). Each hexahedron of the outermost layer becomes 4 pyramids on its four
+   * planar side faces and 4 tetrahedra on its triangulated inner and outer faces, all around a
+   * point added at its center, so that the prisms below and TetGen's tetrahedra outside meet
+   * triangles. Cells: TetGen's tetrahedra first, then the boundary layer's cells layer by
+   * layer. Default off (every cell a tetrahedron).
+   */
+  vtkSetMacro(HybridBoundaryLayer, bool);
+  vtkGetMacro(HybridBoundaryLayer, bool);
+  vtkBooleanMacro(HybridBoundaryLayer, bool);
+  ///@}
+
+  ///@{
+  /**
    * The analytic CHANNEL field at x, in channel units (before any FarFromOrigin transform).
    * With x' = x - 5, y' = y - 4, r = |(x', y')|, R = 0.5 and free stream U = 1 along +x, the
    * velocity is the potential flow around the cylinder,
@@ -140,6 +157,7 @@ protected:
   vtkIdType TargetNumberOfCells = 10000;
   int Seed = 1;
   bool FarFromOrigin = false;
+  bool HybridBoundaryLayer = false;
 
 private:
   vtkMatrixTreeTetSceneSource(const vtkMatrixTreeTetSceneSource&) = delete;

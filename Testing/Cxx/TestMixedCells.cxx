@@ -4,7 +4,9 @@
 // vertices, edge and face midpoints, random points and points outside; parametric coordinates
 // are the cell's own; the probe agrees with vtkProbeFilter wherever VTK's cell holds the point;
 // cells of lower dimension are ignored with one warning.
+#include "mtCellSplit.h"
 #include "mtExactPredicates.h"
+#include "mtExactReference.h"
 #include "mtTestSupport.h"
 
 #include "vtkCellData.h"
@@ -15,6 +17,7 @@
 #include "vtkMatrixTreeLocator.h"
 #include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkMatrixTreeProbeFilter.h"
+#include "vtkMatrixTreeTetSceneSource.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -27,6 +30,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
 #include <numeric>
 #include <random>
 #include <vector>
@@ -214,6 +221,107 @@ vtkSmartPointer<vtkDoubleArray> HardPoints()
     points->InsertNextTuple(LatticePoint(N * unit(rng), N * unit(rng), N * unit(rng)).data());
   }
   return points;
+}
+// The channel with its hybrid boundary layer: prisms with twisted faces, pyramids and
+// tetrahedra around the cylinder, TetGen's tetrahedra outside.
+vtkSmartPointer<vtkUnstructuredGrid> HybridChannel(bool far)
+{
+  vtkNew<vtkMatrixTreeTetSceneSource> source;
+  source->SetSceneToChannel();
+  source->SetTargetNumberOfCells(8000);
+  source->HybridBoundaryLayerOn();
+  source->SetFarFromOrigin(far);
+  source->Update();
+  return source->GetOutput();
+}
+
+// Random points in and around the mesh, and the hard ones of randomly chosen cells: for each
+// tetrahedron of the cell's split, a vertex, an edge midpoint, a face centroid and that
+// centroid one ulp off either way, and its centroid; the centre of each quadrilateral face
+// (off both diagonals of a twisted face).
+vtkSmartPointer<vtkDoubleArray> ChannelHardPoints(vtkUnstructuredGrid* mesh, int count)
+{
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double bounds[6];
+  mesh->GetBounds(bounds);
+  std::vector<double> points;
+  auto add = [&](const double p[3]) { points.insert(points.end(), p, p + 3); };
+  for (int i = 0; i < count; ++i)
+  {
+    double p[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      p[a] = bounds[2 * a] + (1.1 * unit(rng) - 0.05) * (bounds[2 * a + 1] - bounds[2 * a]);
+    }
+    add(p);
+  }
+  // Half the chosen cells from the boundary layer (after TetGen's tetrahedra).
+  vtkIdType firstLayerCell = 0;
+  while (
+    firstLayerCell < mesh->GetNumberOfCells() && mesh->GetCellType(firstLayerCell) == VTK_TETRA)
+  {
+    ++firstLayerCell;
+  }
+  vtkNew<vtkIdList> ids;
+  vtkIdType tets[4 * 6];
+  for (int i = 0; i < count / 8; ++i)
+  {
+    const vtkIdType c = i % 2 ? static_cast<vtkIdType>(unit(rng) * firstLayerCell) % firstLayerCell
+                              : firstLayerCell +
+        static_cast<vtkIdType>(unit(rng) * (mesh->GetNumberOfCells() - firstLayerCell)) %
+          (mesh->GetNumberOfCells() - firstLayerCell);
+    mesh->GetCellPoints(c, ids);
+    const int type = mesh->GetCellType(c);
+    mtSplitCell(type, ids->GetPointer(0), tets);
+    for (int t = 0; t < mtTetrahedraPerCell(type); ++t)
+    {
+      double v[4][3];
+      for (int k = 0; k < 4; ++k)
+      {
+        mesh->GetPoint(tets[4 * t + k], v[k]);
+      }
+      double mid[3], face[3], center[3], up[3], down[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        mid[a] = 0.5 * (v[0][a] + v[1 + i % 3][a]);
+        face[a] = (v[i % 4][a] + v[(i + 1) % 4][a] + v[(i + 2) % 4][a]) / 3.0;
+        center[a] = 0.25 * (v[0][a] + v[1][a] + v[2][a] + v[3][a]);
+        up[a] = std::nextafter(face[a], std::numeric_limits<double>::max());
+        down[a] = std::nextafter(face[a], -std::numeric_limits<double>::max());
+      }
+      add(v[(i + t) % 4]);
+      add(mid);
+      add(face);
+      add(up);
+      add(down);
+      add(center);
+    }
+    vtkNew<vtkGenericCell> cell;
+    mesh->GetCell(c, cell);
+    for (int f = 0; f < cell->GetNumberOfFaces(); ++f)
+    {
+      vtkCell* face = cell->GetFace(f);
+      if (face->GetNumberOfPoints() != 4)
+      {
+        continue;
+      }
+      double centre[3] = { 0, 0, 0 };
+      for (int k = 0; k < 4; ++k)
+      {
+        for (int a = 0; a < 3; ++a)
+        {
+          centre[a] += 0.25 * face->GetPoints()->GetPoint(k)[a];
+        }
+      }
+      add(centre);
+    }
+  }
+  vtkNew<vtkDoubleArray> array;
+  array->SetNumberOfComponents(3);
+  array->SetNumberOfTuples(static_cast<vtkIdType>(points.size() / 3));
+  std::copy(points.begin(), points.end(), array->GetPointer(0));
+  return array;
 }
 } // namespace
 
@@ -428,4 +536,166 @@ TEST(MixedCells, CellsOfLowerDimensionAreIgnoredWithOneWarning)
     EXPECT_GE(found, 0);
     EXPECT_LT(found, grid->GetNumberOfCells() - 3);
   }
+}
+
+TEST(MixedCells, HybridChannelAnswersEqualTheExactReferenceNearAndFar)
+{
+  for (bool far : { false, true })
+  {
+    auto mesh = HybridChannel(far);
+    std::map<int, vtkIdType> types;
+    for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+    {
+      ++types[mesh->GetCellType(c)];
+    }
+    ASSERT_GT(types[VTK_WEDGE], 0);
+    ASSERT_GT(types[VTK_PYRAMID], 0);
+    ASSERT_GT(types[VTK_TETRA], 0);
+    const mt::test::ExactPointReference reference(mesh);
+    auto points = ChannelHardPoints(mesh, 4000);
+    const vtkIdType n = points->GetNumberOfTuples();
+    std::vector<vtkIdType> expected(n);
+    vtkIdType inside = 0, inLayer = 0;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      expected[i] = reference.Locate(points->GetTuple3(i));
+      inside += expected[i] >= 0;
+      inLayer += expected[i] >= 0 && mesh->GetCellType(expected[i]) != VTK_TETRA;
+    }
+    ASSERT_GT(inside, n / 2);
+    ASSERT_LT(inside, n);
+    ASSERT_GT(inLayer, n / 4) << "the hard points cover the prisms and pyramids";
+    double bounds[6];
+    mesh->GetBounds(bounds);
+    const double extent =
+      std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
+    std::vector<int> backends = { vtkMatrixTreeLocator::HOST };
+    if (vtkMatrixTreeOpenCLContext::GetDefault()->IsUsable())
+    {
+      backends.push_back(vtkMatrixTreeLocator::OPENCL);
+    }
+    for (int tree : { vtkMatrixTreeLocator::OCTREE, vtkMatrixTreeLocator::KD_TREE })
+    {
+      for (int backend : backends)
+      {
+        vtkNew<mt::test::ErrorRecorder> errors;
+        vtkNew<vtkMatrixTreeLocator> locator;
+        errors->Watch(locator);
+        locator->SetTreeType(tree);
+        locator->SetBackend(backend);
+        locator->SetDataSet(mesh);
+        locator->BuildLocator();
+        ASSERT_EQ(0, errors->GetNumberOfErrors()) << errors->GetLastError();
+        EXPECT_EQ(0, errors->GetNumberOfWarnings()) << errors->GetLastWarning();
+        vtkNew<vtkIdTypeArray> cells;
+        vtkNew<vtkDoubleArray> pcoords;
+        locator->FindCellsForPoints(points, cells, pcoords);
+        vtkIdType misses = 0, wrong = 0, singleWrong = 0;
+        double worst = 0.0;
+        vtkNew<vtkGenericCell> cell;
+        for (vtkIdType i = 0; i < n; ++i)
+        {
+          const vtkIdType got = cells->GetValue(i);
+          misses += expected[i] >= 0 && got < 0;
+          wrong += got != expected[i];
+          double x[3];
+          points->GetTuple(i, x);
+          if (i % 5 == 0)
+          {
+            singleWrong += locator->FindCell(x) != expected[i];
+          }
+          if (got >= 0)
+          {
+            // The original cell's parametric coordinates give the point back.
+            mesh->GetCell(got, cell);
+            double r[3], y[3], weights[8];
+            int subId = 0;
+            pcoords->GetTuple(i, r);
+            cell->EvaluateLocation(subId, r, y, weights);
+            for (int a = 0; a < 3; ++a)
+            {
+              worst = std::max(worst, std::abs(y[a] - x[a]));
+            }
+          }
+        }
+        std::printf("hybrid channel%s, %s %s: %lld points (%lld inside, %lld in prisms or "
+                    "pyramids): misses %lld, wrong %lld; decided exactly %lld; largest distance "
+                    "of x(pcoords) from x %.2g (extent %.2g)\n",
+          far ? " far" : "", locator->GetTreeTypeAsString(), locator->GetBackendAsString(),
+          static_cast<long long>(n), static_cast<long long>(inside),
+          static_cast<long long>(inLayer), static_cast<long long>(misses),
+          static_cast<long long>(wrong), static_cast<long long>(locator->GetLastDecidedExactly()),
+          worst, extent);
+        EXPECT_EQ(0, misses);
+        EXPECT_EQ(0, wrong);
+        EXPECT_EQ(0, singleWrong);
+        EXPECT_GT(locator->GetLastDecidedExactly(), 0) << "points on faces need exact predicates";
+        // As the tetrahedral scenes' test: to rounding, and at 1e6 to rounding of coordinates
+        // whose ulp is 1.2e-10 (measured 4.7e-10).
+        EXPECT_LT(worst, 1e-9 * extent + (far ? 1e-8 : 0.0));
+      }
+    }
+  }
+}
+
+TEST(MixedCells, HybridChannelProbeAgreesWithVtkProbeFilterWhereItsCellHoldsThePoint)
+{
+  auto mesh = HybridChannel(false);
+  const mt::test::ExactPointReference reference(mesh);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetData(ChannelHardPoints(mesh, 2000));
+  vtkNew<vtkPolyData> cloud;
+  cloud->SetPoints(points);
+  vtkNew<vtkMatrixTreeProbeFilter> ours;
+  ours->SetInputData(cloud);
+  ours->SetSourceData(mesh);
+  ours->OutputCellIdsOn();
+  ours->Update();
+  vtkNew<vtkStaticCellLocator> prototype;
+  vtkNew<vtkProbeFilter> theirs;
+  theirs->SetInputData(cloud);
+  theirs->SetSourceData(mesh);
+  theirs->SetCellLocatorPrototype(prototype);
+  theirs->Update();
+  vtkPointData* a = ours->GetOutput()->GetPointData();
+  vtkPointData* b = theirs->GetOutput()->GetPointData();
+  vtkDataArray* mask = b->GetArray("vtkValidPointMask");
+  vtkNew<vtkStaticCellLocator> theirLocator;
+  theirLocator->SetDataSet(mesh);
+  theirLocator->BuildLocator();
+  vtkNew<vtkGenericCell> cell;
+  vtkIdType compared = 0, comparedInLayer = 0;
+  double worst = 0.0;
+  for (vtkIdType i = 0; i < cloud->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    cloud->GetPoint(i, x);
+    ASSERT_EQ(reference.Locate(x), a->GetArray("vtkCellId")->GetComponent(i, 0)) << "point " << i;
+    if (!mask->GetComponent(i, 0))
+    {
+      continue;
+    }
+    // The cell VTK interpolated in (vtkProbeFilter keeps no cell ids): its locator's answer.
+    double pc[3], weights[8];
+    const vtkIdType theirCell = theirLocator->FindCell(x, 0.0, cell, pc, weights);
+    if (theirCell < 0 || !reference.Contains(theirCell, x))
+    {
+      continue;
+    }
+    ++compared;
+    comparedInLayer += mesh->GetCellType(theirCell) != VTK_TETRA;
+    for (int k = 0; k < 3; ++k)
+    {
+      worst = std::max(worst,
+        std::abs(b->GetArray("velocity")->GetComponent(i, k) -
+          a->GetArray("velocity")->GetComponent(i, k)));
+    }
+  }
+  std::printf("probe: %lld points compared with vtkProbeFilter (%lld in prisms or pyramids), "
+              "largest velocity difference %.2g\n",
+    static_cast<long long>(compared), static_cast<long long>(comparedInLayer), worst);
+  EXPECT_GT(compared, 1000);
+  EXPECT_GT(comparedInLayer, 200);
+  EXPECT_LT(worst, 1e-9);
 }

@@ -1,5 +1,6 @@
 #include "mtExactReference.h"
 
+#include "mtCellSplit.h"
 #include "mtExactPredicates.h"
 #include "mtShared.h"
 
@@ -32,30 +33,44 @@ ExactPointReference::ExactPointReference(vtkUnstructuredGrid* mesh)
     this->Size[a] = std::max(1e-300, (bounds[2 * a + 1] - bounds[2 * a]) / this->Grid);
   }
   this->Bins.resize(static_cast<std::size_t>(this->Grid) * this->Grid * this->Grid);
+  this->FirstTet.reserve(n + 1);
   vtkNew<vtkIdList> ids;
+  vtkIdType split[4 * 6];
   for (vtkIdType c = 0; c < n; ++c)
   {
+    this->FirstTet.push_back(static_cast<vtkIdType>(this->Tets.size()));
     mesh->GetCellPoints(c, ids);
-    std::array<std::array<double, 3>, 4> t;
-    double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
-    for (int k = 0; k < 4; ++k)
+    const int type = mesh->GetCellType(c);
+    // Cells that are not tetrahedra cover the tetrahedra of the locator's conforming split (the
+    // rule that defines a cell with twisted faces); cells without volume cover nothing.
+    mtSplitCell(type, ids->GetPointer(0), split);
+    for (int s = 0; s < mtTetrahedraPerCell(type); ++s)
     {
-      mesh->GetPoint(ids->GetId(k), t[k].data());
-      for (int a = 0; a < 3; ++a)
+      std::array<std::array<double, 3>, 4> t;
+      double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+      for (int k = 0; k < 4; ++k)
       {
-        lo[a] = std::min(lo[a], t[k][a]);
-        hi[a] = std::max(hi[a], t[k][a]);
+        mesh->GetPoint(split[4 * s + k], t[k].data());
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] = std::min(lo[a], t[k][a]);
+          hi[a] = std::max(hi[a], t[k][a]);
+        }
       }
+      const vtkIdType tet = static_cast<vtkIdType>(this->Tets.size());
+      this->Tets.push_back(t);
+      this->CellOf.push_back(c);
+      int b0[3], b1[3];
+      this->Range(lo, b0);
+      this->Range(hi, b1);
+      for (int z = b0[2]; z <= b1[2]; ++z)
+        for (int y = b0[1]; y <= b1[1]; ++y)
+          for (int x = b0[0]; x <= b1[0]; ++x)
+            this->Bins[(static_cast<std::size_t>(z) * this->Grid + y) * this->Grid + x].push_back(
+              tet);
     }
-    this->Tets.push_back(t);
-    int b0[3], b1[3];
-    this->Range(lo, b0);
-    this->Range(hi, b1);
-    for (int z = b0[2]; z <= b1[2]; ++z)
-      for (int y = b0[1]; y <= b1[1]; ++y)
-        for (int x = b0[0]; x <= b1[0]; ++x)
-          this->Bins[(static_cast<std::size_t>(z) * this->Grid + y) * this->Grid + x].push_back(c);
   }
+  this->FirstTet.push_back(static_cast<vtkIdType>(this->Tets.size()));
 }
 
 void ExactPointReference::Range(const double p[3], int b[3]) const
@@ -69,7 +84,19 @@ void ExactPointReference::Range(const double p[3], int b[3]) const
 
 bool ExactPointReference::Contains(vtkIdType c, const double p[3]) const
 {
-  const auto& t = this->Tets[c];
+  for (vtkIdType tet = this->FirstTet[c]; tet < this->FirstTet[c + 1]; ++tet)
+  {
+    if (this->TetContains(tet, p))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool ExactPointReference::TetContains(vtkIdType tet, const double p[3]) const
+{
+  const auto& t = this->Tets[tet];
   const double* v[4] = { t[0].data(), t[1].data(), t[2].data(), t[3].data() };
   return mtTetrahedronContains(v, p);
 }
@@ -89,10 +116,11 @@ vtkIdType ExactPointReference::Locate(const double p[3]) const
         {
           continue;
         }
-        for (vtkIdType c :
+        for (vtkIdType tet :
           this->Bins[(static_cast<std::size_t>(z) * this->Grid + y) * this->Grid + x])
         {
-          if ((best < 0 || c < best) && this->Contains(c, p))
+          const vtkIdType c = this->CellOf[tet];
+          if ((best < 0 || c < best) && this->TetContains(tet, p))
           {
             best = c;
           }

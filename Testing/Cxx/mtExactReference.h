@@ -20,19 +20,25 @@ namespace mt
 {
 namespace test
 {
-/** The smallest id of the cells whose closed tetrahedron holds a point, by exact predicates. */
+/** The smallest id of the cells whose closed region holds a point, by exact predicates. A
+ * tetrahedron's region is itself; another linear volume cell's is the union of the closed
+ * tetrahedra of its conforming split (mtSplitCell, the rule that defines a cell with twisted
+ * faces); cells of lower dimension have none. */
 class ExactPointReference
 {
 public:
   explicit ExactPointReference(vtkUnstructuredGrid* mesh);
-  /** The cell (smallest id) whose closed tetrahedron holds p, or -1. */
+  /** The cell (smallest id) whose closed region holds p, or -1. */
   vtkIdType Locate(const double p[3]) const;
-  /** Whether the closed tetrahedron of cell c holds p, exactly. */
+  /** Whether the closed region of cell c holds p, exactly. */
   bool Contains(vtkIdType c, const double p[3]) const;
 
 private:
   void Range(const double p[3], int b[3]) const;
+  bool TetContains(vtkIdType tet, const double p[3]) const;
   std::vector<std::array<std::array<double, 3>, 4>> Tets;
+  std::vector<vtkIdType> CellOf;   // the cell of each tetrahedron
+  std::vector<vtkIdType> FirstTet; // cell c's tetrahedra: FirstTet[c] to FirstTet[c + 1]
   int Grid = 1;
   double Lo[3], Size[3];
   std::vector<std::vector<vtkIdType>> Bins;
