@@ -2,7 +2,7 @@
 // locator, probe, renderers and benchmark for users' own meshes.
 //
 //   matrixtree demo [--cells N] [--points N] [--out DIR]   the main job (README)
-//   matrixtree scene [--cells N] [--far] [--out FILE]       the default scene and its quality
+//   matrixtree scene [--cells N] [--far] [--hybrid] [--out FILE]  the default scene, quality
 //   matrixtree locate MESH POINTS [--out FILE]              cell ids and interpolated values
 //   matrixtree probe [MESH] --line|--plane|--points ...     probe along a line, plane, cloud
 //   matrixtree render [MESH] [--out PNG] [--mode ...]       ray-cast pictures
@@ -14,6 +14,8 @@
 #include "mtCliSupport.h"
 
 #include "vtkCellData.h"
+#include "vtkCellType.h"
+#include "vtkCellTypes.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkMatrixTreeOpenCLContext.h"
@@ -46,8 +48,9 @@ void Usage(std::ostream& os)
         "      tetrahedra, default 200000): probe N random points (default 1000000) through the\n"
         "      matrix tree, compare speed and agreement with vtkProbeFilter, write DIR/channel-\n"
         "      probed.vtp and surface and volume pictures (default DIR matrixtree-output)\n"
-        "  scene [--cells N] [--far] [--out FILE.vtu]\n"
-        "      generate the default scene, print its size and quality; --far moves it to 1e6\n"
+        "  scene [--cells N] [--far] [--hybrid] [--out FILE.vtu]\n"
+        "      generate the default scene, print its size and quality; --far moves it to 1e6,\n"
+        "      --hybrid makes its boundary layer prisms, pyramids and tetrahedra\n"
         "  locate MESH POINTS [--out FILE] [--backend auto|opencl|host]\n"
         "         [--precision float32|float64|adaptive]\n"
         "      the cell of each point (vtkCellId, -1 outside) and the mesh's arrays interpolated\n"
@@ -119,10 +122,15 @@ int Scene(const std::vector<std::string>& args)
 {
   vtkIdType cells = 200000;
   bool far = false;
+  bool hybrid = false;
   std::string out;
   for (std::size_t i = 0; i < args.size(); ++i)
   {
-    if (args[i] == "--cells")
+    if (args[i] == "--hybrid")
+    {
+      hybrid = true;
+    }
+    else if (args[i] == "--cells")
     {
       cells = static_cast<vtkIdType>(mtParseCount(mtOptionValue(args, i), 100, 4000000, "--cells"));
     }
@@ -146,6 +154,7 @@ int Scene(const std::vector<std::string>& args)
   scene->SetSceneToChannel();
   scene->SetTargetNumberOfCells(cells);
   scene->SetFarFromOrigin(far);
+  scene->SetHybridBoundaryLayer(hybrid);
   vtkNew<vtkTimerLog> timer;
   timer->StartTimer();
   scene->Update();
@@ -158,12 +167,26 @@ int Scene(const std::vector<std::string>& args)
 
   double bounds[6];
   mesh->GetBounds(bounds);
-  std::printf("\nDefault scene: %s%s (target %lld tetrahedra), generated in %.2f s\n",
-    scene->GetSceneAsString(), far ? ", far from the origin" : "", static_cast<long long>(cells),
-    timer->GetElapsedTime());
-  std::printf("  points      %lld\n  tetrahedra  %lld\n",
-    static_cast<long long>(mesh->GetNumberOfPoints()),
+  std::printf("\nDefault scene: %s%s%s (target %lld cells), generated in %.2f s\n",
+    scene->GetSceneAsString(), hybrid ? ", hybrid boundary layer" : "",
+    far ? ", far from the origin" : "", static_cast<long long>(cells), timer->GetElapsedTime());
+  vtkIdType counts[VTK_NUMBER_OF_CELL_TYPES] = {};
+  for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+  {
+    ++counts[mesh->GetCellType(c)];
+  }
+  std::printf(
+    "  points      %lld\n  cells       %lld:", static_cast<long long>(mesh->GetNumberOfPoints()),
     static_cast<long long>(mesh->GetNumberOfCells()));
+  for (int type = 0; type < VTK_NUMBER_OF_CELL_TYPES; ++type)
+  {
+    if (counts[type])
+    {
+      std::printf(" %lld %s", static_cast<long long>(counts[type]),
+        vtkCellTypes::GetClassNameFromTypeId(type));
+    }
+  }
+  std::printf("\n");
   std::printf("  bounds      [%.9g, %.9g] x [%.9g, %.9g] x [%.9g, %.9g]\n", bounds[0], bounds[1],
     bounds[2], bounds[3], bounds[4], bounds[5]);
   std::printf("  point data ");

@@ -222,6 +222,17 @@ matrixtree_add_cli_test(MainJobBadArgument
   COMMAND demo --cells lots EXIT 2 OUTPUT "--cells needs an integer")
 matrixtree_add_cli_test(SceneBadOutput
   COMMAND scene --cells 500 --out "${matrixtree_cli_out}/no-such-dir/x.vtu" EXIT 1 OUTPUT "no directory")
+# The hybrid channel written and probed back: its prisms and pyramids are located like any cell.
+matrixtree_add_cli_test(SceneHybrid
+  COMMAND scene --cells 3000 --hybrid --out "${matrixtree_cli_out}/hybrid-channel.vtu"
+  OUTPUT "hybrid boundary layer" "vtkWedge" "vtkPyramid" "vtkTetra"
+  FILES "${matrixtree_cli_out}/hybrid-channel.vtu")
+matrixtree_add_cli_test(ProbeHybrid
+  COMMAND probe "${matrixtree_cli_out}/hybrid-channel.vtu" --line 4.3,4,2,5.7,4,2 --samples 200
+  # valid in the boundary layer (x = 4.4: r = 0.6), invalid inside the cylinder (x = 5)
+  OUTPUT "\n[0-9]+,4\\.4[0-9]*,4,2,[-+0-9.e]+,[-+0-9.e]+,[-+0-9.e]+,[-+0-9.e]+,1"
+    "\n[0-9]+,5(\\.0[0-9]*)?,4,2,0,0,0,[-+0-9.e]+,0")
+set_tests_properties(CLI.ProbeHybrid PROPERTIES DEPENDS CLI.SceneHybrid)
 matrixtree_add_cli_test(UnknownCommand COMMAND frobnicate EXIT 2 OUTPUT "unknown command 'frobnicate'")
 matrixtree_add_cli_test(Help COMMAND help OUTPUT "usage: matrixtree" "locate MESH POINTS")
 
