@@ -1,7 +1,7 @@
 // matrixtree — the command-line tool: the main job on the embedded default scene, and the
 // locator, probe, renderers and benchmark for users' own meshes.
 //
-//   matrixtree demo [--cells N] [--points N] [--out DIR]   the main job (README)
+//   matrixtree demo [--cells N] [--points N] [--out DIR] [--tree-layer]   the main job (README)
 //   matrixtree scene [--cells N] [--far] [--hybrid] [--out FILE]  the default scene, quality
 //   matrixtree locate MESH POINTS [--out FILE]              cell ids and interpolated values
 //   matrixtree probe [MESH] --line|--plane|--points ...     probe along a line, plane, cloud
@@ -43,11 +43,12 @@ void Usage(std::ostream& os)
 {
   os << "usage: matrixtree <command> [options]\n"
         "commands:\n"
-        "  demo [--cells N] [--points N] [--out DIR] [--no-render]\n"
+        "  demo [--cells N] [--points N] [--out DIR] [--no-render] [--tree-layer]\n"
         "      the main job on the default scene (the CFD-like channel around a cylinder, about N\n"
         "      tetrahedra, default 200000): probe N random points (default 1000000) through the\n"
         "      matrix tree, compare speed and agreement with vtkProbeFilter, write DIR/channel-\n"
-        "      probed.vtp and surface and volume pictures (default DIR matrixtree-output)\n"
+        "      probed.vtp and pictures (default DIR matrixtree-output): the surface, the speed\n"
+        "      volume, the flow (mid-plane and streamlines; --tree-layer adds the tree's leaves)\n"
         "  scene [--cells N] [--far] [--hybrid] [--out FILE.vtu]\n"
         "      generate the default scene, print its size and quality; --far moves it to 1e6,\n"
         "      --hybrid makes its boundary layer prisms, pyramids and tetrahedra\n"

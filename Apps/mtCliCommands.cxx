@@ -396,11 +396,16 @@ int mtMainJob(const std::vector<std::string>& args)
   long long cells = 200000, points = 1000000;
   std::string outDir = "matrixtree-output";
   bool render = true;
+  bool treeLayer = false;
   for (std::size_t i = 0; i < args.size(); ++i)
   {
     if (args[i] == "--cells")
     {
       cells = mtParseCount(mtOptionValue(args, i), 100, 4000000, "--cells");
+    }
+    else if (args[i] == "--tree-layer")
+    {
+      treeLayer = true;
     }
     else if (args[i] == "--points")
     {
@@ -565,13 +570,19 @@ int mtMainJob(const std::vector<std::string>& args)
     {
       mtRenderSettings settings;
       settings.Array = "pressure";
-      settings.Mode = "both";
-      mtRender(grid, settings, outDir + "/channel.png");
+      settings.Mode = "surface";
+      settings.TreeLayer = treeLayer;
+      mtRender(grid, settings, outDir + "/channel-surface.png");
+      const std::string volumePicture = outDir + "/channel-volume.png";
+      double s = mtRenderSpeedVolume(grid, settings, volumePicture);
+      std::printf("wrote %s (speed near the cylinder: slow flow blue, fast flow red, the free "
+                  "stream clear; volume ray cast, %.3f s)\n",
+        volumePicture.c_str(), s);
       const std::string flowPicture = outDir + "/channel-flow.png";
-      const double s = mtRenderFlow(grid, settings, flowPicture);
-      std::printf("wrote %s (mid-plane speed, streamlines traced with vtkMatrixTreeLocator, "
+      s = mtRenderFlow(grid, settings, flowPicture);
+      std::printf("wrote %s (mid-plane speed, streamlines traced with vtkMatrixTreeLocator%s, "
                   "surface ray cast, %.3f s)\n",
-        flowPicture.c_str(), s);
+        flowPicture.c_str(), treeLayer ? ", the tree's leaves in the plane" : "", s);
     }
   }
   return 0;

@@ -15,6 +15,7 @@
 #include "vtkLookupTable.h"
 #include "vtkMatrixTreeLocator.h"
 #include "vtkMatrixTreeSurfaceRayCastMapper.h"
+#include "vtkMatrixTreeTetSceneSource.h"
 #include "vtkMatrixTreeVolumeRayCastMapper.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
@@ -209,6 +210,28 @@ double RenderVolume(
   return seconds;
 }
 
+// A shallow copy of the grid with the point array "speed", |velocity|.
+vtkSmartPointer<vtkUnstructuredGrid> WithSpeed(vtkUnstructuredGrid* grid)
+{
+  vtkDataArray* velocity = grid->GetPointData()->GetArray("velocity");
+  if (!velocity || velocity->GetNumberOfComponents() != 3)
+  {
+    throw mtCliError{ 1, "the flow pictures need a 3-component point array \"velocity\"" };
+  }
+  auto flow = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  flow->ShallowCopy(grid);
+  vtkNew<vtkDoubleArray> speed;
+  speed->SetName("speed");
+  speed->SetNumberOfTuples(velocity->GetNumberOfTuples());
+  for (vtkIdType p = 0; p < velocity->GetNumberOfTuples(); ++p)
+  {
+    const double* u = velocity->GetTuple3(p);
+    speed->SetValue(p, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+  }
+  flow->GetPointData()->AddArray(speed);
+  return flow;
+}
+
 std::string Suffixed(const std::string& file, const std::string& suffix)
 {
   const std::string base = vtksys::SystemTools::GetFilenameWithoutLastExtension(file);
@@ -231,22 +254,8 @@ bool mtHasDisplay()
 double mtRenderFlow(
   vtkUnstructuredGrid* grid, const mtRenderSettings& settings, const std::string& file)
 {
-  vtkDataArray* velocity = grid->GetPointData()->GetArray("velocity");
-  if (!velocity || velocity->GetNumberOfComponents() != 3)
-  {
-    throw mtCliError{ 1, "the flow picture needs a 3-component point array \"velocity\"" };
-  }
-  vtkNew<vtkUnstructuredGrid> flow;
-  flow->ShallowCopy(grid);
-  vtkNew<vtkDoubleArray> speed;
-  speed->SetName("speed");
-  speed->SetNumberOfTuples(velocity->GetNumberOfTuples());
-  for (vtkIdType p = 0; p < velocity->GetNumberOfTuples(); ++p)
-  {
-    const double* u = velocity->GetTuple3(p);
-    speed->SetValue(p, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
-  }
-  flow->GetPointData()->AddArray(speed);
+  vtkSmartPointer<vtkUnstructuredGrid> flow = WithSpeed(grid);
+  vtkDataArray* speed = flow->GetPointData()->GetArray("speed");
   double bounds[6];
   flow->GetBounds(bounds);
   const double midZ = 0.5 * (bounds[4] + bounds[5]);
@@ -315,6 +324,36 @@ double mtRenderFlow(
   scene->AddInputConnection(cutter->GetOutputPort());
   scene->AddInputConnection(tubes->GetOutputPort());
   scene->AddInputData(wall);
+  if (settings.TreeLayer)
+  {
+    // The tree: its leaves' boxes cut by a plane just above the slice (off the node planes, which
+    // the mid-plane may be one of), as thin tubes in the neutral color.
+    vtkNew<vtkMatrixTreeLocator> locator;
+    locator->SetDataSet(flow);
+    locator->BuildLocator();
+    vtkNew<vtkPolyData> leaves;
+    locator->GenerateRepresentation(-1, leaves);
+    vtkNew<vtkPlane> above;
+    above->SetOrigin(0.0, 0.0, midZ + 0.01 * (bounds[5] - bounds[4]));
+    above->SetNormal(0.0, 0.0, 1.0);
+    vtkNew<vtkCutter> outlines;
+    outlines->SetInputData(leaves);
+    outlines->SetCutFunction(above);
+    outlines->Update();
+    vtkNew<vtkPolyData> edges;
+    edges->ShallowCopy(outlines->GetOutput());
+    edges->GetPointData()->Initialize();
+    vtkNew<vtkDoubleArray> none;
+    none->SetName("speed");
+    none->SetNumberOfTuples(edges->GetNumberOfPoints());
+    none->Fill(std::nan(""));
+    edges->GetPointData()->AddArray(none);
+    vtkNew<vtkTubeFilter> treeTubes;
+    treeTubes->SetInputData(edges);
+    treeTubes->SetRadius(0.0015 * (bounds[3] - bounds[2]));
+    treeTubes->SetNumberOfSides(4);
+    scene->AddInputConnection(treeTubes->GetOutputPort());
+  }
   vtkNew<vtkPolyDataNormals> normals;
   normals->SetInputConnection(scene->GetOutputPort());
   normals->SetFeatureAngle(60.0);
@@ -383,4 +422,65 @@ void mtRender(vtkDataSet* data, const mtRenderSettings& settings, const std::str
     const double s = RenderVolume(grid, settings, out);
     std::printf("wrote %s (volume ray cast, %.3f s)\n", out.c_str(), s);
   }
+}
+
+double mtRenderSpeedVolume(
+  vtkUnstructuredGrid* grid, const mtRenderSettings& settings, const std::string& file)
+{
+  vtkSmartPointer<vtkUnstructuredGrid> flow = WithSpeed(grid);
+  // In units of the free stream (1 in the channel): the free stream is clear; the slow flow
+  // (the stagnation regions before and behind the cylinder, and the no-slip layer on its wall)
+  // shows in blues, the fast flow past its sides in oranges and reds.
+  vtkNew<vtkColorTransferFunction> color;
+  color->AddRGBPoint(0.0, 0.05, 0.15, 0.70);
+  color->AddRGBPoint(0.6, 0.15, 0.60, 0.95);
+  color->AddRGBPoint(1.0, 0.90, 0.90, 0.90);
+  color->AddRGBPoint(1.4, 1.00, 0.60, 0.10);
+  color->AddRGBPoint(2.0, 0.80, 0.05, 0.05);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.0, 0.9);
+  opacity->AddPoint(0.5, 0.6);
+  opacity->AddPoint(0.85, 0.08);
+  opacity->AddPoint(0.95, 0.0);
+  opacity->AddPoint(1.05, 0.0);
+  opacity->AddPoint(1.2, 0.08);
+  opacity->AddPoint(1.5, 0.5);
+  opacity->AddPoint(2.0, 0.9);
+  vtkNew<vtkVolumeProperty> property;
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(0.5);
+  vtkNew<vtkMatrixTreeVolumeRayCastMapper> mapper;
+  mapper->SetInputData(flow);
+  mapper->SetScalarModeToUsePointFieldData();
+  mapper->SelectScalarArray("speed");
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  volume->SetProperty(property);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddVolume(volume);
+  renderer->SetBackground(0.05, 0.05, 0.08);
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(settings.Width, settings.Height);
+  window->AddRenderer(renderer);
+  // From above the cylinder (its axis through (5, 4) along z), tilted toward the lower wall:
+  // the flow runs from left to right.
+  double center[3];
+  vtkMatrixTreeTetSceneSource::GetCylinderCenter(center);
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->SetFocalPoint(center[0] + 0.8, center[1], center[2]);
+  camera->SetPosition(center[0] + 0.8, center[1] - 2.0, center[2] + 10.0);
+  camera->SetViewUp(0.0, 1.0, 0.0);
+  camera->SetViewAngle(30.0);
+  renderer->ResetCameraClippingRange();
+  const auto start = Clock::now();
+  window->Render();
+  const double seconds = Since(start);
+  if (mapper->GetErrorCode() != 0)
+  {
+    throw mtCliError{ 1, "volume rendering the speed failed" };
+  }
+  mtWritePng(window, file);
+  return seconds;
 }
