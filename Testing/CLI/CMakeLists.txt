@@ -213,11 +213,12 @@ set_tests_properties(CLI.RenderWithoutDisplay PROPERTIES LABELS cli FIXTURES_REQ
 
 # The main job, small: probed data, pictures and the table against vtkProbeFilter.
 matrixtree_add_cli_test(MainJobSmall XVFB
-  COMMAND demo --cells 5000 --points 20000 --out "${matrixtree_cli_out}/job"
+  COMMAND demo --cells 5000 --points 20000 --out "${matrixtree_cli_out}/job" --tree-layer
   CLEAN "${matrixtree_cli_out}/job"
   OUTPUT "vtkMatrixTreeProbeFilter" "vtkProbeFilter \\+ vtkCellTreeLocator" "max \\|dv\\|"
+    "the tree's leaves in the plane"
   FILES "${matrixtree_cli_out}/job/channel-probed.vtp" "${matrixtree_cli_out}/job/channel-surface.png"
-    "${matrixtree_cli_out}/job/channel-volume.png")
+    "${matrixtree_cli_out}/job/channel-volume.png" "${matrixtree_cli_out}/job/channel-flow.png")
 matrixtree_add_cli_test(MainJobBadArgument
   COMMAND demo --cells lots EXIT 2 OUTPUT "--cells needs an integer")
 matrixtree_add_cli_test(SceneBadOutput
