@@ -233,7 +233,8 @@ matrixtree_add_cli_test(ProbeHybrid
   # valid in the boundary layer (x = 4.4: r = 0.6), invalid inside the cylinder (x = 5)
   OUTPUT "\n[0-9]+,4\\.4[0-9]*,4,2,[-+0-9.e]+,[-+0-9.e]+,[-+0-9.e]+,[-+0-9.e]+,1"
     "\n[0-9]+,5(\\.0[0-9]*)?,4,2,0,0,0,[-+0-9.e]+,0")
-set_tests_properties(CLI.ProbeHybrid PROPERTIES DEPENDS CLI.SceneHybrid)
+set_tests_properties(CLI.SceneHybrid PROPERTIES FIXTURES_SETUP hybrid_channel)
+set_tests_properties(CLI.ProbeHybrid PROPERTIES FIXTURES_REQUIRED hybrid_channel)
 matrixtree_add_cli_test(UnknownCommand COMMAND frobnicate EXIT 2 OUTPUT "unknown command 'frobnicate'")
 matrixtree_add_cli_test(Help COMMAND help OUTPUT "usage: matrixtree" "locate MESH POINTS")
 
