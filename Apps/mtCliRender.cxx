@@ -2,6 +2,8 @@
 
 #include "mtCliSupport.h"
 
+#include "vtkAbstractMapper.h"
+#include "vtkAbstractVolumeMapper.h"
 #include "vtkActor.h"
 #include "vtkAppendPolyData.h"
 #include "vtkCamera.h"
@@ -105,6 +107,39 @@ vtkSmartPointer<vtkRenderWindow> SurfaceWindow(
   return window;
 }
 
+// Renders the window once, checks the mapper, writes the PNG; returns the seconds of the frame.
+double RenderAndWrite(
+  vtkRenderWindow* window, vtkAbstractMapper* mapper, const char* failure, const std::string& file)
+{
+  const auto start = Clock::now();
+  window->Render();
+  const double seconds = Since(start);
+  if (mapper->GetErrorCode() != 0)
+  {
+    throw mtCliError{ 1, failure };
+  }
+  mtWritePng(window, file);
+  return seconds;
+}
+
+// A renderer with one volume of `mapper` and `property`, in an offscreen window of the settings'
+// size.
+vtkSmartPointer<vtkRenderWindow> VolumeWindow(
+  vtkAbstractVolumeMapper* mapper, vtkVolumeProperty* property, const mtRenderSettings& settings)
+{
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  volume->SetProperty(property);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddVolume(volume);
+  renderer->SetBackground(0.05, 0.05, 0.08);
+  auto window = vtkSmartPointer<vtkRenderWindow>::New();
+  window->SetOffScreenRendering(1);
+  window->SetSize(settings.Width, settings.Height);
+  window->AddRenderer(renderer);
+  return window;
+}
+
 // Returns the seconds of the frame.
 double RenderSurface(vtkDataSet* data, const mtRenderSettings& settings, const std::string& file)
 {
@@ -136,11 +171,7 @@ double RenderSurface(vtkDataSet* data, const mtRenderSettings& settings, const s
   }
   vtkSmartPointer<vtkRenderWindow> window = SurfaceWindow(mapper, settings, 0.3, 25);
   StandardView(window->GetRenderers()->GetFirstRenderer());
-  const auto start = Clock::now();
-  window->Render();
-  const double seconds = Since(start);
-  mtWritePng(window, file);
-  return seconds;
+  return RenderAndWrite(window, mapper, "surface rendering failed", file);
 }
 
 double RenderVolume(
@@ -188,26 +219,10 @@ double RenderVolume(
   mapper->SetInputData(grid);
   mapper->SetScalarModeToUsePointFieldData();
   mapper->SelectScalarArray(scalars->GetName());
-  vtkNew<vtkVolume> volume;
-  volume->SetMapper(mapper);
-  volume->SetProperty(property);
-  vtkNew<vtkRenderer> renderer;
-  renderer->AddVolume(volume);
-  renderer->SetBackground(0.05, 0.05, 0.08);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(settings.Width, settings.Height);
-  window->AddRenderer(renderer);
+  vtkSmartPointer<vtkRenderWindow> window = VolumeWindow(mapper, property, settings);
+  vtkRenderer* renderer = window->GetRenderers()->GetFirstRenderer();
   StandardView(renderer);
-  const auto start = Clock::now();
-  window->Render();
-  const double seconds = Since(start);
-  if (mapper->GetErrorCode() != 0)
-  {
-    throw mtCliError{ 1, "volume rendering failed" };
-  }
-  mtWritePng(window, file);
-  return seconds;
+  return RenderAndWrite(window, mapper, "volume rendering failed", file);
 }
 
 // A shallow copy of the grid with the point array "speed", |velocity|.
@@ -230,6 +245,17 @@ vtkSmartPointer<vtkUnstructuredGrid> WithSpeed(vtkUnstructuredGrid* grid)
   }
   flow->GetPointData()->AddArray(speed);
   return flow;
+}
+
+// The polydata's point data replaced by a NaN "speed": the lookup table's neutral NaN color.
+void PaintNeutral(vtkPolyData* data)
+{
+  vtkNew<vtkDoubleArray> none;
+  none->SetName("speed");
+  none->SetNumberOfTuples(data->GetNumberOfPoints());
+  none->Fill(std::nan(""));
+  data->GetPointData()->Initialize();
+  data->GetPointData()->AddArray(none);
 }
 
 std::string Suffixed(const std::string& file, const std::string& suffix)
@@ -289,12 +315,7 @@ double mtRenderFlow(
   tracer->Update();
   vtkNew<vtkPolyData> lines;
   lines->ShallowCopy(tracer->GetOutput());
-  vtkNew<vtkDoubleArray> blank;
-  blank->SetName("speed");
-  blank->SetNumberOfTuples(lines->GetNumberOfPoints());
-  blank->Fill(std::nan(""));
-  lines->GetPointData()->Initialize();
-  lines->GetPointData()->AddArray(blank);
+  PaintNeutral(lines);
   vtkNew<vtkTubeFilter> tubes;
   tubes->SetInputData(lines);
   tubes->SetRadius(0.007 * (bounds[3] - bounds[2]));
@@ -314,12 +335,7 @@ double mtRenderFlow(
   placed->Update();
   vtkNew<vtkPolyData> wall;
   wall->ShallowCopy(placed->GetOutput());
-  vtkNew<vtkDoubleArray> still;
-  still->SetName("speed");
-  still->SetNumberOfTuples(wall->GetNumberOfPoints());
-  still->Fill(std::nan(""));
-  wall->GetPointData()->Initialize();
-  wall->GetPointData()->AddArray(still);
+  PaintNeutral(wall);
   vtkNew<vtkAppendPolyData> scene;
   scene->AddInputConnection(cutter->GetOutputPort());
   scene->AddInputConnection(tubes->GetOutputPort());
@@ -342,12 +358,7 @@ double mtRenderFlow(
     outlines->Update();
     vtkNew<vtkPolyData> edges;
     edges->ShallowCopy(outlines->GetOutput());
-    edges->GetPointData()->Initialize();
-    vtkNew<vtkDoubleArray> none;
-    none->SetName("speed");
-    none->SetNumberOfTuples(edges->GetNumberOfPoints());
-    none->Fill(std::nan(""));
-    edges->GetPointData()->AddArray(none);
+    PaintNeutral(edges);
     vtkNew<vtkTubeFilter> treeTubes;
     treeTubes->SetInputData(edges);
     treeTubes->SetRadius(0.0015 * (bounds[3] - bounds[2]));
@@ -381,15 +392,7 @@ double mtRenderFlow(
   renderer->ResetCamera();
   camera->Zoom(1.6);
   renderer->ResetCameraClippingRange();
-  const auto start = Clock::now();
-  window->Render();
-  const double seconds = Since(start);
-  if (mapper->GetErrorCode() != 0)
-  {
-    throw mtCliError{ 1, "rendering the flow picture failed" };
-  }
-  mtWritePng(window, file);
-  return seconds;
+  return RenderAndWrite(window, mapper, "rendering the flow picture failed", file);
 }
 
 void mtRender(vtkDataSet* data, const mtRenderSettings& settings, const std::string& file)
@@ -454,16 +457,8 @@ double mtRenderSpeedVolume(
   mapper->SetInputData(flow);
   mapper->SetScalarModeToUsePointFieldData();
   mapper->SelectScalarArray("speed");
-  vtkNew<vtkVolume> volume;
-  volume->SetMapper(mapper);
-  volume->SetProperty(property);
-  vtkNew<vtkRenderer> renderer;
-  renderer->AddVolume(volume);
-  renderer->SetBackground(0.05, 0.05, 0.08);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(settings.Width, settings.Height);
-  window->AddRenderer(renderer);
+  vtkSmartPointer<vtkRenderWindow> window = VolumeWindow(mapper, property, settings);
+  vtkRenderer* renderer = window->GetRenderers()->GetFirstRenderer();
   // From above the cylinder (its axis through (5, 4) along z), tilted toward the lower wall:
   // the flow runs from left to right.
   double center[3];
@@ -474,13 +469,5 @@ double mtRenderSpeedVolume(
   camera->SetViewUp(0.0, 1.0, 0.0);
   camera->SetViewAngle(30.0);
   renderer->ResetCameraClippingRange();
-  const auto start = Clock::now();
-  window->Render();
-  const double seconds = Since(start);
-  if (mapper->GetErrorCode() != 0)
-  {
-    throw mtCliError{ 1, "volume rendering the speed failed" };
-  }
-  mtWritePng(window, file);
-  return seconds;
+  return RenderAndWrite(window, mapper, "volume rendering the speed failed", file);
 }
