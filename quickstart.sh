@@ -30,6 +30,7 @@ packages=(
   libtet1.5-dev libgmp-dev libgtest-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri libembree-dev openmpi-bin libopenmpi-dev python3-mpi4py
   clang libclang-rt-14-dev
+  paraview paraview-dev
 )
 missing=()
 for package in "${packages[@]}"; do
@@ -37,12 +38,12 @@ for package in "${packages[@]}"; do
     missing+=("$package")
   fi
 done
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  sudo="sudo"
+fi
 if [ ${#missing[@]} -gt 0 ]; then
   echo "== installing: ${missing[*]}"
-  sudo=""
-  if [ "$(id -u)" -ne 0 ]; then
-    sudo="sudo"
-  fi
   $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -qq
   $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
     "${missing[@]}" >/dev/null
@@ -259,6 +260,23 @@ if [ ${#sanitizer_failures[@]} -gt 0 ]; then
   printf '   %s\n' "${sanitizer_failures[@]}"
 elif [ -n "$sanitizers" ]; then
   echo "== sanitizers: passed"
+fi
+
+#------------------------------------------------------------------------------
+# The ParaView plugin's tests (Testing/ParaView) need pvpython and ParaView's Python packages,
+# which only python3-paraview ships; it cannot be installed beside python3-vtk9 (both own
+# vtkmodules/*.py: apt would remove python3-vtk9 and libvtk9-dev), so its .deb is unpacked into
+# the build directory instead (Debian's own package, as apt-get download fetches it).
+if [ "$mode" = test ] && [ ! -x "$build_dir/python3-paraview/usr/bin/pvpython3.11" ]; then
+  echo "== unpacking python3-paraview into $build_dir/python3-paraview"
+  debs="$build_dir/debs"
+  mkdir -p "$debs"
+  (cd "$debs" && { ls python3-paraview_*.deb >/dev/null 2>&1 ||
+    apt-get download -qq python3-paraview 2>/dev/null ||
+    { $sudo apt-get update -qq && apt-get download -qq python3-paraview; }; }) ||
+    { echo "cannot download python3-paraview" >&2; exit 1; }
+  rm -rf "$build_dir/python3-paraview"
+  dpkg-deb -x "$debs"/python3-paraview_*.deb "$build_dir/python3-paraview"
 fi
 
 #------------------------------------------------------------------------------

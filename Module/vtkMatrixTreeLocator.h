@@ -188,6 +188,12 @@ public:
   vtkIdType FindCell(
     double x[3], double tol2, vtkGenericCell* cell, double pcoords[3], double* weights) override;
   vtkIdType FindCell(double x[3]) override;
+#if VTK_VERSION_NUMBER >= VTK_VERSION_CHECK(9, 2, 0)
+  /** VTK 9.2 added this overload and calls it (vtkCellLocatorStrategy, so vtkProbeFilter and
+   * ParaView's Resample With Dataset); the base class's falls back to vtkDataSet::FindCell. */
+  vtkIdType FindCell(double x[3], double tol2, vtkGenericCell* cell, int& subId, double pcoords[3],
+    double* weights) override;
+#endif
 
   /** The first cell hit by the segment p1-p2 (t in [0, 1]); triangles are hit watertight, and
    * within tol of an edge when tol > 0. Returns 1 on a hit. */

@@ -62,6 +62,16 @@ vtkIdType vtkMatrixTreeLocator::FindCell(
   return found;
 }
 
+#if VTK_VERSION_NUMBER >= VTK_VERSION_CHECK(9, 2, 0)
+//------------------------------------------------------------------------------
+vtkIdType vtkMatrixTreeLocator::FindCell(
+  double x[3], double tol2, vtkGenericCell* cell, int& subId, double pcoords[3], double* weights)
+{
+  subId = 0; // linear cells have one sub-cell (VTK's EvaluatePosition gives them subId 0)
+  return this->FindCell(x, tol2, cell, pcoords, weights);
+}
+#endif
+
 vtkIdType vtkMatrixTreeLocator::FindCell(double x[3])
 {
   double pcoords[3], weights[VTK_CELL_SIZE];
@@ -395,7 +405,13 @@ bool vtkMatrixTreeLocator::InsideCellBounds(double x[3], vtkIdType cellId)
 {
   if (this->CellBounds)
   {
+#if VTK_VERSION_NUMBER >= VTK_VERSION_CHECK(9, 2, 0)
+    // VTK 9.2: one flat array of 6 doubles per cell (double*, owned by CellBoundsSharedPtr).
+    const double* b = this->CellBounds + 6 * cellId;
+#else
+    // VTK 9.1: double (*CellBounds)[6].
     const double* b = this->CellBounds[cellId];
+#endif
     return x[0] >= b[0] && x[0] <= b[1] && x[1] >= b[2] && x[1] <= b[3] && x[2] >= b[4] &&
       x[2] <= b[5];
   }

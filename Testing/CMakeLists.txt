@@ -158,6 +158,7 @@ if (MATRIXTREE_FUZZ)
 endif ()
 add_subdirectory(CLI)
 add_subdirectory(MPI)
+add_subdirectory(ParaView)
 
 #------------------------------------------------------------------------------
 # Python tests: /usr/bin/python3 (the Python VTK's wrapping was built for), build-tree package.
