@@ -1,11 +1,11 @@
 cmake_minimum_required(VERSION 3.16)
-# The ParaView 5.11 plugin MatrixTree: our modules (Core, Filters) built against ParaView's own
-# VTK 9.2 (Debian 12: paraview-dev, /usr/lib/x86_64-linux-gnu/cmake/paraview-5.11), with
-# server-manager XML for the probe filter, the locator and the channel source. A project of its
-# own: Debian's VTK 9.1 and ParaView's VTK 9.2 export the same target names, so they cannot meet
-# in one CMake project. The sources are the main tree's (one directory up); version guards in
-# them cover the API differences. The main build's tests configure and build this one
-# (Testing/CMakeLists.txt, label paraview).
+# The ParaView 5.11 plugin MatrixTree: our modules (Core, Filters, Rendering) built against
+# ParaView's own VTK 9.2 (Debian 12: paraview-dev, /usr/lib/x86_64-linux-gnu/cmake/paraview-5.11),
+# with server-manager XML for the probe filter, the locator, the channel source and the ray-cast
+# image filter. A project of its own: Debian's VTK 9.1 and ParaView's VTK 9.2 export the same
+# target names, so they cannot meet in one CMake project. The sources are the main tree's (one
+# directory up); version guards in them cover the API differences. The main build's tests
+# configure and build this one (Testing/ParaView, label paraview).
 project(MatrixTreeParaViewPlugin VERSION 0.1.0 LANGUAGES C CXX) # C: VTK's MPI target
 
 set(CMAKE_CXX_STANDARD 17)
@@ -33,7 +33,8 @@ find_package(ParaView 5.11 REQUIRED COMPONENTS RemotingCore RemotingServerManage
 message(STATUS "ParaView ${ParaView_VERSION}, VTK ${VTK_VERSION} from ${VTK_DIR}")
 # ParaView's VTK with the components our modules use (each finds its own dependencies).
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel
-  CommonComputationalGeometry CommonMisc CommonMath FiltersCore FiltersSources)
+  CommonComputationalGeometry CommonMisc CommonMath FiltersCore FiltersGeometry FiltersSources
+  RenderingCore RenderingVolume RenderingOpenGL2 glew)
 if (MATRIXTREE_PARAVIEW_PYTHON_ROOT)
   matrixtree_paraview_fix_hierarchies(
     "${MATRIXTREE_PARAVIEW_PYTHON_ROOT}/usr/lib/x86_64-linux-gnu/vtk/hierarchy/ParaView")

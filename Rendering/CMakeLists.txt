@@ -1,4 +1,5 @@
 set(classes
+  vtkMatrixTreeRayCastImageFilter
   vtkMatrixTreeSurfaceRayCastMapper
   vtkMatrixTreeVolumeRayCastMapper)
 

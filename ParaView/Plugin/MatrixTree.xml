@@ -158,5 +158,76 @@
         <ShowInMenu category="MatrixTree"/>
       </Hints>
     </SourceProxy>
+
+    <SourceProxy name="MatrixTreeRayCastImage" class="vtkMatrixTreeRayCastImageFilter"
+      label="Matrix Tree Ray Cast Image">
+      <Documentation short_help="Ray cast a surface or a volume into an image (matrix tree).">
+        vtkMatrixTreeRayCastImageFilter: our ray-cast mappers as a filter. SURFACE traces the
+        input's surface (watertight, exact first hits) under a headlight, colored by an array;
+        VOLUME integrates a point array through the input's cells exactly. The output is an
+        image with the point arrays RGBA (show it with Map Scalars off) and Depth.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkDataSet"/>
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="any" optional="1"/>
+      </InputProperty>
+      <IntVectorProperty name="Mode" command="SetMode" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Surface"/>
+          <Entry value="1" text="Volume"/>
+        </EnumerationDomain>
+      </IntVectorProperty>
+      <StringVectorProperty name="ColorArrayName" command="SetColorArrayName"
+        number_of_elements="1" default_values="">
+        <ArrayListDomain name="array_list" input_domain_name="input_array">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The point (or, for Surface, cell) array that colors the picture.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="AutomaticScalarRange" command="SetAutomaticScalarRange"
+        number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="ScalarRange" command="SetScalarRange" number_of_elements="2"
+        default_values="0 1"/>
+      <IntVectorProperty name="ImageSize" command="SetImageSize" number_of_elements="2"
+        default_values="800 600">
+        <IntRangeDomain name="range" min="1 1" max="16384 16384"/>
+      </IntVectorProperty>
+      <IntVectorProperty name="AutomaticCamera" command="SetAutomaticCamera"
+        number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Look from the direction of CameraPosition seen from CameraFocalPoint, at
+          the whole input.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="CameraPosition" command="SetCameraPosition"
+        number_of_elements="3" default_values="1 -1 1"/>
+      <DoubleVectorProperty name="CameraFocalPoint" command="SetCameraFocalPoint"
+        number_of_elements="3" default_values="0 0 0"/>
+      <DoubleVectorProperty name="CameraViewUp" command="SetCameraViewUp"
+        number_of_elements="3" default_values="0 0 1"/>
+      <DoubleVectorProperty name="ViewAngle" command="SetViewAngle" number_of_elements="1"
+        default_values="30">
+        <DoubleRangeDomain name="range" min="1" max="179"/>
+      </DoubleVectorProperty>
+      <ProxyProperty name="Locator" command="SetLocatorPrototype" label="Locator">
+        <ProxyListDomain name="proxy_list">
+          <Proxy group="matrixtree_locators" name="MatrixTreeLocator"/>
+        </ProxyListDomain>
+      </ProxyProperty>
+      <DoubleVectorProperty name="LastTraceSeconds" command="GetLastTraceSeconds"
+        information_only="1" number_of_elements="1" default_values="0"/>
+      <Hints>
+        <ShowInMenu category="MatrixTree"/>
+      </Hints>
+    </SourceProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -23,8 +23,10 @@
 #include "vtkHexahedron.h"
 #include "vtkImageData.h"
 #include "vtkLight.h"
+#include "vtkMath.h"
 #include "vtkMatrixTreeLocator.h"
 #include "vtkMatrixTreeOpenCLContext.h"
+#include "vtkMatrixTreeRayCastImageFilter.h"
 #include "vtkMatrixTreeSurfaceRayCastMapper.h"
 #include "vtkMatrixTreeSurfaceSceneSource.h"
 #include "vtkMatrixTreeTetSceneSource.h"
@@ -40,6 +42,7 @@
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSphereSource.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkUnstructuredGridLinearRayIntegrator.h"
 #include "vtkUnstructuredGridVolumeRayCastMapper.h"
@@ -49,6 +52,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 namespace
@@ -970,4 +975,126 @@ TEST(VolumeRayCastMapper, ReportsProgressAndHonoursAbort)
   scene.View.RenderWindow->SetAbortRender(1);
   EXPECT_FALSE(ours->TraceImage(scene.View.Renderer, scene.Volume, {}, rgba, w, h));
   scene.View.RenderWindow->SetAbortRender(0);
+}
+
+//------------------------------------------------------------------------------
+// vtkMatrixTreeRayCastImageFilter: the mappers as a filter, traced without a render.
+TEST(RayCastImageFilter, SurfaceImageIsTheSpheresDiscWithItsDepthAndColors)
+{
+  // A unit sphere seen from 5 away with a 30-degree view angle: its silhouette is a disc of
+  // radius tan(asin(1/5)) / tan(15 degrees) = 0.7618 of the half height.
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetRadius(1.0);
+  sphere->SetThetaResolution(256);
+  sphere->SetPhiResolution(128);
+  sphere->Update();
+  vtkNew<vtkPolyData> colored;
+  colored->ShallowCopy(sphere->GetOutput());
+  vtkNew<vtkDoubleArray> height;
+  height->SetName("height");
+  height->SetNumberOfTuples(colored->GetNumberOfPoints());
+  for (vtkIdType p = 0; p < colored->GetNumberOfPoints(); ++p)
+  {
+    height->SetValue(p, colored->GetPoint(p)[1]);
+  }
+  colored->GetPointData()->AddArray(height);
+  vtkNew<vtkMatrixTreeRayCastImageFilter> filter;
+  filter->SetInputData(colored);
+  filter->SetImageSize(200, 200);
+  filter->AutomaticCameraOff();
+  filter->SetCameraPosition(0.0, 0.0, 5.0);
+  filter->SetCameraFocalPoint(0.0, 0.0, 0.0);
+  filter->SetCameraViewUp(0.0, 1.0, 0.0);
+  filter->SetViewAngle(30.0);
+  filter->SetColorArrayName("height");
+  filter->Update();
+  ASSERT_EQ(0, filter->GetErrorCode());
+  vtkImageData* image = filter->GetOutput();
+  int dims[3];
+  image->GetDimensions(dims);
+  ASSERT_EQ(200, dims[0]);
+  ASSERT_EQ(200, dims[1]);
+  auto* rgba = vtkUnsignedCharArray::SafeDownCast(image->GetPointData()->GetScalars());
+  auto* depth = vtkFloatArray::SafeDownCast(image->GetPointData()->GetArray("Depth"));
+  ASSERT_TRUE(rgba && depth);
+  ASSERT_EQ(4, rgba->GetNumberOfComponents());
+  vtkIdType covered = 0;
+  for (vtkIdType k = 0; k < rgba->GetNumberOfTuples(); ++k)
+  {
+    const bool hit = rgba->GetComponent(k, 3) > 0;
+    covered += hit;
+    EXPECT_EQ(hit, depth->GetValue(k) < 1.0f) << "pixel " << k;
+  }
+  const double radius =
+    std::tan(std::asin(0.2)) / std::tan(vtkMath::RadiansFromDegrees(15.0)) * 100.0;
+  const double disc = vtkMath::Pi() * radius * radius;
+  std::printf("covered %lld pixels, the disc %.0f\n", static_cast<long long>(covered), disc);
+  EXPECT_NEAR(disc, static_cast<double>(covered), 0.02 * disc);
+  auto pixel = [&](int i, int j) { return static_cast<vtkIdType>(j) * 200 + i; };
+  EXPECT_EQ(0, rgba->GetComponent(pixel(2, 2), 3)) << "a corner misses the sphere";
+  EXPECT_LT(depth->GetValue(pixel(100, 100)), depth->GetValue(pixel(100, 170)))
+    << "the centre is nearer than the rim";
+  // Blue (low) at the bottom, red (high) at the top.
+  const vtkIdType top = pixel(100, 165), bottom = pixel(100, 35);
+  EXPECT_GT(rgba->GetComponent(top, 0), rgba->GetComponent(top, 2));
+  EXPECT_GT(rgba->GetComponent(bottom, 2), rgba->GetComponent(bottom, 0));
+}
+
+TEST(RayCastImageFilter, VolumeImageCoversTheCubeAndBadInputIsAnError)
+{
+  vtkNew<vtkImageData> lattice;
+  lattice->SetDimensions(9, 9, 9);
+  lattice->SetSpacing(0.125, 0.125, 0.125);
+  vtkNew<vtkDoubleArray> x;
+  x->SetName("x");
+  x->SetNumberOfTuples(lattice->GetNumberOfPoints());
+  for (vtkIdType p = 0; p < lattice->GetNumberOfPoints(); ++p)
+  {
+    x->SetValue(p, lattice->GetPoint(p)[0]);
+  }
+  lattice->GetPointData()->AddArray(x);
+  vtkNew<vtkDataSetTriangleFilter> tetrahedra;
+  tetrahedra->SetInputData(lattice);
+  tetrahedra->Update();
+  vtkNew<vtkMatrixTreeRayCastImageFilter> filter;
+  filter->SetInputConnection(tetrahedra->GetOutputPort());
+  filter->SetModeToVolume();
+  filter->SetImageSize(120, 90);
+  filter->SetColorArrayName("x");
+  filter->Update();
+  ASSERT_EQ(0, filter->GetErrorCode());
+  vtkUnsignedCharArray* rgba =
+    vtkUnsignedCharArray::SafeDownCast(filter->GetOutput()->GetPointData()->GetScalars());
+  ASSERT_TRUE(rgba);
+  ASSERT_EQ(120 * 90, rgba->GetNumberOfTuples());
+  EXPECT_EQ(nullptr, filter->GetOutput()->GetPointData()->GetArray("Depth"));
+  EXPECT_GT(rgba->GetComponent(45 * 120 + 60, 3), 0) << "the cube covers the centre";
+  EXPECT_EQ(0, rgba->GetComponent(0, 3)) << "and not the corner";
+  for (int c = 0; c < 3; ++c)
+  {
+    for (vtkIdType k = 0; k < rgba->GetNumberOfTuples(); k += 17)
+    {
+      ASSERT_LE(rgba->GetComponent(k, c), rgba->GetComponent(k, 3)) << "premultiplied";
+    }
+  }
+
+  // Bad input: an error, no image.
+  vtkNew<mt::test::ErrorRecorder> errors;
+  errors->Watch(filter);
+  filter->SetColorArrayName("nope");
+  filter->Update();
+  EXPECT_NE(0, filter->GetErrorCode());
+  EXPECT_EQ(0, filter->GetOutput()->GetNumberOfPoints());
+  EXPECT_NE(std::string::npos, errors->GetLastError().find("no point array \"nope\""))
+    << errors->GetLastError();
+  filter->SetColorArrayName(nullptr);
+  filter->Update();
+  EXPECT_NE(std::string::npos, errors->GetLastError().find("VOLUME mode needs ColorArrayName"))
+    << errors->GetLastError();
+  vtkNew<vtkSphereSource> sphere;
+  filter->SetInputConnection(sphere->GetOutputPort());
+  filter->SetColorArrayName("Normals");
+  filter->Update();
+  EXPECT_NE(std::string::npos, errors->GetLastError().find("needs an unstructured grid"))
+    << errors->GetLastError();
 }

@@ -4,7 +4,8 @@ against ParaView's Resample With Dataset (vtkProbeFilter inside).
   pvpython paraview_probe_channel.py --plugin MatrixTree.so [--hybrid] [--screenshot OUT.png]
 
 Checks, each printed, the exit status nonzero if one fails:
-  * LoadPlugin defines the filter MatrixTreeProbe and the source MatrixTreeChannel;
+  * LoadPlugin defines the filters MatrixTreeProbe and MatrixTreeRayCastImage and the source
+    MatrixTreeChannel;
   * at the cell centres (one cell holds each): ours names that cell and is valid everywhere;
     where Resample With Dataset interpolated in the same cell (a cell-id array tells which), the
     velocity agrees to rounding; it picks that cell at almost every centre;
@@ -13,6 +14,8 @@ Checks, each printed, the exit status nonzero if one fails:
     interpolated in the same cell; the tree kinds and backends agree bit for bit;
   * our locator as Resample With Dataset's CellLocator (VTK 9.2 calls its FindCell with subId)
     gives Resample With Dataset's answers;
+  * Matrix Tree Ray Cast Image (our mappers as a filter) makes a picture of the channel's
+    surface and of its volume (with --screenshot, the surface's is written beside it);
   * --screenshot: a render view (offscreen, under X) of our probe on the mid-height plane,
     colored by speed, with the cylinder's wall from the channel; the picture is not blank.
 """
@@ -53,8 +56,9 @@ def arrays(proxy, *names):
 
 print("ParaView", GetParaViewVersion())
 LoadPlugin(args.plugin, remote=False, ns=globals())
-check("MatrixTreeProbe" in globals() and "MatrixTreeChannel" in globals(),
-      "LoadPlugin defines MatrixTreeProbe and MatrixTreeChannel")
+check(all(name in globals() for name in
+          ("MatrixTreeProbe", "MatrixTreeRayCastImage", "MatrixTreeChannel")),
+      "LoadPlugin defines MatrixTreeProbe, MatrixTreeRayCastImage and MatrixTreeChannel")
 
 channel = MatrixTreeChannel(TargetNumberOfCells=args.cells,
                             HybridBoundaryLayer=1 if args.hybrid else 0)
@@ -136,7 +140,30 @@ check(np.count_nonzero(mc != mb) <= 0.002 * len(mc) and
       "values within %.2g of our probe's" % (mc.sum(), np.count_nonzero(mc != mb),
       np.abs(c["velocity"] - a["velocity"]).max(axis=1)[inside].max()))
 
-# 4. A picture in ParaView's render view.
+# 4. The ray-cast image filter (our mappers as a filter): the channel's surface and its volume,
+# colored by pressure.
+for mode in ("Surface", "Volume"):
+    cast = MatrixTreeRayCastImage(Input=channel, Mode=mode, ColorArrayName="pressure",
+                                  ImageSize=[320, 200])
+    cast.UpdatePipeline()
+    image = servermanager.Fetch(cast)
+    rgba = vtk_to_numpy(image.GetPointData().GetArray("RGBA"))
+    covered = np.count_nonzero(rgba[:, 3]) / len(rgba)
+    colors = len(np.unique(rgba[rgba[:, 3] > 0, :3] // 8, axis=0))
+    cast.UpdatePropertyInformation()
+    check(image.GetDimensions() == (320, 200, 1) and 0.05 < covered < 0.95 and colors > 20,
+          "Matrix Tree Ray Cast Image, %s: 320 x 200 pixels, %.0f%% covered, %d colors, "
+          "traced in %.3f s" % (mode, 100 * covered, colors,
+                                cast.GetProperty("LastTraceSeconds").GetData()))
+    if args.screenshot and mode == "Surface":
+        from vtkmodules.vtkIOImage import vtkPNGWriter
+        writer = vtkPNGWriter()
+        writer.SetFileName(args.screenshot.replace(".png", "-raycast.png"))
+        writer.SetInputData(image)
+        writer.Write()
+    Delete(cast)
+
+# 5. A picture in ParaView's render view.
 if args.screenshot:
     view = CreateRenderView()
     view.ViewSize = [960, 540]
