@@ -1,7 +1,7 @@
 // BenchRays — first hits of primary rays beside Embree 3, in one run (a benchmark, not a test).
 //
 //   BenchRays [--side N] [--repeat N] [--leaf-budget N] [--max-height N] (0: automatic)
-//             [--scenes sphere1e5,sphere1e6,torus1e5,needles1e4]
+//             [--scenes sphere1e5,sphere1e6,torus1e5,needles1e4] [--open3d PYTHON]
 //
 // For each scene: side x side rays from a pinhole camera on the diagonal (the per-frame
 // section's camera of matrixtree-bench), traced by vtkMatrixTreeLocator::IntersectRays (host,
@@ -12,7 +12,9 @@
 // (a hair off its triangle, on the camera's side) to a point light, first hits
 // (IntersectRays) against occlusion (IntersectRaysAny), and Embree's rtcIntersect1 against
 // rtcOccluded1, on the same rays; "differ" counts rays whose occlusion differs from our
-// first hits'.
+// first hits'. With --open3d PYTHON (a Python with open3d: Testing/Benchmarks/open3d_venv.sh),
+// Open3D's RaycastingScene casts the same primary rays in its own process
+// (open3d_raycast.py, the rays and the mesh handed over in files, its answers compared).
 #include "mtBenchBuild.h"
 #include "mtBenchEmbree.h"
 
@@ -25,12 +27,14 @@
 #include "vtkNew.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
+#include "vtksys/SystemTools.hxx"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -204,12 +208,86 @@ void ShadowRays(vtkPolyData* surface, const std::vector<double>& org,
     }
   }
 }
+
+// Open3D's RaycastingScene on the rays, in its own process (open3d_raycast.py under `python`):
+// the mesh and the rays go in files, the first hits' triangles come back. False (with a message)
+// when it could not run.
+bool Open3DTrace(const std::string& python, vtkPolyData* surface, const std::vector<double>& org,
+  const std::vector<double>& dir, int repeat, double& build, double& trace,
+  std::vector<long long>& cells)
+{
+  const std::string folder = vtksys::SystemTools::GetCurrentWorkingDirectory() + "/open3d-rays";
+  vtksys::SystemTools::MakeDirectory(folder);
+  auto write = [&](const std::string& name, const void* data, std::size_t bytes)
+  {
+    std::ofstream out(folder + "/" + name, std::ios::binary);
+    out.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
+    return static_cast<bool>(out);
+  };
+  std::vector<double> vertices(3 * surface->GetNumberOfPoints());
+  for (vtkIdType p = 0; p < surface->GetNumberOfPoints(); ++p)
+  {
+    surface->GetPoint(p, vertices.data() + 3 * p);
+  }
+  std::vector<int> triangles;
+  triangles.reserve(3 * surface->GetNumberOfCells());
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < surface->GetNumberOfCells(); ++c)
+  {
+    surface->GetCellPoints(c, ids);
+    if (ids->GetNumberOfIds() != 3)
+    {
+      std::fprintf(stderr, "BenchRays: Open3D needs triangles (cell %lld has %lld points)\n",
+        static_cast<long long>(c), static_cast<long long>(ids->GetNumberOfIds()));
+      return false;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      triangles.push_back(static_cast<int>(ids->GetId(k)));
+    }
+  }
+  const std::size_t n = org.size() / 3;
+  std::vector<double> rays(6 * n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    std::copy(org.begin() + 3 * i, org.begin() + 3 * i + 3, rays.begin() + 6 * i);
+    std::copy(dir.begin() + 3 * i, dir.begin() + 3 * i + 3, rays.begin() + 6 * i + 3);
+  }
+  if (!write("vertices.f64", vertices.data(), vertices.size() * sizeof(double)) ||
+    !write("triangles.i32", triangles.data(), triangles.size() * sizeof(int)) ||
+    !write("rays.f64", rays.data(), rays.size() * sizeof(double)))
+  {
+    std::fprintf(stderr, "BenchRays: cannot write %s\n", folder.c_str());
+    return false;
+  }
+  const std::string script = std::string(MATRIXTREE_BENCHMARK_SOURCE_DIR) + "/open3d_raycast.py";
+  const std::string command = "\"" + python + "\" \"" + script + "\" \"" + folder + "\" " +
+    std::to_string(repeat) + " > \"" + folder + "/timings.json\"";
+  if (std::system(command.c_str()) != 0)
+  {
+    std::fprintf(stderr, "BenchRays: %s failed\n", command.c_str());
+    return false;
+  }
+  std::ifstream timings(folder + "/timings.json");
+  std::string line;
+  std::getline(timings, line);
+  if (std::sscanf(line.c_str(), "{\"build\": %lf, \"trace\": %lf", &build, &trace) != 2)
+  {
+    std::fprintf(stderr, "BenchRays: unexpected output of open3d_raycast.py: %s\n", line.c_str());
+    return false;
+  }
+  cells.assign(n, -1);
+  std::ifstream answers(folder + "/ids.i64", std::ios::binary);
+  answers.read(reinterpret_cast<char*>(cells.data()), static_cast<std::streamsize>(8 * n));
+  return static_cast<bool>(answers);
+}
 } // namespace
 
 int main(int argc, char* argv[])
 {
   int side = 1024, repeat = 3, leafBudget = 0, maxHeight = 0;
   std::string only = "sphere1e5,sphere1e6,torus1e5,needles1e4";
+  std::string open3d;
   for (int i = 1; i < argc; ++i)
   {
     if (!std::strcmp(argv[i], "--side") && i + 1 < argc)
@@ -232,12 +310,16 @@ int main(int argc, char* argv[])
     {
       only = argv[++i];
     }
+    else if (!std::strcmp(argv[i], "--open3d") && i + 1 < argc)
+    {
+      open3d = argv[++i];
+    }
     else
     {
       std::fprintf(stderr,
         "usage: BenchRays [--side N] [--repeat N] [--leaf-budget N] [--max-height N] [--scenes "
         "sphere1e5,sphere1e6,torus1e5,"
-        "needles1e4]\n");
+        "needles1e4] [--open3d PYTHON]\n");
       return 2;
     }
   }
@@ -347,6 +429,24 @@ int main(int argc, char* argv[])
           static_cast<double>(locator->GetLastNodeLookups()) / n,
           static_cast<double>(locator->GetLastPrimitiveTests()) / n, static_cast<long long>(hits),
           static_cast<long long>(differ));
+      }
+    }
+    if (!open3d.empty())
+    {
+      double build = 0.0, trace = 0.0;
+      std::vector<long long> cells;
+      if (Open3DTrace(open3d, surface, org, dir, repeat, build, trace, cells))
+      {
+        vtkIdType hits = 0, differ = 0;
+        for (vtkIdType i = 0; i < n; ++i)
+        {
+          hits += cells[i] >= 0;
+          differ += cells[i] != reference->GetValue(i);
+        }
+        std::printf("| %s | Open3D RaycastingScene (own process) | %.3f | %.4f | %.2f | %s | - | - "
+                    "| %lld | %lld |\n",
+          name.c_str(), build, trace, n / trace * 1e-6, Ratio(embreeTrace, trace).c_str(),
+          static_cast<long long>(hits), static_cast<long long>(differ));
       }
     }
     ShadowRays(surface, org, dir, reference, referenceT, repeat, name);

@@ -53,3 +53,6 @@ vtk_module_autoinit(TARGETS matrixtree-bench MODULES VTK::RenderingOpenGL2
 # Primary rays beside Embree 3, scene by scene (the quick check of ray tracing speed).
 add_executable(BenchRays BenchRays.cxx)
 target_link_libraries(BenchRays PRIVATE mtBenchmark)
+# open3d_raycast.py, which --open3d runs, is found beside this file.
+target_compile_definitions(BenchRays PRIVATE
+  "MATRIXTREE_BENCHMARK_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}\"")
