@@ -233,6 +233,26 @@ std::vector<int> UsableBackends()
   return backends;
 }
 
+// The cloud probed in `mesh` by our filter (with cell ids) and by vtkProbeFilter with a
+// vtkStaticCellLocator prototype, VTK's usual setting.
+struct ProbedBothWays
+{
+  vtkNew<vtkMatrixTreeProbeFilter> Ours;
+  vtkNew<vtkProbeFilter> Theirs;
+  ProbedBothWays(vtkDataSet* cloud, vtkDataSet* mesh)
+  {
+    this->Ours->SetInputData(cloud);
+    this->Ours->SetSourceData(mesh);
+    this->Ours->OutputCellIdsOn();
+    this->Ours->Update();
+    vtkNew<vtkStaticCellLocator> prototype;
+    this->Theirs->SetInputData(cloud);
+    this->Theirs->SetSourceData(mesh);
+    this->Theirs->SetCellLocatorPrototype(prototype);
+    this->Theirs->Update();
+  }
+};
+
 // A locator of this kind and backend built on `data`, checked to report no error or warning.
 vtkSmartPointer<vtkMatrixTreeLocator> QuietlyBuilt(vtkDataSet* data, int tree, int backend)
 {
@@ -482,19 +502,9 @@ TEST(MixedCells, ProbeAgreesWithVtkProbeFilterWhereItsCellHoldsThePoint)
   points->SetData(hard);
   vtkNew<vtkPolyData> cloud;
   cloud->SetPoints(points);
-  vtkNew<vtkMatrixTreeProbeFilter> ours;
-  ours->SetInputData(cloud);
-  ours->SetSourceData(grid);
-  ours->OutputCellIdsOn();
-  ours->Update();
-  vtkNew<vtkStaticCellLocator> prototype;
-  vtkNew<vtkProbeFilter> theirs;
-  theirs->SetInputData(cloud);
-  theirs->SetSourceData(grid);
-  theirs->SetCellLocatorPrototype(prototype);
-  theirs->Update();
-  vtkPointData* a = ours->GetOutput()->GetPointData();
-  vtkPointData* b = theirs->GetOutput()->GetPointData();
+  const ProbedBothWays probed(cloud, grid);
+  vtkPointData* a = probed.Ours->GetOutput()->GetPointData();
+  vtkPointData* b = probed.Theirs->GetOutput()->GetPointData();
   vtkDataArray* mask = b->GetArray("vtkValidPointMask");
   vtkDataArray* theirCell = b->GetArray("cellIndex");
   vtkIdType compared = 0;
@@ -660,19 +670,9 @@ TEST(MixedCells, HybridChannelProbeAgreesWithVtkProbeFilterWhereItsCellHoldsTheP
   points->SetData(ChannelHardPoints(mesh, 2000));
   vtkNew<vtkPolyData> cloud;
   cloud->SetPoints(points);
-  vtkNew<vtkMatrixTreeProbeFilter> ours;
-  ours->SetInputData(cloud);
-  ours->SetSourceData(mesh);
-  ours->OutputCellIdsOn();
-  ours->Update();
-  vtkNew<vtkStaticCellLocator> prototype;
-  vtkNew<vtkProbeFilter> theirs;
-  theirs->SetInputData(cloud);
-  theirs->SetSourceData(mesh);
-  theirs->SetCellLocatorPrototype(prototype);
-  theirs->Update();
-  vtkPointData* a = ours->GetOutput()->GetPointData();
-  vtkPointData* b = theirs->GetOutput()->GetPointData();
+  const ProbedBothWays probed(cloud, mesh);
+  vtkPointData* a = probed.Ours->GetOutput()->GetPointData();
+  vtkPointData* b = probed.Theirs->GetOutput()->GetPointData();
   vtkDataArray* mask = b->GetArray("vtkValidPointMask");
   vtkIdType compared = 0, comparedInLayer = 0, otherCell = 0;
   double worstSameCell = 0.0, worstOtherCell = 0.0;

@@ -979,6 +979,22 @@ TEST(VolumeRayCastMapper, ReportsProgressAndHonoursAbort)
 
 //------------------------------------------------------------------------------
 // vtkMatrixTreeRayCastImageFilter: the mappers as a filter, traced without a render.
+namespace
+{
+// A point array `name` holding each point's coordinate along `axis`.
+void AddCoordinateArray(vtkDataSet* data, const char* name, int axis)
+{
+  vtkNew<vtkDoubleArray> values;
+  values->SetName(name);
+  values->SetNumberOfTuples(data->GetNumberOfPoints());
+  for (vtkIdType p = 0; p < data->GetNumberOfPoints(); ++p)
+  {
+    values->SetValue(p, data->GetPoint(p)[axis]);
+  }
+  data->GetPointData()->AddArray(values);
+}
+} // namespace
+
 TEST(RayCastImageFilter, SurfaceImageIsTheSpheresDiscWithItsDepthAndColors)
 {
   // A unit sphere seen from 5 away with a 30-degree view angle: its silhouette is a disc of
@@ -990,14 +1006,7 @@ TEST(RayCastImageFilter, SurfaceImageIsTheSpheresDiscWithItsDepthAndColors)
   sphere->Update();
   vtkNew<vtkPolyData> colored;
   colored->ShallowCopy(sphere->GetOutput());
-  vtkNew<vtkDoubleArray> height;
-  height->SetName("height");
-  height->SetNumberOfTuples(colored->GetNumberOfPoints());
-  for (vtkIdType p = 0; p < colored->GetNumberOfPoints(); ++p)
-  {
-    height->SetValue(p, colored->GetPoint(p)[1]);
-  }
-  colored->GetPointData()->AddArray(height);
+  AddCoordinateArray(colored, "height", 1);
   vtkNew<vtkMatrixTreeRayCastImageFilter> filter;
   filter->SetInputData(colored);
   filter->SetImageSize(200, 200);
@@ -1045,14 +1054,7 @@ TEST(RayCastImageFilter, VolumeImageCoversTheCubeAndBadInputIsAnError)
   vtkNew<vtkImageData> lattice;
   lattice->SetDimensions(9, 9, 9);
   lattice->SetSpacing(0.125, 0.125, 0.125);
-  vtkNew<vtkDoubleArray> x;
-  x->SetName("x");
-  x->SetNumberOfTuples(lattice->GetNumberOfPoints());
-  for (vtkIdType p = 0; p < lattice->GetNumberOfPoints(); ++p)
-  {
-    x->SetValue(p, lattice->GetPoint(p)[0]);
-  }
-  lattice->GetPointData()->AddArray(x);
+  AddCoordinateArray(lattice, "x", 0);
   vtkNew<vtkDataSetTriangleFilter> tetrahedra;
   tetrahedra->SetInputData(lattice);
   tetrahedra->Update();
