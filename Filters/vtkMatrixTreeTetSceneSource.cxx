@@ -317,19 +317,10 @@ bool AddHybridLayer(TetMesh& mesh, const std::vector<vtkIdType>& layerIds, std::
 {
   auto id = [&](int i, int j, int k) { return layerIds[j * ringSize + k * nTheta + i % nTheta]; };
   auto point = [&](vtkIdType p) { return mesh.GetPoint(p); };
-  // (b - a) x (c - a) . (d - a): positive when d lies on the side the triangle abc faces.
+  // The exact sign of (b - a) x (c - a) . (d - a): positive when d lies on the side the triangle
+  // abc faces (the sign of a positively oriented VTK tetrahedron a, b, c, d).
   auto facing = [&](vtkIdType a, vtkIdType b, vtkIdType c, vtkIdType d)
-  {
-    double u[3], v[3], w[3], n[3];
-    for (int x = 0; x < 3; ++x)
-    {
-      u[x] = point(b)[x] - point(a)[x];
-      v[x] = point(c)[x] - point(a)[x];
-      w[x] = point(d)[x] - point(a)[x];
-    }
-    vtkMath::Cross(u, v, n);
-    return vtkMath::Dot(n, w);
-  };
+  { return mtTetrahedronOrientation(point(a), point(b), point(c), point(d)); };
   for (int j = 0; j < layers; ++j)
   {
     for (int k = 0; k < nZ; ++k)
