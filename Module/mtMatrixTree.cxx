@@ -38,17 +38,11 @@ int mtMatrixTreeMaxHeight(int kind)
 }
 
 //------------------------------------------------------------------------------
-void mtMatrixTreeLayout(const double bounds[6], int kind, int height, int blockBits, int superBits,
-  int maxTopEntries, mtMatrixTree& tree)
+namespace
 {
-  tree.Clear();
-  tree.Kind = kind;
-  tree.BlockBits = blockBits;
-  tree.SuperBits = superBits;
-  height = std::max(0, std::min(height, mtMatrixTreeMaxHeight(kind)));
-
-  // Domain: the bounds, padded; a zero-extent axis gets a width too.
-  double extent[3];
+// The padded extent of the domain over `bounds` per axis, and its largest.
+double PaddedExtent(const double bounds[6], double extent[3])
+{
   double largest = 0.0;
   for (int a = 0; a < 3; ++a)
   {
@@ -64,19 +58,52 @@ void mtMatrixTreeLayout(const double bounds[6], int kind, int height, int blockB
   {
     extent[a] += 2.0 * pad;
   }
-  // Root cells: cubes of a power-of-two size, at most 8 of them along the longest axis.
-  const int exponent = static_cast<int>(std::ceil(std::log2((largest + 2.0 * pad) / 8.0)));
-  double cell = std::ldexp(1.0, exponent);
+  return largest + 2.0 * pad;
+}
+
+// The smallest power of two that covers `extent` in at most 8 cells.
+double RootCellFor(double extent)
+{
+  double cell = std::ldexp(1.0, static_cast<int>(std::ceil(std::log2(extent / 8.0))));
+  while (std::ceil(extent / cell) > 8.0) // log2 rounding at the edge of a power of two
+  {
+    cell *= 2.0;
+  }
+  return cell;
+}
+} // namespace
+
+double mtMatrixTreeCubicRootCell(const double bounds[6])
+{
+  double extent[3];
+  return RootCellFor(PaddedExtent(bounds, extent));
+}
+
+void mtMatrixTreeLayout(const double bounds[6], int kind, int height, int blockBits, int superBits,
+  int maxTopEntries, mtMatrixTree& tree, const mtMatrixTreeShape* shape)
+{
+  tree.Clear();
+  tree.Kind = kind;
+  tree.BlockBits = blockBits;
+  tree.SuperBits = superBits;
+  height = std::max(0, std::min(height, mtMatrixTreeMaxHeight(kind)));
+
+  // Domain: the bounds, padded; a zero-extent axis gets a width too.
+  double extent[3];
+  const double largest = PaddedExtent(bounds, extent);
+  // Root cells: cubes of a power-of-two size, at most 8 of them along the longest axis (or, for
+  // a kd-tree given a shape, a power of two per axis).
+  double cell[3];
+  cell[0] = cell[1] = cell[2] = RootCellFor(largest);
+  const bool shaped = shape && kind != MT_OCTREE;
   int root[3];
   for (int a = 0; a < 3; ++a)
   {
-    root[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / cell)));
-    if (root[a] > 8) // log2 rounding at the edge of a power of two
+    if (shaped && shape->RootCell[a] > 0.0)
     {
-      cell *= 2.0;
-      a = -1;
-      continue;
+      cell[a] = shape->RootCell[a];
     }
+    root[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / cell[a])));
   }
   // The domain starts at the bounds' low corner: a mesh made from a grid (an image split into
   // tetrahedra) then has its faces on node planes wherever the grid's spacing and the cell size
@@ -85,7 +112,7 @@ void mtMatrixTreeLayout(const double bounds[6], int kind, int height, int blockB
   // (a planar mesh) is centered in its width.
   for (int a = 0; a < 3; ++a)
   {
-    tree.Extent[a] = root[a] * cell;
+    tree.Extent[a] = root[a] * cell[a];
     tree.Origin[a] = bounds[2 * a + 1] > bounds[2 * a]
       ? bounds[2 * a]
       : 0.5 * (bounds[2 * a] + bounds[2 * a + 1]) - 0.5 * tree.Extent[a];
@@ -100,8 +127,8 @@ void mtMatrixTreeLayout(const double bounds[6], int kind, int height, int blockB
     {
       level.Grid.Depth[a] = depth[a];
       level.Grid.Dims[a] = root[a] << depth[a];
-      level.Grid.CellSize[a] = std::ldexp(cell, -depth[a]);
-      level.Grid.InvCellSize[a] = std::ldexp(1.0 / cell, depth[a]); // exact: cell is 2^e
+      level.Grid.CellSize[a] = std::ldexp(cell[a], -depth[a]);
+      level.Grid.InvCellSize[a] = std::ldexp(1.0 / cell[a], depth[a]); // exact: cell is 2^e
       level.BlockDims[a] = (level.Grid.Dims[a] + (1 << blockBits) - 1) >> blockBits;
     }
     // The directory becomes sparse in turn until its top fits.
@@ -135,14 +162,18 @@ void mtMatrixTreeLayout(const double bounds[6], int kind, int height, int blockB
       }
       else
       {
-        // The axis whose cells are the largest: the fewest splits (root cells are cubes).
+        // The shape's axis, else the one whose cells are the largest (lowest axis on ties).
         int axis = 0;
         for (int a = 1; a < 3; ++a)
         {
-          if (depth[a] < depth[axis])
+          if (level.Grid.CellSize[a] > level.Grid.CellSize[axis])
           {
             axis = a;
           }
+        }
+        if (shaped && l < static_cast<int>(shape->SplitAxes.size()))
+        {
+          axis = shape->SplitAxes[l];
         }
         level.SplitAxis = axis;
         depth[axis] += 1;

@@ -214,9 +214,21 @@ private:
  * lowest axis first on ties) for kd-trees. A level's top directory becomes sparse in turn (a
  * table level more) until it has at most `maxTopEntries` entries. Fills Origin, Extent, Levels
  * (with no directories yet) and Kind, BlockBits, SuperBits of `tree`.
+ *
+ * A kd-tree may be given a shape instead (`shape`, see mtMatrixTreeShape): root cells of a
+ * power-of-two size per axis and the axis each level splits.
  */
+struct mtMatrixTreeShape
+{
+  double RootCell[3] = { 0.0, 0.0, 0.0 }; // powers of two; 0: the cubic root cells
+  std::vector<int> SplitAxes;             // per level from the root; shorter: largest cells
+};
 VTKMATRIXTREECORE_EXPORT void mtMatrixTreeLayout(const double bounds[6], int kind, int height,
-  int blockBits, int superBits, int maxTopEntries, mtMatrixTree& tree);
+  int blockBits, int superBits, int maxTopEntries, mtMatrixTree& tree,
+  const mtMatrixTreeShape* shape = nullptr);
+
+/** The cubic root cell size of the layout over `bounds` (the default shape). */
+VTKMATRIXTREECORE_EXPORT double mtMatrixTreeCubicRootCell(const double bounds[6]);
 
 /** A level of the table in another precision (mt::f32 or mt::f64 mtTreeLevel): cell sizes are
  * powers of two and convert exactly; padding is zero, so the bytes sent to a device are defined. */

@@ -140,15 +140,112 @@ int mtMatrixTreeBuilder::AutomaticHeight(const double* vertices, std::size_t num
   }
   std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
   const double median = sizes[sizes.size() / 2];
-  mtMatrixTree layout;
-  const mtMatrixTreeSettings defaults;
-  mtMatrixTreeLayout(bounds, MT_OCTREE, 0, defaults.BlockBits, defaults.SuperBits,
-    defaults.MaxTopDirectoryEntries, layout);
-  const double rootCell = layout.Levels[0].Grid.CellSize[0];
+  const double rootCell = mtMatrixTreeCubicRootCell(bounds);
   const double finest = std::max(median, 1e-12 * rootCell) / 4.0;
   const int octreeHeight = std::max(1, static_cast<int>(std::ceil(std::log2(rootCell / finest))));
   const int height = kind == MT_OCTREE ? octreeHeight : 3 * octreeHeight;
   return std::min(height, mtMatrixTreeMaxHeight(kind));
+}
+
+//------------------------------------------------------------------------------
+mtMatrixTreeShape mtMatrixTreeBuilder::ChooseShape(const double* vertices,
+  std::size_t numberOfPrimitives, int verticesPerPrimitive, int kind, const double bounds[6],
+  int& height)
+{
+  const bool automatic = height <= 0;
+  if (automatic)
+  {
+    height = AutomaticHeight(vertices, numberOfPrimitives, verticesPerPrimitive, kind, bounds);
+  }
+  mtMatrixTreeShape shape;
+  if (kind == MT_OCTREE || verticesPerPrimitive != 3 || numberOfPrimitives == 0)
+  {
+    return shape;
+  }
+  // Root cells per axis, no smaller than 1/256 of the cubic ones (a flat surface's thin axis
+  // keeps a cell the rounding of local coordinates cannot blur).
+  const double cubic = mtMatrixTreeCubicRootCell(bounds);
+  double cell[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double extent = std::max(0.0, bounds[2 * a + 1] - bounds[2 * a]) + 2e-6 * 8.0 * cubic;
+    double c = std::ldexp(1.0, static_cast<int>(std::ceil(std::log2(extent / 8.0))));
+    while (std::ceil(extent / c) > 8.0)
+    {
+      c *= 2.0;
+    }
+    shape.RootCell[a] = cell[a] = std::max(c, cubic / 256.0);
+  }
+  // The sampled primitives' extents.
+  std::vector<double> extents;
+  const std::size_t stride = std::max<std::size_t>(1, numberOfPrimitives / 16384);
+  for (std::size_t p = 0; p < numberOfPrimitives; p += stride)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      double lo = vertices[9 * p + a], hi = lo;
+      for (int k = 1; k < 3; ++k)
+      {
+        lo = std::min(lo, vertices[9 * p + 3 * k + a]);
+        hi = std::max(hi, vertices[9 * p + 3 * k + a]);
+      }
+      extents.push_back(hi - lo);
+    }
+  }
+  const auto cost = [&](const double c[3])
+  {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < extents.size(); i += 3)
+    {
+      sum += (c[0] + extents[i]) * (c[1] + extents[i + 1]) * (c[2] + extents[i + 2]);
+    }
+    return sum * (1.0 / c[0] + 1.0 / c[1] + 1.0 / c[2]);
+  };
+  // Keys hold the same bits per axis as an octree's deepest level (mtMatrixTreeMaxHeight).
+  const int maxDepth = mtMatrixTreeMaxHeight(MT_OCTREE);
+  int depth[3] = { 0, 0, 0 };
+  double current = cost(cell);
+  bool paying = true;
+  const int limit = mtMatrixTreeMaxHeight(kind);
+  for (int l = 0; l < limit; ++l)
+  {
+    int best = -1;
+    double bestCost = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      if (depth[a] >= maxDepth)
+      {
+        continue;
+      }
+      double split[3] = { cell[0], cell[1], cell[2] };
+      split[a] *= 0.5;
+      const double c = cost(split);
+      if (best < 0 || c < bestCost * (1.0 - 1e-9))
+      {
+        best = a;
+        bestCost = c;
+      }
+    }
+    if (best < 0)
+    {
+      break;
+    }
+    paying = paying && bestCost < 0.9 * current;
+    if (!paying && l >= height)
+    {
+      break;
+    }
+    if (paying && automatic)
+    {
+      height = std::max(height, l + 1);
+    }
+    shape.SplitAxes.push_back(best);
+    cell[best] *= 0.5;
+    depth[best] += 1;
+    current = bestCost;
+  }
+  height = std::min(height, static_cast<int>(shape.SplitAxes.size()));
+  return shape;
 }
 
 //------------------------------------------------------------------------------
@@ -279,11 +376,12 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
     }
   }
 
-  const int height = settings.MaxHeight > 0
-    ? std::min(settings.MaxHeight, mtMatrixTreeMaxHeight(settings.Kind))
-    : AutomaticHeight(vertices, numberOfPrimitives, verticesPerPrimitive, settings.Kind, bounds);
+  int height =
+    settings.MaxHeight > 0 ? std::min(settings.MaxHeight, mtMatrixTreeMaxHeight(settings.Kind)) : 0;
+  const mtMatrixTreeShape shape =
+    ChooseShape(vertices, numberOfPrimitives, verticesPerPrimitive, settings.Kind, bounds, height);
   mtMatrixTreeLayout(bounds, settings.Kind, height, settings.BlockBits, settings.SuperBits,
-    settings.MaxTopDirectoryEntries, tree);
+    settings.MaxTopDirectoryEntries, tree, &shape);
   tree.VerticesPerPrimitive = verticesPerPrimitive;
   tree.NumberOfPrimitives = numberOfPrimitives;
   tree.MaxHeight = height;

@@ -76,6 +76,17 @@ public:
   static int AutomaticHeight(const double* vertices, std::size_t numberOfPrimitives,
     int verticesPerPrimitive, int kind, const double bounds[6]);
 
+  /** Kd-trees over triangles: the root cells (a power of two per axis, at most 8 per axis over
+   * the bounds) and the split axis of each level, chosen greedily by the surface area cost of a
+   * uniform grid of the level's cells: the sum over primitives of the cells each meets times a
+   * cell's area, estimated on a sample of the primitives' bounding boxes (the expected tests of
+   * a ray through a uniform grid). Long thin triangles (needles) are then split across, never
+   * along. With `height` 0 the height is the deeper of AutomaticHeight and the level where a
+   * split stops lowering that cost by 10%; it comes out in `height`. Other trees: the default
+   * shape (an empty one). */
+  static mtMatrixTreeShape ChooseShape(const double* vertices, std::size_t numberOfPrimitives,
+    int verticesPerPrimitive, int kind, const double bounds[6], int& height);
+
   /** Which nodes of a level list a primitive (mtMembership in mtSharedBuild.h): tetrahedra
    * those whose open box they reach into, the box's own axes compared exactly and the others
    * with a pad of a few ulps of the domain for the rounding of the tests (a float build instead

@@ -24,9 +24,10 @@ int main(int argc, char* argv[])
   if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h" || args[0] == "help"))
   {
     std::cout << "usage: matrixtree-bench [--out DIR] [--quick] [--no-render] [--points N]\n"
-                 "                        [--peer-points N] [files...]\n"
+                 "                        [--peer-points N] [--scenes NAME,...] [files...]\n"
                  "  the speed-against-error report against VTK's locators: DIR/benchmarks.md,\n"
-                 "  .csv and plots/*.png (default DIR docs); run under xvfb-run -a for the plots\n";
+                 "  .csv and plots/*.png (default DIR docs); run under xvfb-run -a for the plots;\n"
+                 "  --scenes: only the tables of the scenes whose names begin so (\"needles\")\n";
     return 0;
   }
   try

@@ -1541,6 +1541,17 @@ bool mtParseBenchArguments(
     {
       options.SkipRendering = true;
     }
+    else if (a == "--scenes" && i + 1 < args.size())
+    {
+      std::istringstream names(args[++i]);
+      for (std::string name; std::getline(names, name, ',');)
+      {
+        if (!name.empty())
+        {
+          options.Scenes.push_back(name);
+        }
+      }
+    }
     else if (a == "--points")
     {
       if (!value(options.Points))
@@ -1651,6 +1662,38 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
         }
       }
     }
+  }
+  if (!options.Scenes.empty())
+  {
+    // Only the named scenes' tables: a quick look at one scene beside VTK's locators.
+    const auto named = [&](const Scene& s)
+    {
+      return std::any_of(options.Scenes.begin(), options.Scenes.end(),
+        [&](const std::string& name) { return s.Name.compare(0, name.size(), name) == 0; });
+    };
+    std::ostringstream md;
+    md << "# MatrixTree: the scenes " << options.Command << " names\n\n";
+    for (const Scene& s : volumes)
+    {
+      if (named(s))
+      {
+        report.PointLocation(s);
+      }
+    }
+    for (const Scene& s : surfaces)
+    {
+      if (named(s))
+      {
+        report.FirstHits(s);
+      }
+    }
+    report.Tables(md, "points");
+    report.Tables(md, "rays");
+    std::ofstream file(out + "/benchmarks.md");
+    file << md.str();
+    log << "bench: tables written to " << out << "/benchmarks.md in " << Fixed(Since(start), 0)
+        << " s\n";
+    return file ? 0 : 1;
   }
   for (const Scene& s : volumes)
   {

@@ -27,17 +27,18 @@ struct mtBenchOptions
   bool Quick = false;                   // tiny sizes: a smoke test of the whole report
   std::vector<std::string> Files;       // extra scenes, as given (the caller reads them)
   std::vector<std::pair<std::string, vtkSmartPointer<vtkDataSet>>> Meshes; // what they hold
-  long long Points = 1000000;    // point queries per scene for our locator
-  long long PeerPoints = 200000; // at most, for each VTK peer (rates are per query)
-  double PeerSeconds = 1.0;      // time box of each VTK peer's queries
-  bool SkipRendering = false;    // --no-render: leave out the mappers' section
+  long long Points = 1000000;      // point queries per scene for our locator
+  long long PeerPoints = 200000;   // at most, for each VTK peer (rates are per query)
+  double PeerSeconds = 1.0;        // time box of each VTK peer's queries
+  bool SkipRendering = false;      // --no-render: leave out the mappers' section
+  std::vector<std::string> Scenes; // --scenes: only the scenes whose names begin so, tables only
 };
 
 /** Runs the report; returns 0 on success. Progress goes to `log`. */
 int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log);
 
 /** Parses `bench` arguments (--out DIR, --quick, --points N, --peer-points N, --no-render,
- * files...);
+ * --scenes NAME[,NAME...], files...);
  * returns false with a message on bad arguments. */
 bool mtParseBenchArguments(
   const std::vector<std::string>& args, mtBenchOptions& options, std::string& error);

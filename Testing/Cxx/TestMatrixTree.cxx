@@ -900,6 +900,30 @@ TEST(MatrixTree, LongThinDomainStartsFromSeveralCubicRootCells)
   EXPECT_EQ(std::ldexp(1.0, std::ilogb(root.CellSize[0])), root.CellSize[0]); // a power of two
 }
 
+// Kd-trees over triangles take root cells per axis (a power of two each, at most 8 per axis) and
+// split the needles across, down to cells far narrower than the needle (the builds equal the
+// reference tree: MatrixTreeScenes.OpenCLAndHostBuildsEqualTheReference).
+TEST(MatrixTree, KdTreesOverNeedlesTakeRootCellsPerAxisAndSplitAcross)
+{
+  const Scene needles = SurfaceScene(vtkMatrixTreeSurfaceSceneSource::NEEDLES, 2000);
+  for (int kind : { MT_KD_TREE, MT_GENERAL_KD_TREE })
+  {
+    mtMatrixTreeSettings settings;
+    settings.Kind = kind;
+    const mtMatrixTree tree = Build(needles, settings, mtMatrixTreeBuilder::Backend::Host);
+    const auto& root = tree.Levels[0].Grid;
+    for (int a = 0; a < 3; ++a)
+    {
+      EXPECT_LE(root.Dims[a], 8) << KindName(kind);
+      EXPECT_EQ(std::ldexp(1.0, std::ilogb(root.CellSize[a])), root.CellSize[a]);
+    }
+    EXPECT_LE(8.0 * root.CellSize[0], root.CellSize[2]) << KindName(kind);
+    const auto& deepest = tree.Levels.back().Grid;
+    EXPECT_LT(deepest.CellSize[0], 0.1) << KindName(kind); // the needle's radius is 1
+    EXPECT_LT(deepest.CellSize[1], 0.1) << KindName(kind);
+  }
+}
+
 TEST(MatrixTree, ZeroExtentAxisIsAnOrdinaryCase)
 {
   const Scene plane = SurfaceScene(vtkMatrixTreeSurfaceSceneSource::PLANE, 2000);

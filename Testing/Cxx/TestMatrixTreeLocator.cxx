@@ -1640,7 +1640,8 @@ TEST(MatrixTreeLocator, StatisticsDescribeTheStructure)
 
 //------------------------------------------------------------------------------
 // First hits against an independent reference (a uniform grid walk, double watertight test):
-// the same cells, the same distances.
+// the same cells, the same distances, for every tree kind. On the needles (triangles spanning the
+// domain's length) the kd-trees split across them and test a fraction of the octree's triangles.
 TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
 {
   for (int scene : { vtkMatrixTreeSurfaceSceneSource::SPHERE,
@@ -1677,33 +1678,46 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
       const double d[3] = { target[0] - o[0], target[1] - o[1], target[2] - o[2] };
       directions->InsertNextTuple(d);
     }
-    for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
-    {
-      vtkNew<vtkMatrixTreeLocator> locator;
-      locator->SetDataSet(surface);
-      locator->SetBackend(backend);
-      locator->BuildLocator();
-      vtkNew<vtkIdTypeArray> ids;
-      vtkNew<vtkDoubleArray> t;
-      locator->IntersectRays(origins, directions, 3.0, ids, t);
-      int wrong = 0, hits = 0;
-      double worst = 0.0;
-      for (int r = 0; r < n; ++r)
+    double testsPerRay[3] = { 0, 0, 0 };
+    for (int kind : { vtkMatrixTreeLocator::OCTREE, vtkMatrixTreeLocator::KD_TREE,
+           vtkMatrixTreeLocator::GENERAL_KD_TREE })
+      for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
       {
-        double o[3], d[3], tr;
-        origins->GetTuple(r, o);
-        directions->GetTuple(r, d);
-        const vtkIdType expected = reference.FirstHit(o, d, 3.0, tr);
-        wrong += expected != ids->GetValue(r);
-        hits += expected >= 0;
-        if (expected >= 0 && expected == ids->GetValue(r))
+        vtkNew<vtkMatrixTreeLocator> locator;
+        locator->SetDataSet(surface);
+        locator->SetTreeType(kind);
+        locator->SetBackend(backend);
+        locator->BuildLocator();
+        vtkNew<vtkIdTypeArray> ids;
+        vtkNew<vtkDoubleArray> t;
+        locator->IntersectRays(origins, directions, 3.0, ids, t);
+        testsPerRay[kind] = static_cast<double>(locator->GetLastPrimitiveTests()) / n;
+        int wrong = 0, hits = 0;
+        double worst = 0.0;
+        for (int r = 0; r < n; ++r)
         {
-          worst = std::max(worst, std::abs(tr - t->GetValue(r)));
+          double o[3], d[3], tr;
+          origins->GetTuple(r, o);
+          directions->GetTuple(r, d);
+          const vtkIdType expected = reference.FirstHit(o, d, 3.0, tr);
+          wrong += expected != ids->GetValue(r);
+          hits += expected >= 0;
+          if (expected >= 0 && expected == ids->GetValue(r))
+          {
+            worst = std::max(worst, std::abs(tr - t->GetValue(r)));
+          }
         }
+        EXPECT_GT(hits, n / 40); // the needles are thin: most rays miss them
+        EXPECT_EQ(0, wrong) << "scene " << scene << " tree " << kind << " backend " << backend;
+        EXPECT_LT(worst, 1e-12 * radius); // ADAPTIVE: the hit's distance again in double
       }
-      EXPECT_GT(hits, n / 40); // the needles are thin: most rays miss them
-      EXPECT_EQ(0, wrong) << "scene " << scene << " backend " << backend;
-      EXPECT_LT(worst, 1e-12 * radius); // ADAPTIVE: the hit's distance again in double
+    std::cout << "[ first hits ] scene " << scene << ": triangle tests per ray, octree "
+              << testsPerRay[0] << ", kd-tree " << testsPerRay[1] << ", general kd-tree "
+              << testsPerRay[2] << "\n";
+    if (scene == vtkMatrixTreeSurfaceSceneSource::NEEDLES)
+    {
+      EXPECT_LT(testsPerRay[1], testsPerRay[0] / 10.0);
+      EXPECT_LT(testsPerRay[2], testsPerRay[0] / 10.0);
     }
   }
 }
