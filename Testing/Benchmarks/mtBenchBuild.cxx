@@ -8,7 +8,8 @@
   - Per frame: the channel with every point moved each frame, rebuilt and then locating 1M
     random points, against vtkStaticCellLocator rebuilt and locating the same points over all
     cores; the sphere deforming, rebuilt and tracing 1024^2 primary rays, against Embree 3
-    (its BVH rebuilt, rtcIntersect1 over all cores).
+    (its BVH rebuilt at RTC_BUILD_QUALITY_LOW in a dynamic scene and at MEDIUM, rtcIntersect1
+    over all cores).
   - One-shot probes: vtkMatrixTreeProbeFilter (build + locate + interpolate) on 1M random points
     against vtkProbeFilter with vtkCellTreeLocator and with vtkStaticCellLocator, on the channel
     and on the aligned grid; the same again with the points moved (our locator is kept); and
@@ -49,6 +50,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -158,14 +161,26 @@ BuildFigures BuildPeer(vtkDataSet* data, int runs)
 // A deforming mesh, frame after frame: every point of `rest` moved into `points` (Deform), our
 // locator rebuilt and queried (ours()), the peer rebuilt and queried (peer(), returning its
 // rebuild and query seconds); then the two rows of the per-frame table.
-template <typename Ours, typename Peer>
-void PerFrame(const std::string& mesh, const std::string& peerName, int frames,
+// A peer of the per-frame table: its name and a frame (rebuild, then queries), returning its
+// rebuild and query seconds.
+struct FramePeer
+{
+  std::string Name;
+  std::function<std::pair<double, double>()> Frame;
+};
+
+// A deforming mesh, frame after frame: every point of `rest` moved into `points` (Deform), our
+// locator rebuilt and queried (ours()), each peer rebuilt and queried; then the rows of the
+// per-frame table, each peer's ratio its frame over ours.
+template <typename Ours>
+void PerFrame(const std::string& mesh, const std::vector<FramePeer>& peers, int frames,
   vtkMatrixTreeLocator* locator, vtkPoints* rest, vtkPoints* points, double amplitude, Ours&& ours,
-  Peer&& peer, std::ostream& md)
+  std::ostream& md)
 {
   double bounds[6];
   rest->GetBounds(bounds);
-  double oursBuild = 0, oursQuery = 0, peerBuild = 0, peerQuery = 0;
+  double oursBuild = 0, oursQuery = 0;
+  std::vector<double> peerBuild(peers.size(), 0.0), peerQuery(peers.size(), 0.0);
   int allocations = 0;
   for (int f = 1; f <= frames; ++f)
   {
@@ -177,26 +192,31 @@ void PerFrame(const std::string& mesh, const std::string& peerName, int frames,
     start = Clock::now();
     ours();
     oursQuery += Since(start);
-    const std::pair<double, double> theirs = peer();
-    peerBuild += theirs.first;
-    peerQuery += theirs.second;
+    for (std::size_t k = 0; k < peers.size(); ++k)
+    {
+      const std::pair<double, double> theirs = peers[k].Frame();
+      peerBuild[k] += theirs.first;
+      peerQuery[k] += theirs.second;
+    }
   }
   const double oursFrame = (oursBuild + oursQuery) / frames;
-  const double peerFrame = (peerBuild + peerQuery) / frames;
-  const bool measured = peerFrame > 0.0;
+  std::ostringstream rows;
+  for (std::size_t k = 0; k < peers.size(); ++k)
+  {
+    const double peerFrame = (peerBuild[k] + peerQuery[k]) / frames;
+    if (!(peerFrame > 0.0))
+    {
+      rows << "| | " << peers[k].Name << " | - | - | - | - | not built: libembree-dev missing |\n";
+      continue;
+    }
+    rows << "| | " << peers[k].Name << " | " << Fixed(peerBuild[k] / frames, 3) << " | "
+         << Fixed(peerQuery[k] / frames, 3) << " | " << Fixed(peerFrame, 3) << " | "
+         << Fixed(peerFrame / oursFrame, 2) << "x | - |\n";
+  }
   md << "| " << mesh << " | ours (host) | " << Fixed(oursBuild / frames, 3) << " | "
-     << Fixed(oursQuery / frames, 3) << " | " << Fixed(oursFrame, 3) << " | "
-     << (measured ? Fixed(peerFrame / oursFrame, 2) + "x" : std::string("-")) << " | "
-     << allocations << " |\n";
-  if (measured)
-  {
-    md << "| | " << peerName << " | " << Fixed(peerBuild / frames, 3) << " | "
-       << Fixed(peerQuery / frames, 3) << " | " << Fixed(peerFrame, 3) << " | 1.00x | - |\n";
-  }
-  else
-  {
-    md << "| | " << peerName << " | - | - | - | - | not built: libembree-dev missing |\n";
-  }
+     << Fixed(oursQuery / frames, 3) << " | " << Fixed(oursFrame, 3) << " | 1.00x | " << allocations
+     << " |\n"
+     << rows.str();
 }
 
 // The pip wheel's interpreter, if there is one.
@@ -381,18 +401,18 @@ void mtBuildBenchmarks(const mtBenchOptions& options, vtkUnstructuredGrid* chann
     peer->SetDataSet(mesh);
     peer->BuildLocator();
     vtkNew<vtkIdTypeArray> ids;
-    PerFrame(
-      "channel " + std::to_string(channel->GetNumberOfCells()) + " tetrahedra",
-      "vtkStaticCellLocator, queries over all cores", frames, ours, channel->GetPoints(),
-      mesh->GetPoints(), 1e-4, [&] { ours->FindCellsForPoints(query->GetData(), ids); },
+    const std::vector<FramePeer> peers = { { "vtkStaticCellLocator, queries over all cores",
       [&]
       {
         const auto start = Clock::now();
         peer->BuildLocator();
         const double build = Since(start);
         return std::make_pair(build, LocateAll(peer, query));
-      },
-      md);
+      } } };
+    PerFrame(
+      "channel " + std::to_string(channel->GetNumberOfCells()) + " tetrahedra", peers, frames, ours,
+      channel->GetPoints(), mesh->GetPoints(), 1e-4,
+      [&] { ours->FindCellsForPoints(query->GetData(), ids); }, md);
   }
   {
     vtkNew<vtkPolyData> mesh;
@@ -409,26 +429,33 @@ void mtBuildBenchmarks(const mtBenchOptions& options, vtkUnstructuredGrid* chann
     vtkNew<vtkMatrixTreeLocator> ours;
     ours->SetDataSet(mesh);
     ours->BuildLocator();
-    mtEmbreeScene embree;
-    embree.Build(mesh);
     vtkNew<vtkIdTypeArray> ids;
     vtkNew<vtkDoubleArray> t;
     std::vector<long long> hits;
     std::vector<float> ts;
+    std::vector<FramePeer> peers;
+    std::vector<std::unique_ptr<mtEmbreeScene>> embree;
+    for (mtEmbreeScene::Quality quality : { mtEmbreeScene::LOW, mtEmbreeScene::MEDIUM })
+    {
+      embree.emplace_back(new mtEmbreeScene(quality));
+      mtEmbreeScene* scene = embree.back().get();
+      scene->Build(mesh);
+      peers.push_back({ std::string("Embree 3 (BVH rebuilt, RTC_BUILD_QUALITY_") +
+          mtEmbreeScene::QualityName(quality) +
+          (quality == mtEmbreeScene::LOW ? ", dynamic scene" : "") +
+          "; rtcIntersect1 over all cores)",
+        [&, scene]
+        {
+          const double build = scene->Build(mesh);
+          return std::make_pair(
+            build, scene->Trace(org.data(), dir.data(), org.size() / 3, 1.0, hits, ts));
+        } });
+    }
     PerFrame(
       "sphere " + std::to_string(sphere->GetNumberOfCells()) + " triangles, " +
         std::to_string(side) + "^2 rays",
-      mtEmbreeScene::Available() ? "Embree 3 (BVH rebuilt, rtcIntersect1 over all cores)"
-                                 : "Embree 3",
-      frames, ours, sphere->GetPoints(), mesh->GetPoints(), 1e-2,
-      [&] { ours->IntersectRays(origins, directions, 1.0, ids, t); },
-      [&]
-      {
-        const double build = embree.Build(mesh);
-        return std::make_pair(
-          build, embree.Trace(org.data(), dir.data(), org.size() / 3, 1.0, hits, ts));
-      },
-      md);
+      peers, frames, ours, sphere->GetPoints(), mesh->GetPoints(), 1e-2,
+      [&] { ours->IntersectRays(origins, directions, 1.0, ids, t); }, md);
   }
   md << "\n";
 

@@ -17,6 +17,7 @@ using mt::bench::Since;
 #ifdef MATRIXTREE_WITH_EMBREE
 struct mtEmbreeScene::Internals
 {
+  Quality BuildQuality = MEDIUM;
   RTCDevice Device = nullptr;
   RTCScene Scene = nullptr;
   RTCGeometry Geometry = nullptr;
@@ -98,6 +99,15 @@ double mtEmbreeScene::Build(vtkPolyData* triangles)
     }
     in.Scene = rtcNewScene(in.Device);
     in.Geometry = rtcNewGeometry(in.Device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    const RTCBuildQuality quality = in.BuildQuality == LOW ? RTC_BUILD_QUALITY_LOW
+      : in.BuildQuality == HIGH                            ? RTC_BUILD_QUALITY_HIGH
+                                                           : RTC_BUILD_QUALITY_MEDIUM;
+    rtcSetSceneBuildQuality(in.Scene, quality);
+    rtcSetGeometryBuildQuality(in.Geometry, quality);
+    if (in.BuildQuality == LOW)
+    {
+      rtcSetSceneFlags(in.Scene, RTC_SCENE_FLAG_DYNAMIC);
+    }
     in.Vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
       in.Geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), np));
     auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
@@ -189,6 +199,7 @@ double mtEmbreeScene::Occluded(
 #else
 struct mtEmbreeScene::Internals
 {
+  Quality BuildQuality = MEDIUM;
 };
 
 bool mtEmbreeScene::Available()
@@ -217,9 +228,15 @@ double mtEmbreeScene::Occluded(
 }
 #endif
 
-mtEmbreeScene::mtEmbreeScene()
+mtEmbreeScene::mtEmbreeScene(Quality quality)
   : Impl(new Internals)
 {
+  this->Impl->BuildQuality = quality;
+}
+
+const char* mtEmbreeScene::QualityName(Quality quality)
+{
+  return quality == LOW ? "LOW" : quality == HIGH ? "HIGH" : "MEDIUM";
 }
 
 mtEmbreeScene::~mtEmbreeScene() = default;

@@ -18,7 +18,18 @@ public:
   /** Whether the benchmark was built with Embree. */
   static bool Available();
 
-  mtEmbreeScene();
+  /** Embree's BVH build qualities (RTC_BUILD_QUALITY_LOW, _MEDIUM, _HIGH). LOW also marks the
+   * scene dynamic (RTC_SCENE_FLAG_DYNAMIC), as Embree advises for a mesh rebuilt every frame;
+   * MEDIUM is Embree's default. */
+  enum Quality
+  {
+    LOW,
+    MEDIUM,
+    HIGH
+  };
+  explicit mtEmbreeScene(Quality quality = MEDIUM);
+  /** "LOW", "MEDIUM" or "HIGH". */
+  static const char* QualityName(Quality quality);
   ~mtEmbreeScene();
   mtEmbreeScene(const mtEmbreeScene&) = delete;
   mtEmbreeScene& operator=(const mtEmbreeScene&) = delete;
