@@ -300,8 +300,8 @@ struct RayQuery
     const int flags = this->Flags | (certify ? MT_RAY_NEAR_MISSES : 0);
     mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
     mt::f32::mtRayHit hit;
-    mt::f32::mtRayCast(&this->FloatView, this->In.LocalFloat.data(), rf, rf + 3, rf + 6, 0.0f,
-      rf[9], flags, &hit, &c);
+    mt::f32::mtRayCastOnPath(&this->FloatView, this->In.LocalFloat.data(), rf, rf + 3, rf + 6, 0.0f,
+      rf[9], flags, &counters.RayPath, &hit, &c);
     counters.Lookups += c.Lookups;
     counters.PrimitiveTests += c.PrimitiveTests;
     this->Answer(i, hit.Primitive, hit.T);

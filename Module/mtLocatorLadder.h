@@ -56,10 +56,14 @@ struct LadderPlan
   vtkIdType ChunkSize = 1 << 20;
 };
 
-/** A host thread's counters: lookups, primitive tests. */
+/** A host thread's counters (lookups, primitive tests) and what its queries keep from one to
+ * the next: the nodes the previous float ray went through (a camera's rays in order go through
+ * nearly the same ones). */
 struct HostCounters
 {
   vtkIdType Lookups = 0, PrimitiveTests = 0;
+  mt::f32::mtRayPath RayPath;
+  HostCounters() { mt::f32::mtRayPathReset(&this->RayPath); }
 };
 
 /** Query i up the ladder on the host from stage `first`; returns the stage that decided it. */

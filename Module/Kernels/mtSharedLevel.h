@@ -49,9 +49,10 @@ MT_FN int mtLevelAxisIndex(const mtLevel* level, int a, mt_real p, int below, mt
     *index = level->Dims[a] - 1;
     return s > cells ? MT_OUTSIDE : MT_OK;
   }
-  const mt_real f = MT_FLOOR(s);
-  *index = (mt_i32)f;
-  if (below && f == s && *index > 0)
+  /* 0 <= s < cells: truncation is the floor (one instruction, where floor is a call without
+   * SSE4.1). */
+  *index = (mt_i32)s;
+  if (below && (mt_real)*index == s && *index > 0)
   {
     *index -= 1;
   }

@@ -330,16 +330,21 @@ MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3
   const mt_real U = cx * by - cy * bx;
   const mt_real V = ax * cy - ay * cx;
   const mt_real W = bx * ay - by * ax;
+  const int mixed = (U < (mt_real)0 || V < (mt_real)0 || W < (mt_real)0) &&
+    (U > (mt_real)0 || V > (mt_real)0 || W > (mt_real)0);
+  if (mixed && !nearMiss)
+  {
+    return 0; /* most tests end here: the rest only for a hit or a possible near miss */
+  }
   const mt_real det = U + V + W;
   const mt_real T = (U * Az + V * Bz + W * Cz) * r->Sz;
   /* t = T / det, compared without dividing first. */
   const mt_real sign = det < (mt_real)0 ? (mt_real)-1 : (mt_real)1;
   const int inRange =
     det != (mt_real)0 && !(T * sign < tMin * det * sign || T * sign > tMax * det * sign);
-  if ((U < (mt_real)0 || V < (mt_real)0 || W < (mt_real)0) &&
-    (U > (mt_real)0 || V > (mt_real)0 || W > (mt_real)0))
+  if (mixed)
   {
-    if (nearMiss && inRange)
+    if (inRange)
     {
       /* Rounding bounds of the edge functions (inputs rounded once each, products, one
        * difference): a few ulps of the operands' magnitudes. */
@@ -446,10 +451,11 @@ MT_FN int mtRayCastUncertain(MT_GLOBAL const mt_real* geometry, const mt_real or
  * With MT_RAY_NEAR_MISSES in `flags`, hit->NearMiss says a triangle before the hit was missed by
  * no more than the rounding of this precision (see mtIntersectTriangleChecked). With
  * MT_RAY_ANY_HIT, the first triangle found hit in [tMin, tMax] ends the search: some hit, not
- * necessarily the first (shadow and occlusion rays). */
-MT_FN void mtRayCast(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
+ * necessarily the first (shadow and occlusion rays). `path` (may be null): the previous ray's
+ * nodes, looked at first (see mtRayPath); the answer is the same with or without it. */
+MT_FN void mtRayCastOnPath(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
   const mt_real org[3], const mt_real dir[3], const mt_real invDir[3], mt_real tMin, mt_real tMax,
-  int flags, mtRayHit* hit, mtTraversalCounters* c)
+  int flags, mtRayPath* path, mtRayHit* hit, mtTraversalCounters* c)
 {
   const int trackNearMisses = flags & MT_RAY_NEAR_MISSES;
   const int anyHit = flags & MT_RAY_ANY_HIT;
@@ -461,7 +467,11 @@ MT_FN void mtRayCast(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
   mtRayTraversal ray;
   if (!mtRayTraversalBegin(tree, org, dir, invDir, tMin, tMax, &ray))
   {
-    return;
+    return; /* the path stays the previous ray's */
+  }
+  if (path)
+  {
+    mtRayPathBeginRay(path);
   }
   mtWatertightRay w;
   mtWatertightSetup(org, dir, &w);
@@ -474,7 +484,8 @@ MT_FN void mtRayCast(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
   mtBounds box;
   mt_real t0, t1;
   int found;
-  while ((found = mtRayTraversalNext(tree, &ray, &node, &box, &t0, &t1, c)) != MT_FOUND_NONE)
+  while (
+    (found = mtRayTraversalNextOnPath(tree, &ray, path, &node, &box, &t0, &t1, c)) != MT_FOUND_NONE)
   {
     if (found != MT_FOUND_LEAF)
     {
@@ -514,4 +525,12 @@ MT_FN void mtRayCast(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
       return; /* no later leaf can hold a closer hit */
     }
   }
+}
+
+/* mtRayCastOnPath without a path (one ray alone, a kernel's work-item). */
+MT_FN void mtRayCast(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
+  const mt_real org[3], const mt_real dir[3], const mt_real invDir[3], mt_real tMin, mt_real tMax,
+  int flags, mtRayHit* hit, mtTraversalCounters* c)
+{
+  mtRayCastOnPath(tree, geometry, org, dir, invDir, tMin, tMax, flags, 0, hit, c);
 }

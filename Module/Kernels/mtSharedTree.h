@@ -319,6 +319,88 @@ MT_FN int mtTreeFindLeafNear(const mtTreeView* tree, const mt_real p[3], const m
   return found;
 }
 
+/* mtRayPath Definition: the nodes the previous ray of a coherent sequence (a camera's rays in
+ * order) stepped through, and those of the current ray so far. A step of the next ray looks
+ * there first: in a regular tree a node holds a point exactly when the point's cell index at the
+ * node's level (mtLevelCellIndexToward, the arithmetic the lookup starts from) is the node's
+ * index, and the lookup's answer depends only on that chain of ancestors, so a node found on the
+ * path is the one the lookup would find, without its lookups. The host's batches keep one per
+ * thread; the kernels pass none. */
+#define MT_RAY_PATH 32
+typedef struct mtRayPathNode
+{
+  mtNodeRef Node;
+  mt_i32 Found; /* MT_FOUND_LEAF or MT_FOUND_EMPTY */
+} mtRayPathNode;
+
+typedef struct mtRayPath
+{
+  mtRayPathNode Nodes[2][MT_RAY_PATH];
+  mt_i32 Count[2];
+  mt_i32 Previous; /* which Nodes row holds the previous ray's path; the other is the current */
+  mt_i32 Cursor;   /* where in the previous path the next step looks first */
+} mtRayPath;
+
+MT_FN void mtRayPathReset(mtRayPath* path)
+{
+  path->Count[0] = 0;
+  path->Count[1] = 0;
+  path->Previous = 0;
+  path->Cursor = 0;
+}
+
+/* A new ray: the path recorded so far becomes the previous one. */
+MT_FN void mtRayPathBeginRay(mtRayPath* path)
+{
+  path->Previous = 1 - path->Previous;
+  path->Count[1 - path->Previous] = 0;
+  path->Cursor = 0;
+}
+
+/* mtTreeFindLeafNear, looking first at the next two nodes of the previous ray's path (path may
+ * be null: no path), and recording the node found on the current ray's. */
+MT_FN int mtTreeFindLeafOnPath(const mtTreeView* tree, mtRayPath* path, const mt_real p[3],
+  const mt_real dir[3], int hint, mtNodeRef* node, mtBounds* box, mtTraversalCounters* c)
+{
+  if (!path)
+  {
+    return mtTreeFindLeafNear(tree, p, dir, hint, node, box, c);
+  }
+  const int previous = path->Previous;
+  int found = MT_FOUND_NONE;
+  if (tree->Kind != MT_GENERAL_KD_TREE)
+  {
+    const int last = MT_MIN(path->Cursor + 2, path->Count[previous]);
+    for (int k = path->Cursor; k < last && found == MT_FOUND_NONE; ++k)
+    {
+      const mtRayPathNode* candidate = &path->Nodes[previous][k];
+      mtLevel grid = tree->Levels[candidate->Node.Level].Grid;
+      mt_i32 ijk[3];
+      if (mtLevelCellIndexToward(&grid, p, dir, ijk) == MT_OK &&
+        ijk[0] == candidate->Node.Index[0] && ijk[1] == candidate->Node.Index[1] &&
+        ijk[2] == candidate->Node.Index[2])
+      {
+        *node = candidate->Node;
+        mtLevelNodeBounds(&grid, ijk, box);
+        found = candidate->Found;
+        path->Cursor = k + 1;
+      }
+    }
+  }
+  if (found == MT_FOUND_NONE)
+  {
+    found = mtTreeFindLeafNear(tree, p, dir, hint, node, box, c);
+  }
+  const int current = 1 - previous;
+  if (found != MT_FOUND_OUTSIDE && path->Count[current] < MT_RAY_PATH)
+  {
+    mtRayPathNode* record = &path->Nodes[current][path->Count[current]++];
+    record->Node = *node;
+    record->Found = found;
+  }
+  return found;
+}
+
 /* mtTreeFindLeafNear without a hint. */
 MT_FN int mtTreeFindLeaf(const mtTreeView* tree, const mt_real p[3], const mt_real dir[3],
   mtNodeRef* node, mtBounds* box, mtTraversalCounters* c)
@@ -493,15 +575,15 @@ MT_FN int mtRayTraversalBegin(const mtTreeView* tree, const mt_real org[3], cons
  * faces the ray leaves, the next point is put exactly on the face and the node beyond it is
  * taken (mtLevelCellIndexToward), so every step moves at least one cell forward along one axis.
  */
-MT_FN int mtRayTraversalNext(const mtTreeView* tree, mtRayTraversal* ray, mtNodeRef* node,
-  mtBounds* box, mt_real* t0, mt_real* t1, mtTraversalCounters* c)
+MT_FN int mtRayTraversalNextOnPath(const mtTreeView* tree, mtRayTraversal* ray, mtRayPath* path,
+  mtNodeRef* node, mtBounds* box, mt_real* t0, mt_real* t1, mtTraversalCounters* c)
 {
   if (ray->Done || ray->T > ray->TEnd || --ray->StepsLeft < 0)
   {
     ray->Done = 1;
     return MT_FOUND_NONE;
   }
-  const int found = mtTreeFindLeafNear(tree, ray->Next, ray->Dir, ray->Hint, node, box, c);
+  const int found = mtTreeFindLeafOnPath(tree, path, ray->Next, ray->Dir, ray->Hint, node, box, c);
   if (found == MT_FOUND_OUTSIDE)
   {
     ray->Done = 1;
@@ -549,4 +631,11 @@ MT_FN int mtRayTraversalNext(const mtTreeView* tree, mtRayTraversal* ray, mtNode
     ray->Done = 1; /* the next node would be outside the domain or past tMax */
   }
   return found;
+}
+
+/* mtRayTraversalNextOnPath without a path. */
+MT_FN int mtRayTraversalNext(const mtTreeView* tree, mtRayTraversal* ray, mtNodeRef* node,
+  mtBounds* box, mt_real* t0, mt_real* t1, mtTraversalCounters* c)
+{
+  return mtRayTraversalNextOnPath(tree, ray, 0, node, box, t0, t1, c);
 }

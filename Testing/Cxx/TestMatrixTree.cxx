@@ -33,6 +33,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <set>
 #include <tuple>
@@ -818,6 +819,85 @@ INSTANTIATE_TEST_SUITE_P(
 } // namespace
 
 //------------------------------------------------------------------------------
+// The float traversal of a camera's rays in order, each step looking first on the previous ray's
+// path (mtRayPath, as the host's batches do): the same nodes, boxes and parameter ranges, bit for
+// bit, as the traversal without a path; fewer lookups. Random rays are interleaved so that many
+// paths do not continue their predecessor's.
+TEST_P(MatrixTreeScenes, RaysOnThePreviousRaysPathStepThroughTheSameNodes)
+{
+  const mtMatrixTree tree =
+    Build(this->GetScene(), this->GetSettings(), mtMatrixTreeBuilder::Backend::Host);
+  const mt::f32::mtTreeView view = tree.ViewFloat();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  const float eye[3] = { -0.7f * static_cast<float>(tree.Extent[0]),
+    0.3f * static_cast<float>(tree.Extent[1]), 1.4f * static_cast<float>(tree.Extent[2]) };
+  mt::f32::mtRayPath path;
+  mt::f32::mtRayPathReset(&path);
+  mt::f32::mtTraversalCounters withPath = { 0, 0, 0, 0 }, without = { 0, 0, 0, 0 };
+  std::size_t steps = 0, different = 0;
+  const int side = 48;
+  for (int r = 0; r < side * side; ++r)
+  {
+    float org[3], dir[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const float pixel = a == 0 ? (r % side + 0.5f) / side
+        : a == 1                 ? (r / side + 0.5f) / side
+                                 : 0.5f;
+      const float target = (r % 9 == 4 ? unit(rng) : pixel) * static_cast<float>(tree.Extent[a]);
+      org[a] = r % 9 == 4 ? unit(rng) * static_cast<float>(tree.Extent[a]) : eye[a];
+      dir[a] = target - org[a];
+    }
+    if (r % 13 == 0)
+    {
+      dir[r % 3] = 0.0f; // axis-parallel to a plane of nodes
+    }
+    float inv[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      inv[a] = dir[a] != 0.0f ? 1.0f / dir[a] : 0.0f;
+    }
+    mt::f32::mtRayTraversal a, b;
+    const int beginA = mt::f32::mtRayTraversalBegin(&view, org, dir, inv, 0.0f, 1e30f, &a);
+    const int beginB = mt::f32::mtRayTraversalBegin(&view, org, dir, inv, 0.0f, 1e30f, &b);
+    ASSERT_EQ(beginA, beginB);
+    if (!beginA)
+    {
+      continue;
+    }
+    mt::f32::mtRayPathBeginRay(&path);
+    for (;;)
+    {
+      mt::f32::mtNodeRef nodeA, nodeB;
+      mt::f32::mtBounds boxA, boxB;
+      float a0, a1, b0, b1;
+      const int foundA =
+        mt::f32::mtRayTraversalNextOnPath(&view, &a, &path, &nodeA, &boxA, &a0, &a1, &withPath);
+      const int foundB = mt::f32::mtRayTraversalNext(&view, &b, &nodeB, &boxB, &b0, &b1, &without);
+      ASSERT_EQ(foundA, foundB);
+      if (foundA == MT_FOUND_NONE)
+      {
+        break;
+      }
+      ++steps;
+      different += nodeA.Level != nodeB.Level || nodeA.Index[0] != nodeB.Index[0] ||
+        nodeA.Index[1] != nodeB.Index[1] || nodeA.Index[2] != nodeB.Index[2] ||
+        nodeA.Entry != nodeB.Entry || std::memcmp(&boxA, &boxB, sizeof(boxA)) != 0 || a0 != b0 ||
+        a1 != b1;
+      ASSERT_LT(steps, 10000000u) << "the traversal does not end";
+    }
+  }
+  EXPECT_GT(steps, static_cast<std::size_t>(side * side));
+  EXPECT_EQ(0u, different);
+  if (tree.Kind != MT_GENERAL_KD_TREE)
+  {
+    EXPECT_LT(withPath.Lookups, without.Lookups / 2);
+  }
+  std::cout << "[ ray path ] " << steps << " steps: lookups " << withPath.Lookups
+            << " on the previous ray's path, " << without.Lookups << " without\n";
+}
+
 TEST(MatrixTree, ShellAtHeight12UsesFarLessThanDenseIndirection)
 {
   const Scene sphere = SurfaceScene(vtkMatrixTreeSurfaceSceneSource::SPHERE, 100000);
