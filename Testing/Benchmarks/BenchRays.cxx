@@ -17,6 +17,7 @@
 // (open3d_raycast.py, the rays and the mesh handed over in files, its answers compared).
 #include "mtBenchBuild.h"
 #include "mtBenchEmbree.h"
+#include "mtBenchOpen3D.h"
 
 #include "vtkDoubleArray.h"
 #include "vtkIdList.h"
@@ -209,78 +210,6 @@ void ShadowRays(vtkPolyData* surface, const std::vector<double>& org,
   }
 }
 
-// Open3D's RaycastingScene on the rays, in its own process (open3d_raycast.py under `python`):
-// the mesh and the rays go in files, the first hits' triangles come back. False (with a message)
-// when it could not run.
-bool Open3DTrace(const std::string& python, vtkPolyData* surface, const std::vector<double>& org,
-  const std::vector<double>& dir, int repeat, double& build, double& trace,
-  std::vector<long long>& cells)
-{
-  const std::string folder = vtksys::SystemTools::GetCurrentWorkingDirectory() + "/open3d-rays";
-  vtksys::SystemTools::MakeDirectory(folder);
-  auto write = [&](const std::string& name, const void* data, std::size_t bytes)
-  {
-    std::ofstream out(folder + "/" + name, std::ios::binary);
-    out.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
-    return static_cast<bool>(out);
-  };
-  std::vector<double> vertices(3 * surface->GetNumberOfPoints());
-  for (vtkIdType p = 0; p < surface->GetNumberOfPoints(); ++p)
-  {
-    surface->GetPoint(p, vertices.data() + 3 * p);
-  }
-  std::vector<int> triangles;
-  triangles.reserve(3 * surface->GetNumberOfCells());
-  vtkNew<vtkIdList> ids;
-  for (vtkIdType c = 0; c < surface->GetNumberOfCells(); ++c)
-  {
-    surface->GetCellPoints(c, ids);
-    if (ids->GetNumberOfIds() != 3)
-    {
-      std::fprintf(stderr, "BenchRays: Open3D needs triangles (cell %lld has %lld points)\n",
-        static_cast<long long>(c), static_cast<long long>(ids->GetNumberOfIds()));
-      return false;
-    }
-    for (int k = 0; k < 3; ++k)
-    {
-      triangles.push_back(static_cast<int>(ids->GetId(k)));
-    }
-  }
-  const std::size_t n = org.size() / 3;
-  std::vector<double> rays(6 * n);
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    std::copy(org.begin() + 3 * i, org.begin() + 3 * i + 3, rays.begin() + 6 * i);
-    std::copy(dir.begin() + 3 * i, dir.begin() + 3 * i + 3, rays.begin() + 6 * i + 3);
-  }
-  if (!write("vertices.f64", vertices.data(), vertices.size() * sizeof(double)) ||
-    !write("triangles.i32", triangles.data(), triangles.size() * sizeof(int)) ||
-    !write("rays.f64", rays.data(), rays.size() * sizeof(double)))
-  {
-    std::fprintf(stderr, "BenchRays: cannot write %s\n", folder.c_str());
-    return false;
-  }
-  const std::string script = std::string(MATRIXTREE_BENCHMARK_SOURCE_DIR) + "/open3d_raycast.py";
-  const std::string command = "\"" + python + "\" \"" + script + "\" \"" + folder + "\" " +
-    std::to_string(repeat) + " > \"" + folder + "/timings.json\"";
-  if (std::system(command.c_str()) != 0)
-  {
-    std::fprintf(stderr, "BenchRays: %s failed\n", command.c_str());
-    return false;
-  }
-  std::ifstream timings(folder + "/timings.json");
-  std::string line;
-  std::getline(timings, line);
-  if (std::sscanf(line.c_str(), "{\"build\": %lf, \"trace\": %lf", &build, &trace) != 2)
-  {
-    std::fprintf(stderr, "BenchRays: unexpected output of open3d_raycast.py: %s\n", line.c_str());
-    return false;
-  }
-  cells.assign(n, -1);
-  std::ifstream answers(folder + "/ids.i64", std::ios::binary);
-  answers.read(reinterpret_cast<char*>(cells.data()), static_cast<std::streamsize>(8 * n));
-  return static_cast<bool>(answers);
-}
 } // namespace
 
 int main(int argc, char* argv[])
@@ -435,7 +364,13 @@ int main(int argc, char* argv[])
     {
       double build = 0.0, trace = 0.0;
       std::vector<long long> cells;
-      if (Open3DTrace(open3d, surface, org, dir, repeat, build, trace, cells))
+      std::vector<double> t;
+      std::string why;
+      if (!mtOpen3DTrace(open3d, surface, org, dir, 1.0, repeat, build, trace, cells, t, why))
+      {
+        std::fprintf(stderr, "BenchRays: %s\n", why.c_str());
+      }
+      else
       {
         vtkIdType hits = 0, differ = 0;
         for (vtkIdType i = 0; i < n; ++i)

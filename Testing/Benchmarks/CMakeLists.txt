@@ -21,9 +21,10 @@ matrixtree_add_benchmark(BenchMatrixTree SOURCES BenchMatrixTree.cxx
 find_package(VTK 9.1 REQUIRED COMPONENTS ChartsCore ViewsContext2D RenderingContext2D
   RenderingContextOpenGL2 FiltersFlowPaths IOImage ImagingCore)
 add_library(mtBenchmark STATIC mtBenchReport.cxx mtBenchPlot.cxx mtBenchRender.cxx
-  mtBenchEmbree.cxx mtBenchBuild.cxx)
+  mtBenchEmbree.cxx mtBenchOpen3D.cxx mtBenchBuild.cxx)
 target_include_directories(mtBenchmark PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-# The one-shot probe's wheel peer runs a script of this directory (pip_vtk_probe.py).
+# The one-shot probe's wheel peer and the Open3D peer run scripts of this directory
+# (pip_vtk_probe.py, open3d_raycast.py).
 target_compile_definitions(mtBenchmark PRIVATE MATRIXTREE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(mtBenchmark PUBLIC mtExactReference mtImageMeasures mtImageComparison
   MatrixTree::Core MatrixTree::Filters
@@ -53,6 +54,3 @@ vtk_module_autoinit(TARGETS matrixtree-bench MODULES VTK::RenderingOpenGL2
 # Primary rays beside Embree 3, scene by scene (the quick check of ray tracing speed).
 add_executable(BenchRays BenchRays.cxx)
 target_link_libraries(BenchRays PRIVATE mtBenchmark)
-# open3d_raycast.py, which --open3d runs, is found beside this file.
-target_compile_definitions(BenchRays PRIVATE
-  "MATRIXTREE_BENCHMARK_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}\"")

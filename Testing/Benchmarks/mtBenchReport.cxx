@@ -19,6 +19,7 @@
 #include "mtBenchBuild.h"
 #include "mtBenchEmbree.h"
 #include "mtBenchFormat.h"
+#include "mtBenchOpen3D.h"
 
 #include "mtBenchPlot.h"
 #include "mtBenchRender.h"
@@ -879,6 +880,45 @@ struct Report
     return row;
   }
 
+  // Open3D's RaycastingScene on the same rays in its own process (mtOpen3DTrace): build (the
+  // triangles added and a first query), trace (best of two), errors, leaks on the aimed rays.
+  // False, with a log line, when it cannot run.
+  bool Open3DRays(const Scene& s, const std::string& python, const std::string& workload,
+    const Rays& rays, const std::vector<vtkIdType>& expected, const std::vector<double>& expectedT,
+    const Rays& aimed, Row& row)
+  {
+    row.Scene = s.Name;
+    row.Workload = workload;
+    row.Cells = s.Surface->GetNumberOfCells();
+    row.Method = "Open3D RaycastingScene (own process)";
+    std::vector<long long> cells;
+    std::vector<double> t;
+    std::string why;
+    double aimedBuild = 0.0, aimedTrace = 0.0;
+    if (!mtOpen3DTrace(python, s.Surface, rays.Origins, rays.Directions, 1.0, 2, row.BuildSeconds,
+          row.Seconds, cells, t, why) ||
+      !mtOpen3DTrace(python, s.Surface, aimed.Origins, aimed.Directions, 2.0, 1, aimedBuild,
+        aimedTrace, this->Open3DAimed, this->Open3DAimedT, why))
+    {
+      this->Log << "  " << s.Name << " | " << workload << " | Open3D not run: " << why << "\n";
+      return false;
+    }
+    const long long n = rays.Count();
+    row.Queries = n;
+    row.Rate = n / row.Seconds;
+    double c[3], r;
+    SceneSphere(s.Surface, c, r);
+    this->RayErrors(
+      rays, expected, expectedT, std::vector<vtkIdType>(cells.begin(), cells.end()), t, r, n, row);
+    row.Leaks =
+      LeakShare(aimed, std::vector<vtkIdType>(this->Open3DAimed.begin(), this->Open3DAimed.end()),
+        this->Open3DAimedT);
+    row.Note = "Embree inside (float), open3d-cpu wheel; build includes the first query";
+    return true;
+  }
+  std::vector<long long> Open3DAimed;
+  std::vector<double> Open3DAimedT;
+
   void Add(const Row& row)
   {
     this->Log << "  " << row.Scene << " | " << row.Workload << " | " << row.Method << ": "
@@ -1012,6 +1052,17 @@ struct Report
       for (const Workload& w : workloads)
       {
         this->Add(this->EmbreeRays(s, w.Name, w.R, w.Expected, w.ExpectedT, aimed));
+      }
+    }
+    // Not in quick runs: a smoke test starts no other process.
+    const std::string open3d = this->Options.Quick ? std::string() : mtOpen3DPython();
+    for (const Workload& w : workloads)
+    {
+      Row row;
+      if (!open3d.empty() &&
+        this->Open3DRays(s, open3d, w.Name, w.R, w.Expected, w.ExpectedT, aimed, row))
+      {
+        this->Add(row);
       }
     }
     for (const char* peer : { "vtkOBBTree", "vtkModifiedBSPTree", "vtkStaticCellLocator",
@@ -1817,7 +1868,10 @@ int mtRunBenchmarkReport(const mtBenchOptions& options, std::ostream& log)
         "the reference's global ones alike, so those rows count grazing rays too and are an upper "
         "bound on true leaks. Embree 3 (Debian's libembree-dev, in this process, the same rays "
         "over all cores) is the ray-tracing peer beside VTK's locators; its ratios use the same "
-        "best VTK peers.\n\n";
+        "best VTK peers. Open3D's RaycastingScene (the open3d-cpu wheel, Embree inside, in its "
+        "own process on the same rays; MATRIXTREE_OPEN3D_PYTHON or the venv "
+        "Testing/Benchmarks/open3d_venv.sh makes) is the peer Python users reach for; its build "
+        "includes the first query, when it builds its BVH.\n\n";
   report.Tables(md, "rays");
   md << "## Error axes\n\n" << report.Sweeps.str();
   md

@@ -1,11 +1,12 @@
 """Open3D's RaycastingScene (Embree inside) on BenchRays' rays, in its own process and Python:
-the peer many Python users reach for. Run by `BenchRays --open3d PYTHON` with a Python that has
+the peer many Python users reach for. Run by `BenchRays --open3d PYTHON` and `matrixtree-bench` with a Python that has
 open3d (Testing/Benchmarks/open3d_venv.sh makes one; tests and CI never use it).
 
     PYTHON open3d_raycast.py DIR REPEAT
 
 DIR holds vertices.f64 (n x 3), triangles.i32 (m x 3) and rays.f64 (k x 6: origin, direction),
-as BenchRays writes them. Writes DIR/ids.i64 (the first hit's triangle per ray, -1 for none)
+as BenchRays writes them. Writes DIR/ids.i64 (the first hit's triangle per ray, -1 for none),
+DIR/t.f64 (its parameter along the ray, in units of the direction's length; inf for none)
 and prints one JSON line: build seconds (adding the triangles and the first query, which is when
 Open3D builds its BVH), trace seconds (best of REPEAT casts of all rays), and Open3D's version.
 """
@@ -36,4 +37,5 @@ for _ in range(repeat):
 ids = answer["primitive_ids"].numpy().astype(np.int64)
 ids[ids == o3d.t.geometry.RaycastingScene.INVALID_ID] = -1
 ids.tofile(folder + "/ids.i64")
+answer["t_hit"].numpy().astype(np.float64).tofile(folder + "/t.f64")
 print(json.dumps({"build": build, "trace": trace, "version": o3d.__version__}))
