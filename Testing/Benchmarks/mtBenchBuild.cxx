@@ -222,14 +222,7 @@ void PerFrame(const std::string& mesh, const std::vector<FramePeer>& peers, int 
 // The pip wheel's interpreter, if there is one.
 std::string PipVtkPython()
 {
-  if (const char* chosen = std::getenv("MATRIXTREE_PIP_VTK_PYTHON"))
-  {
-    return chosen;
-  }
-  const char* home = std::getenv("HOME");
-  const std::string venv =
-    std::string(home ? home : "/root") + "/.cache/matrixtree-pip-vtk/bin/python";
-  return vtksys::SystemTools::FileExists(venv, true) ? venv : std::string();
+  return mt::bench::PeerPython("MATRIXTREE_PIP_VTK_PYTHON", "matrixtree-pip-vtk");
 }
 
 // Runs pip_vtk_probe.py on the mesh and points with the wheel's interpreter: per method, the

@@ -7,9 +7,11 @@
 #define mtBenchFormat_h
 
 #include <malloc.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace mt
@@ -21,6 +23,20 @@ using Clock = std::chrono::steady_clock;
 inline double Since(Clock::time_point start)
 {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/** The Python of a peer that runs in its own process (a PyPI wheel in a venv): the environment
+ * variable `variable` when set, else ~/.cache/`venv`/bin/python when it exists (the venv
+ * Testing/Benchmarks/`venv`.sh-style scripts make), else empty (the peer is not run). */
+inline std::string PeerPython(const char* variable, const char* venv)
+{
+  if (const char* chosen = std::getenv(variable))
+  {
+    return chosen;
+  }
+  const char* home = std::getenv("HOME");
+  const std::string python = std::string(home ? home : "/root") + "/.cache/" + venv + "/bin/python";
+  return access(python.c_str(), X_OK) == 0 ? python : std::string();
 }
 
 inline std::size_t HeapInUse()

@@ -1,5 +1,7 @@
 #include "mtBenchOpen3D.h"
 
+#include "mtBenchFormat.h"
+
 #include "vtkIdList.h"
 #include "vtkNew.h"
 #include "vtkPolyData.h"
@@ -13,14 +15,7 @@
 
 std::string mtOpen3DPython()
 {
-  if (const char* chosen = std::getenv("MATRIXTREE_OPEN3D_PYTHON"))
-  {
-    return chosen;
-  }
-  const char* home = std::getenv("HOME");
-  const std::string venv =
-    std::string(home ? home : "/root") + "/.cache/matrixtree-open3d/bin/python";
-  return vtksys::SystemTools::FileExists(venv, true) ? venv : std::string();
+  return mt::bench::PeerPython("MATRIXTREE_OPEN3D_PYTHON", "matrixtree-open3d");
 }
 
 bool mtOpen3DTrace(const std::string& python, vtkPolyData* surface, const std::vector<double>& org,

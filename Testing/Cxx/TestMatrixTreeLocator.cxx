@@ -283,6 +283,25 @@ vtkSmartPointer<vtkPolyData> SurfaceScene(int which, vtkIdType cells)
   return source->GetOutput();
 }
 
+// Calls check(locator, kind, backend) for each tree kind and backend with an unbuilt locator on
+// `data` of that kind and backend.
+template <typename Check>
+void ForEachKindAndBackend(vtkDataSet* data, Check&& check)
+{
+  for (int kind : { vtkMatrixTreeLocator::OCTREE, vtkMatrixTreeLocator::KD_TREE,
+         vtkMatrixTreeLocator::GENERAL_KD_TREE })
+  {
+    for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
+    {
+      vtkNew<vtkMatrixTreeLocator> locator;
+      locator->SetDataSet(data);
+      locator->SetTreeType(kind);
+      locator->SetBackend(backend);
+      check(locator.GetPointer(), kind, backend);
+    }
+  }
+}
+
 // Calls check(locator, backend, kind, precision) with a locator built on `data` for each
 // backend, tree kind and certified precision (ADAPTIVE, FLOAT64).
 template <typename Check>
@@ -1679,14 +1698,9 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
       directions->InsertNextTuple(d);
     }
     double testsPerRay[3] = { 0, 0, 0 };
-    for (int kind : { vtkMatrixTreeLocator::OCTREE, vtkMatrixTreeLocator::KD_TREE,
-           vtkMatrixTreeLocator::GENERAL_KD_TREE })
-      for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
+    ForEachKindAndBackend(surface,
+      [&](vtkMatrixTreeLocator* locator, int kind, int backend)
       {
-        vtkNew<vtkMatrixTreeLocator> locator;
-        locator->SetDataSet(surface);
-        locator->SetTreeType(kind);
-        locator->SetBackend(backend);
         locator->BuildLocator();
         vtkNew<vtkIdTypeArray> ids;
         vtkNew<vtkDoubleArray> t;
@@ -1710,7 +1724,7 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
         EXPECT_GT(hits, n / 40); // the needles are thin: most rays miss them
         EXPECT_EQ(0, wrong) << "scene " << scene << " tree " << kind << " backend " << backend;
         EXPECT_LT(worst, 1e-12 * radius); // ADAPTIVE: the hit's distance again in double
-      }
+      });
     std::cout << "[ first hits ] scene " << scene << ": triangle tests per ray, octree "
               << testsPerRay[0] << ", kd-tree " << testsPerRay[1] << ", general kd-tree "
               << testsPerRay[2] << "\n";
@@ -1882,16 +1896,10 @@ TEST(MatrixTreeLocator, Float32RaysGrazingNodeEdgesTerminateAndAgree)
       reference.FirstHit(origins->GetTuple3(r), directions->GetTuple3(r), 1.0, expectedT[r]);
   }
   ASSERT_GE(expected[0], 0) << "the grazing ray hits the sphere";
-  for (int kind : { vtkMatrixTreeLocator::OCTREE, vtkMatrixTreeLocator::KD_TREE,
-         vtkMatrixTreeLocator::GENERAL_KD_TREE })
-  {
-    for (int backend : { vtkMatrixTreeLocator::HOST, vtkMatrixTreeLocator::OPENCL })
+  ForEachKindAndBackend(surface,
+    [&](vtkMatrixTreeLocator* locator, int kind, int backend)
     {
-      vtkNew<vtkMatrixTreeLocator> locator;
-      locator->SetDataSet(surface);
-      locator->SetTreeType(kind);
       locator->SetPrecision(vtkMatrixTreeLocator::FLOAT32);
-      locator->SetBackend(backend);
       vtkNew<vtkIdTypeArray> ids;
       vtkNew<vtkDoubleArray> t;
       locator->IntersectRays(origins, directions, 1.0, ids, t);
@@ -1905,8 +1913,7 @@ TEST(MatrixTreeLocator, Float32RaysGrazingNodeEdgesTerminateAndAgree)
       }
       EXPECT_EQ(expected[0], ids->GetValue(0)) << "kind " << kind << " backend " << backend;
       EXPECT_EQ(0, wrong) << "kind " << kind << " backend " << backend;
-    }
-  }
+    });
 }
 
 //------------------------------------------------------------------------------
