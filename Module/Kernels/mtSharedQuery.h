@@ -276,6 +276,7 @@ typedef struct mtWatertightRay
 {
   mt_real Org[3];
   mt_real Sx, Sy, Sz;
+  mt_real InputError; /* a bound on the error of each sheared coordinate from rounded inputs */
   int Kx, Ky, Kz;
   int Pad0;
 } mtWatertightRay;
@@ -304,6 +305,17 @@ MT_FN void mtWatertightSetup(const mt_real org[3], const mt_real dir[3], mtWater
   r->Sz = (mt_real)1 / dir[kz];
   r->Sx = dir[kx] * r->Sz;
   r->Sy = dir[ky] * r->Sz;
+  r->InputError = (mt_real)0;
+}
+
+/* The certified tests' bound on the rounding of their inputs: the ray's origin and the vertices
+ * (coordinates of magnitude up to `scale`) rounded to this precision, the subtraction of the
+ * origin and the shear. Each sheared coordinate is then off by at most a few units of roundoff
+ * of `scale`, however small it is itself (a long thin triangle seen from close by). */
+MT_FN void mtWatertightSetInputScale(mtWatertightRay* r, mt_real scale)
+{
+  const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
+  r->InputError = (mt_real)4 * epsilon * scale;
 }
 
 /* Whether the ray hits triangle (a, b, c) at t in [tMin, tMax]; t and the barycentric weights
@@ -311,12 +323,16 @@ MT_FN void mtWatertightSetup(const mt_real org[3], const mt_real dir[3], mtWater
  * edge functions in both, so a ray through it hits at least one; an edge function of zero counts
  * as a hit (closed triangles). Degenerate triangles (det 0) are never hit.
  *
- * With `nearMiss` non-null, a miss whose negative edge functions all lie within their rounding
- * error of zero (and whose plane is crossed in [tMin, tMax]) sets *nearMiss: in this precision
- * the ray may have missed a triangle it hits (an open surface's edge, a thin needle). */
+ * With `nearMiss` non-null (certified tests), the test bounds its rounding: each edge function's
+ * error from its products and from the inputs' rounding (r->InputError), and from those t's.
+ * A miss whose negative edge functions all lie within their error of zero (and whose plane is
+ * crossed in [tMin, tMax]), or a hit whose t lies within its error outside [tMin, tMax], sets
+ * *nearMiss: in this precision the ray may have missed a triangle it hits (an open surface's
+ * edge, a thin needle). A hit's t error goes to *tError (0 when nearMiss is null); a hit whose
+ * t cannot be bounded (det within its error of zero) sets *nearMiss too. */
 MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3],
   const mt_real b[3], const mt_real c[3], mt_real tMin, mt_real tMax, mt_real* t, mt_real* u,
-  mt_real* v, mt_i32* nearMiss)
+  mt_real* v, mt_i32* nearMiss, mt_real* tError)
 {
   const mt_real Ax = a[r->Kx] - r->Org[r->Kx], Ay = a[r->Ky] - r->Org[r->Ky],
                 Az = a[r->Kz] - r->Org[r->Kz];
@@ -342,19 +358,28 @@ MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3
   const mt_real sign = det < (mt_real)0 ? (mt_real)-1 : (mt_real)1;
   const int inRange =
     det != (mt_real)0 && !(T * sign < tMin * det * sign || T * sign > tMax * det * sign);
+  mt_real errorU = (mt_real)0, errorV = (mt_real)0, errorW = (mt_real)0;
+  const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
+  if (nearMiss)
+  {
+    /* Rounding bounds of the edge functions: the products and the difference (a few ulps of
+     * the operands' magnitudes), and each sheared coordinate's input error times the other
+     * factors. */
+    const mt_real na = MT_FABS(ax) + MT_FABS(ay), nb = MT_FABS(bx) + MT_FABS(by),
+                  nc = MT_FABS(cx) + MT_FABS(cy);
+    const mt_real k = (mt_real)16 * epsilon;
+    const mt_real e = (mt_real)2 * r->InputError;
+    errorU = k * nc * nb + e * (nb + nc);
+    errorV = k * na * nc + e * (na + nc);
+    errorW = k * nb * na + e * (nb + na);
+  }
   if (mixed)
   {
     if (inRange)
     {
-      /* Rounding bounds of the edge functions (inputs rounded once each, products, one
-       * difference): a few ulps of the operands' magnitudes. */
-      const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
-      const mt_real na = MT_FABS(ax) + MT_FABS(ay), nb = MT_FABS(bx) + MT_FABS(by),
-                    nc = MT_FABS(cx) + MT_FABS(cy);
-      const mt_real k = (mt_real)16 * epsilon;
-      const int nearU = !(U * sign < (mt_real)0) || -U * sign <= k * nc * nb;
-      const int nearV = !(V * sign < (mt_real)0) || -V * sign <= k * na * nc;
-      const int nearW = !(W * sign < (mt_real)0) || -W * sign <= k * nb * na;
+      const int nearU = !(U * sign < (mt_real)0) || -U * sign <= errorU;
+      const int nearV = !(V * sign < (mt_real)0) || -V * sign <= errorV;
+      const int nearW = !(W * sign < (mt_real)0) || -W * sign <= errorW;
       if (nearU && nearV && nearW)
       {
         *nearMiss = 1;
@@ -362,9 +387,52 @@ MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3
     }
     return 0;
   }
-  if (!inRange)
+  if (nearMiss && det != (mt_real)0)
+  {
+    /* t = Sz (U Az + V Bz + W Cz) / det, to first order: the edge functions' errors move the
+     * weights U/det, V/det, W/det, whose sum stays 1, so each error counts times its vertex's
+     * distance from the hit along the ray (z - tz), not its magnitude; the z coordinates' input
+     * error and the rounding of the sum add; det's own error must stay well below det. */
+    const mt_real magnitude = MT_FABS(det);
+    const mt_real errorDet = errorU + errorV + errorW + (mt_real)4 * epsilon * magnitude;
+    if (!((mt_real)2 * errorDet < magnitude))
+    {
+      *nearMiss = 1; /* t unbounded in this precision */
+      if (!inRange)
+      {
+        return 0;
+      }
+      *tError = tMax - tMin;
+    }
+    else
+    {
+      const mt_real tz = (U * Az + V * Bz + W * Cz) / det;
+      const mt_real error = MT_FABS(r->Sz) *
+          ((mt_real)2 *
+            (errorU * MT_FABS(Az - tz) + errorV * MT_FABS(Bz - tz) + errorW * MT_FABS(Cz - tz) +
+              r->InputError * (MT_FABS(U) + MT_FABS(V) + MT_FABS(W)) +
+              (mt_real)8 * epsilon * (MT_FABS(U * Az) + MT_FABS(V * Bz) + MT_FABS(W * Cz))) /
+            magnitude) +
+        (mt_real)4 * epsilon * MT_FABS(tz * r->Sz);
+      if (!inRange)
+      {
+        const mt_real tHere = tz * r->Sz;
+        if (tHere >= tMin - error && tHere <= tMax + error)
+        {
+          *nearMiss = 1; /* may lie in the range */
+        }
+        return 0;
+      }
+      *tError = error;
+    }
+  }
+  else if (!inRange)
   {
     return 0;
+  }
+  else if (tError)
+  {
+    *tError = (mt_real)0;
   }
   const mt_real inv = (mt_real)1 / det;
   *t = T * inv;
@@ -376,16 +444,18 @@ MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3
 MT_FN int mtIntersectTriangle(const mtWatertightRay* r, const mt_real a[3], const mt_real b[3],
   const mt_real c[3], mt_real tMin, mt_real tMax, mt_real* t, mt_real* u, mt_real* v)
 {
-  return mtIntersectTriangleChecked(r, a, b, c, tMin, tMax, t, u, v, 0);
+  return mtIntersectTriangleChecked(r, a, b, c, tMin, tMax, t, u, v, 0, 0);
 }
 
 /* mtRayHit Definition: the first hit of a ray. */
 typedef struct mtRayHit
 {
   mt_i32 Primitive; /* -1: no hit */
-  mt_i32 NearMiss;  /* a triangle before the hit (or anywhere, without one) nearly hit */
+  mt_i32 NearMiss;  /* a triangle before the hit (or anywhere, without one) nearly hit, or
+                       another hit within the rounding of T (which comes first is not sure) */
   mt_real T;
-  mt_real U, V; /* barycentric weights of the triangle's second and third points */
+  mt_real U, V;   /* barycentric weights of the triangle's second and third points */
+  mt_real TError; /* certified casts: a bound on T's rounding */
 } mtRayHit;
 
 /* Whether a first hit found in this precision must be decided again in double: it lies closer
@@ -464,6 +534,7 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, MT_GLOBAL const mt_real* geom
   hit->T = tMax;
   hit->U = (mt_real)0;
   hit->V = (mt_real)0;
+  hit->TError = (mt_real)0;
   mtRayTraversal ray;
   if (!mtRayTraversalBegin(tree, org, dir, invDir, tMin, tMax, &ray))
   {
@@ -475,6 +546,16 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, MT_GLOBAL const mt_real* geom
   }
   mtWatertightRay w;
   mtWatertightSetup(org, dir, &w);
+  if (trackNearMisses)
+  {
+    /* Local coordinates: the vertices lie in [0, Extent]. */
+    mt_real scale = (mt_real)0;
+    for (int a = 0; a < 3; ++a)
+    {
+      scale = MT_MAX(scale, MT_FABS(org[a]) + ray.Extent[a]);
+    }
+    mtWatertightSetInputScale(&w, scale);
+  }
   mt_i32 mailbox[MT_MAILBOX];
   for (int k = 0; k < MT_MAILBOX; ++k)
   {
@@ -505,22 +586,33 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, MT_GLOBAL const mt_real* geom
       mt_real v[4][3];
       mtLoadPrimitive(geometry, 3, primitive, v);
       c->PrimitiveTests += 1;
-      mt_real t, u, vv;
-      if (mtIntersectTriangleChecked(&w, v[0], v[1], v[2], tMin, hit->T, &t, &u, &vv,
-            trackNearMisses ? &hit->NearMiss : 0) &&
-        (t < hit->T || (t == hit->T && (hit->Primitive < 0 || primitive < hit->Primitive))))
+      mt_real t, u, vv, error = (mt_real)0;
+      /* Up to the best hit and its rounding: a triangle hit within the rounding of the best
+       * one (either side) may come first, and says so (NearMiss). */
+      if (!mtIntersectTriangleChecked(&w, v[0], v[1], v[2], tMin,
+            hit->Primitive >= 0 ? hit->T + hit->TError : tMax, &t, &u, &vv,
+            trackNearMisses ? &hit->NearMiss : 0, &error))
+      {
+        continue;
+      }
+      if (trackNearMisses && hit->Primitive >= 0 && MT_FABS(t - hit->T) <= error + hit->TError)
+      {
+        hit->NearMiss = 1;
+      }
+      if (t < hit->T || (t == hit->T && (hit->Primitive < 0 || primitive < hit->Primitive)))
       {
         hit->Primitive = primitive;
         hit->T = t;
         hit->U = u;
         hit->V = vv;
+        hit->TError = error;
         if (anyHit)
         {
           return;
         }
       }
     }
-    if (hit->Primitive >= 0 && hit->T <= t1)
+    if (hit->Primitive >= 0 && hit->T + hit->TError <= t1)
     {
       return; /* no later leaf can hold a closer hit */
     }

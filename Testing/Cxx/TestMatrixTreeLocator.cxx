@@ -1736,6 +1736,79 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
   }
 }
 
+// A camera close to the needles (as the benchmarks' pinhole camera sees them: 1024^2 rays, this
+// window of them): the side triangles are 100 long and 0.0025 wide, so in float their hits' t
+// carry errors of a few percent and the near side's hit can come out behind the far side's. The
+// certified float stage must see that (the t error bound) and decide those rays in double:
+// ADAPTIVE gives the exact reference's first hits, while plain FLOAT32 gets some wrong.
+TEST(MatrixTreeLocator, NeedlesSeenFromCloseByGetTheExactFirstHits)
+{
+  vtkSmartPointer<vtkPolyData> surface =
+    SurfaceScene(vtkMatrixTreeSurfaceSceneSource::NEEDLES, 10000);
+  const mt::test::RayReference reference(surface);
+  double b[6];
+  surface->GetBounds(b);
+  const double center[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+  const double radius = 0.5 * (b[1] - b[0]);
+  const double eye[3] = { center[0] + 3 * radius, center[1] + 2 * radius,
+    center[2] + 2.5 * radius };
+  vtkNew<vtkDoubleArray> origins, directions;
+  origins->SetNumberOfComponents(3);
+  directions->SetNumberOfComponents(3);
+  const int side = 1024;
+  for (int j = 640; j < 768; ++j)
+  {
+    for (int i = 960; i < 1024; ++i)
+    {
+      const double u = (2.0 * (i + 0.5) / side - 1.0) * 1.2 * radius;
+      const double v = (2.0 * (j + 0.5) / side - 1.0) * 1.2 * radius;
+      const double target[3] = { center[0] + 0.6 * u, center[1] - 0.8 * u + 0.4 * v,
+        center[2] - 0.7 * v };
+      origins->InsertNextTuple(eye);
+      const double d[3] = { 2.0 * (target[0] - eye[0]), 2.0 * (target[1] - eye[1]),
+        2.0 * (target[2] - eye[2]) };
+      directions->InsertNextTuple(d);
+    }
+  }
+  const vtkIdType n = origins->GetNumberOfTuples();
+  std::vector<vtkIdType> expected(n);
+  for (vtkIdType r = 0; r < n; ++r)
+  {
+    double t;
+    expected[r] = reference.FirstHit(origins->GetTuple3(r), directions->GetTuple3(r), 1.0, t);
+  }
+  ForEachKindAndBackend(surface,
+    [&](vtkMatrixTreeLocator* locator, int kind, int backend)
+    {
+      for (int precision : { vtkMatrixTreeLocator::ADAPTIVE, vtkMatrixTreeLocator::FLOAT32 })
+      {
+        locator->SetPrecision(precision);
+        vtkNew<vtkIdTypeArray> ids;
+        vtkNew<vtkDoubleArray> t;
+        locator->IntersectRays(origins, directions, 1.0, ids, t);
+        vtkIdType wrong = 0, hits = 0;
+        for (vtkIdType r = 0; r < n; ++r)
+        {
+          wrong += ids->GetValue(r) != expected[r];
+          hits += expected[r] >= 0;
+        }
+        EXPECT_GT(hits, n / 4);
+        if (precision == vtkMatrixTreeLocator::ADAPTIVE)
+        {
+          EXPECT_EQ(0, wrong) << "tree " << kind << " backend " << backend;
+        }
+        else if (kind == vtkMatrixTreeLocator::OCTREE)
+        {
+          EXPECT_GT(wrong, 0) << "float32 alone is expected to misorder some hits here";
+        }
+        std::cout << "[ needles ] tree " << kind << " backend " << backend << " "
+                  << locator->GetPrecisionAsString() << ": " << wrong << " of " << n
+                  << " first hits differ from the exact reference, "
+                  << locator->GetLastRedoneInDouble() << " redone in double\n";
+      }
+    });
+}
+
 // Occlusion: IntersectRaysAny finds a hit exactly where IntersectRays finds a first hit, and the
 // cell it names is crossed by the ray within its range (decided exactly). The rays run from
 // outside, and from points just off the surface along random directions (shadow rays), their
