@@ -79,6 +79,16 @@ double mtMatrixTreeCubicRootCell(const double bounds[6])
   return RootCellFor(PaddedExtent(bounds, extent));
 }
 
+void mtMatrixTreeAxisRootCells(const double bounds[6], double cells[3])
+{
+  double extent[3];
+  PaddedExtent(bounds, extent);
+  for (int a = 0; a < 3; ++a)
+  {
+    cells[a] = RootCellFor(extent[a]);
+  }
+}
+
 void mtMatrixTreeLayout(const double bounds[6], int kind, int height, int blockBits, int superBits,
   int maxTopEntries, mtMatrixTree& tree, const mtMatrixTreeShape* shape)
 {

@@ -230,6 +230,10 @@ VTKMATRIXTREECORE_EXPORT void mtMatrixTreeLayout(const double bounds[6], int kin
 /** The cubic root cell size of the layout over `bounds` (the default shape). */
 VTKMATRIXTREECORE_EXPORT double mtMatrixTreeCubicRootCell(const double bounds[6]);
 
+/** Per axis, the smallest power of two that covers the layout's padded extent in at most 8
+ * cells (root cells of a shaped kd-tree). */
+VTKMATRIXTREECORE_EXPORT void mtMatrixTreeAxisRootCells(const double bounds[6], double cells[3]);
+
 /** A level of the table in another precision (mt::f32 or mt::f64 mtTreeLevel): cell sizes are
  * powers of two and convert exactly; padding is zero, so the bytes sent to a device are defined. */
 template <class Out>

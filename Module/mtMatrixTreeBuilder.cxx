@@ -166,15 +166,10 @@ mtMatrixTreeShape mtMatrixTreeBuilder::ChooseShape(const double* vertices,
   // keeps a cell the rounding of local coordinates cannot blur).
   const double cubic = mtMatrixTreeCubicRootCell(bounds);
   double cell[3];
+  mtMatrixTreeAxisRootCells(bounds, cell);
   for (int a = 0; a < 3; ++a)
   {
-    const double extent = std::max(0.0, bounds[2 * a + 1] - bounds[2 * a]) + 2e-6 * 8.0 * cubic;
-    double c = std::ldexp(1.0, static_cast<int>(std::ceil(std::log2(extent / 8.0))));
-    while (std::ceil(extent / c) > 8.0)
-    {
-      c *= 2.0;
-    }
-    shape.RootCell[a] = cell[a] = std::max(c, cubic / 256.0);
+    shape.RootCell[a] = cell[a] = std::max(cell[a], cubic / 256.0);
   }
   // The sampled primitives' extents.
   std::vector<double> extents;
