@@ -318,6 +318,95 @@ MT_FN void mtWatertightSetInputScale(mtWatertightRay* r, mt_real scale)
   r->InputError = (mt_real)4 * epsilon * scale;
 }
 
+/* The sheared vertices (x, y; the vertices relative to the ray's origin, permuted to (kx, ky,
+ * kz)) and the edge functions U, V, W of one triangle; returns whether their signs differ (the
+ * ray misses it), which ends most tests. */
+MT_FN int mtWatertightEdgeFunctions(const mtWatertightRay* r, mt_real Ax, mt_real Ay, mt_real Az,
+  mt_real Bx, mt_real By, mt_real Bz, mt_real Cx, mt_real Cy, mt_real Cz, mt_real* ax, mt_real* ay,
+  mt_real* bx, mt_real* by, mt_real* cx, mt_real* cy, mt_real* U, mt_real* V, mt_real* W)
+{
+  const mt_real zero = (mt_real)0;
+  *ax = Ax - r->Sx * Az;
+  *ay = Ay - r->Sy * Az;
+  *bx = Bx - r->Sx * Bz;
+  *by = By - r->Sy * Bz;
+  *cx = Cx - r->Sx * Cz;
+  *cy = Cy - r->Sy * Cz;
+  *U = *cx * *by - *cy * *bx;
+  *V = *ax * *cy - *ay * *cx;
+  *W = *bx * *ay - *by * *ax;
+  /* Bitwise & and | throughout: every comparison is made in every lane (short-circuit
+   * operators would leave branches, and no vector instructions). */
+  return ((*U < zero) | (*V < zero) | (*W < zero)) & ((*U > zero) | (*V > zero) | (*W > zero));
+}
+
+/* The watertight test of one triangle, branch-free (docs/design.md section 4): the scalar test
+ * below and the lanes of mtRayTestLanes expand this one function, so the host's compiler runs
+ * several triangles per instruction and every caller rounds alike. The vertices come relative to
+ * the ray's origin, permuted to (kx, ky, kz). Returns whether the ray hits the triangle at t in
+ * [tMin, tMax]; t, the barycentric weights of b and c (u, v) and, when `certified`, a bound on
+ * t's rounding (tError) and whether the ray may have hit it in exact arithmetic though it does
+ * not here (nearMiss) come out; see mtIntersectTriangleChecked. */
+MT_FN int mtWatertightLane(const mtWatertightRay* r, mt_real Ax, mt_real Ay, mt_real Az, mt_real Bx,
+  mt_real By, mt_real Bz, mt_real Cx, mt_real Cy, mt_real Cz, mt_real tMin, mt_real tMax,
+  int certified, mt_real* t, mt_real* u, mt_real* v, mt_real* tError, mt_i32* nearMiss)
+{
+  const mt_real zero = (mt_real)0, one = (mt_real)1;
+  mt_real ax, ay, bx, by, cx, cy, U, V, W;
+  const int mixed = mtWatertightEdgeFunctions(
+    r, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz, &ax, &ay, &bx, &by, &cx, &cy, &U, &V, &W);
+  const mt_real det = U + V + W;
+  const mt_real sum = U * Az + V * Bz + W * Cz;
+  const mt_real T = sum * r->Sz;
+  /* t = T / det, compared without dividing first. */
+  const mt_real sign = det < zero ? -one : one;
+  const int inRange =
+    (det != zero) & !((T * sign < tMin * det * sign) | (T * sign > tMax * det * sign));
+  const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
+  /* Rounding bounds of the edge functions: the products and the difference (a few ulps of the
+   * operands' magnitudes), and each sheared coordinate's input error times the other factors. */
+  const mt_real na = MT_FABS(ax) + MT_FABS(ay), nb = MT_FABS(bx) + MT_FABS(by),
+                nc = MT_FABS(cx) + MT_FABS(cy);
+  const mt_real k = (mt_real)16 * epsilon;
+  const mt_real e = (mt_real)2 * r->InputError;
+  const mt_real errorU = k * nc * nb + e * (nb + nc);
+  const mt_real errorV = k * na * nc + e * (na + nc);
+  const mt_real errorW = k * nb * na + e * (nb + na);
+  /* A miss whose wrong-signed edge functions all lie within their error of zero. */
+  const int nearU = !(U * sign < zero) | (-U * sign <= errorU);
+  const int nearV = !(V * sign < zero) | (-V * sign <= errorV);
+  const int nearW = !(W * sign < zero) | (-W * sign <= errorW);
+  const int nearEdges = mixed & inRange & nearU & nearV & nearW;
+  /* t = Sz (U Az + V Bz + W Cz) / det, to first order: the edge functions' errors move the
+   * weights U/det, V/det, W/det, whose sum stays 1, so each error counts times its vertex's
+   * distance from the hit along the ray (z - tz), not its magnitude; the z coordinates' input
+   * error and the rounding of the sum add; det's own error must stay well below det, or t is
+   * unbounded in this precision. */
+  const mt_real magnitude = MT_FABS(det);
+  const mt_real errorDet = errorU + errorV + errorW + (mt_real)4 * epsilon * magnitude;
+  const int bounded = (mt_real)2 * errorDet < magnitude;
+  /* One division per lane: the bound's own rounding (a few ulps) is far below its slack. */
+  const mt_real inv = one / (det != zero ? det : one);
+  const mt_real tz = sum * inv;
+  const mt_real error = MT_FABS(r->Sz) *
+      ((mt_real)2 *
+        (errorU * MT_FABS(Az - tz) + errorV * MT_FABS(Bz - tz) + errorW * MT_FABS(Cz - tz) +
+          r->InputError * (MT_FABS(U) + MT_FABS(V) + MT_FABS(W)) +
+          (mt_real)8 * epsilon * (MT_FABS(U * Az) + MT_FABS(V * Bz) + MT_FABS(W * Cz))) *
+        (bounded ? MT_FABS(inv) : one)) +
+    (mt_real)8 * epsilon * MT_FABS(tz * r->Sz);
+  const mt_real tHere = tz * r->Sz;
+  /* A plane crossing whose t lies within its error outside [tMin, tMax] may lie in it. */
+  const int nearRange = !inRange & (tHere >= tMin - error) & (tHere <= tMax + error);
+  const int planeChecked = (certified != 0) & !mixed & (det != zero);
+  *nearMiss = ((certified != 0) & nearEdges) | (planeChecked & (!bounded | nearRange));
+  *tError = planeChecked ? (bounded ? error : tMax - tMin) : zero;
+  *t = T * inv;
+  *u = V * inv;
+  *v = W * inv;
+  return !mixed & inRange;
+}
+
 /* Whether the ray hits triangle (a, b, c) at t in [tMin, tMax]; t and the barycentric weights
  * of b and c (u, v) come out. Watertight: an edge shared by two triangles has exactly opposite
  * edge functions in both, so a ray through it hits at least one; an edge function of zero counts
@@ -334,111 +423,74 @@ MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3
   const mt_real b[3], const mt_real c[3], mt_real tMin, mt_real tMax, mt_real* t, mt_real* u,
   mt_real* v, mt_i32* nearMiss, mt_real* tError)
 {
-  const mt_real Ax = a[r->Kx] - r->Org[r->Kx], Ay = a[r->Ky] - r->Org[r->Ky],
-                Az = a[r->Kz] - r->Org[r->Kz];
-  const mt_real Bx = b[r->Kx] - r->Org[r->Kx], By = b[r->Ky] - r->Org[r->Ky],
-                Bz = b[r->Kz] - r->Org[r->Kz];
-  const mt_real Cx = c[r->Kx] - r->Org[r->Kx], Cy = c[r->Ky] - r->Org[r->Ky],
-                Cz = c[r->Kz] - r->Org[r->Kz];
-  const mt_real ax = Ax - r->Sx * Az, ay = Ay - r->Sy * Az;
-  const mt_real bx = Bx - r->Sx * Bz, by = By - r->Sy * Bz;
-  const mt_real cx = Cx - r->Sx * Cz, cy = Cy - r->Sy * Cz;
-  const mt_real U = cx * by - cy * bx;
-  const mt_real V = ax * cy - ay * cx;
-  const mt_real W = bx * ay - by * ax;
-  const int mixed = (U < (mt_real)0 || V < (mt_real)0 || W < (mt_real)0) &&
-    (U > (mt_real)0 || V > (mt_real)0 || W > (mt_real)0);
-  if (mixed && !nearMiss)
+  const mt_real* o = r->Org;
+  const mt_real Ax = a[r->Kx] - o[r->Kx], Ay = a[r->Ky] - o[r->Ky], Az = a[r->Kz] - o[r->Kz];
+  const mt_real Bx = b[r->Kx] - o[r->Kx], By = b[r->Ky] - o[r->Ky], Bz = b[r->Kz] - o[r->Kz];
+  const mt_real Cx = c[r->Kx] - o[r->Kx], Cy = c[r->Ky] - o[r->Ky], Cz = c[r->Kz] - o[r->Kz];
+  mt_real th, uh, vh, error;
+  if (!nearMiss)
   {
-    return 0; /* most tests end here: the rest only for a hit or a possible near miss */
-  }
-  const mt_real det = U + V + W;
-  const mt_real T = (U * Az + V * Bz + W * Cz) * r->Sz;
-  /* t = T / det, compared without dividing first. */
-  const mt_real sign = det < (mt_real)0 ? (mt_real)-1 : (mt_real)1;
-  const int inRange =
-    det != (mt_real)0 && !(T * sign < tMin * det * sign || T * sign > tMax * det * sign);
-  mt_real errorU = (mt_real)0, errorV = (mt_real)0, errorW = (mt_real)0;
-  const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
-  if (nearMiss)
-  {
-    /* Rounding bounds of the edge functions: the products and the difference (a few ulps of
-     * the operands' magnitudes), and each sheared coordinate's input error times the other
-     * factors. */
-    const mt_real na = MT_FABS(ax) + MT_FABS(ay), nb = MT_FABS(bx) + MT_FABS(by),
-                  nc = MT_FABS(cx) + MT_FABS(cy);
-    const mt_real k = (mt_real)16 * epsilon;
-    const mt_real e = (mt_real)2 * r->InputError;
-    errorU = k * nc * nb + e * (nb + nc);
-    errorV = k * na * nc + e * (na + nc);
-    errorW = k * nb * na + e * (nb + na);
-  }
-  if (mixed)
-  {
-    if (inRange)
+    mt_real sheared[6], edge[3];
+    if (mtWatertightEdgeFunctions(r, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz, &sheared[0], &sheared[1],
+          &sheared[2], &sheared[3], &sheared[4], &sheared[5], &edge[0], &edge[1], &edge[2]))
     {
-      const int nearU = !(U * sign < (mt_real)0) || -U * sign <= errorU;
-      const int nearV = !(V * sign < (mt_real)0) || -V * sign <= errorV;
-      const int nearW = !(W * sign < (mt_real)0) || -W * sign <= errorW;
-      if (nearU && nearV && nearW)
-      {
-        *nearMiss = 1;
-      }
-    }
-    return 0;
-  }
-  if (nearMiss && det != (mt_real)0)
-  {
-    /* t = Sz (U Az + V Bz + W Cz) / det, to first order: the edge functions' errors move the
-     * weights U/det, V/det, W/det, whose sum stays 1, so each error counts times its vertex's
-     * distance from the hit along the ray (z - tz), not its magnitude; the z coordinates' input
-     * error and the rounding of the sum add; det's own error must stay well below det. */
-    const mt_real magnitude = MT_FABS(det);
-    const mt_real errorDet = errorU + errorV + errorW + (mt_real)4 * epsilon * magnitude;
-    if (!((mt_real)2 * errorDet < magnitude))
-    {
-      *nearMiss = 1; /* t unbounded in this precision */
-      if (!inRange)
-      {
-        return 0;
-      }
-      *tError = tMax - tMin;
-    }
-    else
-    {
-      const mt_real tz = (U * Az + V * Bz + W * Cz) / det;
-      const mt_real error = MT_FABS(r->Sz) *
-          ((mt_real)2 *
-            (errorU * MT_FABS(Az - tz) + errorV * MT_FABS(Bz - tz) + errorW * MT_FABS(Cz - tz) +
-              r->InputError * (MT_FABS(U) + MT_FABS(V) + MT_FABS(W)) +
-              (mt_real)8 * epsilon * (MT_FABS(U * Az) + MT_FABS(V * Bz) + MT_FABS(W * Cz))) /
-            magnitude) +
-        (mt_real)4 * epsilon * MT_FABS(tz * r->Sz);
-      if (!inRange)
-      {
-        const mt_real tHere = tz * r->Sz;
-        if (tHere >= tMin - error && tHere <= tMax + error)
-        {
-          *nearMiss = 1; /* may lie in the range */
-        }
-        return 0;
-      }
-      *tError = error;
+      return 0; /* most tests end here: the rest only for a hit or a possible near miss */
     }
   }
-  else if (!inRange)
+  mt_i32 near;
+  const int hit = mtWatertightLane(
+    r, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz, tMin, tMax, nearMiss != 0, &th, &uh, &vh, &error, &near);
+  if (nearMiss && near)
   {
-    return 0;
+    *nearMiss = 1;
   }
-  else if (tError)
+  if (tError)
   {
-    *tError = (mt_real)0;
+    *tError = hit ? error : (mt_real)0;
   }
-  const mt_real inv = (mt_real)1 / det;
-  *t = T * inv;
-  *u = V * inv;
-  *v = W * inv;
-  return 1;
+  if (hit)
+  {
+    *t = th;
+    *u = uh;
+    *v = vh;
+  }
+  return hit;
+}
+
+/* How many triangles one call of mtRayTestLanes tests: four fill an SSE register with floats. */
+#define MT_RAY_LANES 4
+
+/* mtRayLanes Definition: what mtRayTestLanes says of each lane's triangle. */
+typedef struct mtRayLanes
+{
+  mt_real T[MT_RAY_LANES], U[MT_RAY_LANES], V[MT_RAY_LANES], TError[MT_RAY_LANES];
+  mt_i32 Hit[MT_RAY_LANES], NearMiss[MT_RAY_LANES];
+} mtRayLanes;
+
+/* The certified watertight test (mtWatertightLane) of MT_RAY_LANES triangles at once: their
+ * vertices gathered lane by lane, then every lane's test in one branch-free loop, which the
+ * host's compiler turns into vector instructions. The error bounds make a certified test long,
+ * hit or miss; an uncertified one mostly ends at the edge functions, and runs alone. */
+MT_FN void mtRayTestLanes(const mtWatertightRay* r, MT_GLOBAL const mt_real* geometry,
+  const mt_i32 primitive[MT_RAY_LANES], mt_real tMin, mt_real tMax, mtRayLanes* out)
+{
+  mt_real x[3][MT_RAY_LANES], y[3][MT_RAY_LANES], z[3][MT_RAY_LANES];
+  for (int l = 0; l < MT_RAY_LANES; ++l)
+  {
+    MT_GLOBAL const mt_real* g = geometry + (mt_i64)9 * primitive[l];
+    for (int k = 0; k < 3; ++k)
+    {
+      x[k][l] = g[3 * k + r->Kx] - r->Org[r->Kx];
+      y[k][l] = g[3 * k + r->Ky] - r->Org[r->Ky];
+      z[k][l] = g[3 * k + r->Kz] - r->Org[r->Kz];
+    }
+  }
+  for (int l = 0; l < MT_RAY_LANES; ++l)
+  {
+    out->Hit[l] = mtWatertightLane(r, x[0][l], y[0][l], z[0][l], x[1][l], y[1][l], z[1][l], x[2][l],
+      y[2][l], z[2][l], tMin, tMax, 1, &out->T[l], &out->U[l], &out->V[l], &out->TError[l],
+      &out->NearMiss[l]);
+  }
 }
 
 MT_FN int mtIntersectTriangle(const mtWatertightRay* r, const mt_real a[3], const mt_real b[3],
@@ -509,6 +561,31 @@ MT_FN int mtRayCastUncertain(MT_GLOBAL const mt_real* geometry, const mt_real or
     mtRayHitNeedsDouble(geometry, org, hit, edgeMargin);
 }
 
+/* A triangle found hit at t (its rounding tError) offered to the best hit so far: it becomes
+ * the best if closer (equal t: smaller id); returns whether it did. Certified
+ * (`trackNearMisses`): a hit within the rounding of the best one, either side, may come first,
+ * and says so (NearMiss); a hit beyond the best one and its rounding counts for nothing, as a set
+ * of lanes is tested against the range as it stood before the set. */
+MT_FN int mtRayHitOffer(mtRayHit* hit, mt_i32 primitive, mt_real t, mt_real u, mt_real v,
+  mt_real tError, int trackNearMisses)
+{
+  if (trackNearMisses && hit->Primitive >= 0 && primitive != hit->Primitive &&
+    MT_FABS(t - hit->T) <= tError + hit->TError)
+  {
+    hit->NearMiss = 1;
+  }
+  if (t < hit->T || (t == hit->T && (hit->Primitive < 0 || primitive < hit->Primitive)))
+  {
+    hit->Primitive = primitive;
+    hit->T = t;
+    hit->U = u;
+    hit->V = v;
+    hit->TError = tError;
+    return 1;
+  }
+  return 0;
+}
+
 /* The mailbox of tested triangles, a power of two: triangle p goes to slot p % MT_MAILBOX (a
  * leaf's ids are mostly close together, as meshes number neighbouring cells closely, so they
  * rarely collide); one compare tells whether p was tested. A collision only costs a test. */
@@ -574,43 +651,70 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, MT_GLOBAL const mt_real* geom
     }
     const mt_i32 begin = tree->LeafStart[node.Entry];
     const mt_i32 end = tree->LeafStart[node.Entry + 1];
-    for (mt_i32 k = begin; k < end; ++k)
+    /* Certified: the leaf's untested triangles go to the lanes; a full set of lanes, and the
+     * last one (padded with its first triangle), is tested at once against the range as it
+     * stood. Uncertified: each triangle at once (most tests end at the edge functions). */
+    mt_i32 lanes[MT_RAY_LANES];
+    int filled = 0;
+    for (mt_i32 k = begin; k <= end; ++k)
     {
-      const mt_i32 primitive = tree->LeafItems[k];
-      const int slot = primitive & (MT_MAILBOX - 1);
-      if (mailbox[slot] == primitive)
+      if (k < end)
       {
-        continue;
+        const mt_i32 primitive = tree->LeafItems[k];
+        const int slot = primitive & (MT_MAILBOX - 1);
+        if (mailbox[slot] == primitive)
+        {
+          continue;
+        }
+        mailbox[slot] = primitive;
+        if (!trackNearMisses)
+        {
+          c->PrimitiveTests += 1;
+          mt_real v[4][3];
+          mtLoadPrimitive(geometry, 3, primitive, v);
+          mt_real t, u, vv;
+          if (mtIntersectTriangle(&w, v[0], v[1], v[2], tMin, hit->T, &t, &u, &vv) &&
+            mtRayHitOffer(hit, primitive, t, u, vv, (mt_real)0, 0) && anyHit)
+          {
+            return;
+          }
+          continue;
+        }
+        lanes[filled++] = primitive;
+        if (filled < MT_RAY_LANES)
+        {
+          continue;
+        }
       }
-      mailbox[slot] = primitive;
-      mt_real v[4][3];
-      mtLoadPrimitive(geometry, 3, primitive, v);
-      c->PrimitiveTests += 1;
-      mt_real t, u, vv, error = (mt_real)0;
+      else if (filled == 0)
+      {
+        break;
+      }
+      for (int l = filled; l < MT_RAY_LANES; ++l)
+      {
+        lanes[l] = lanes[0];
+      }
+      c->PrimitiveTests += filled;
+      mtRayLanes result;
       /* Up to the best hit and its rounding: a triangle hit within the rounding of the best
        * one (either side) may come first, and says so (NearMiss). */
-      if (!mtIntersectTriangleChecked(&w, v[0], v[1], v[2], tMin,
-            hit->Primitive >= 0 ? hit->T + hit->TError : tMax, &t, &u, &vv,
-            trackNearMisses ? &hit->NearMiss : 0, &error))
+      mtRayTestLanes(
+        &w, geometry, lanes, tMin, hit->Primitive >= 0 ? hit->T + hit->TError : tMax, &result);
+      for (int l = 0; l < filled; ++l)
       {
-        continue;
-      }
-      if (trackNearMisses && hit->Primitive >= 0 && MT_FABS(t - hit->T) <= error + hit->TError)
-      {
-        hit->NearMiss = 1;
-      }
-      if (t < hit->T || (t == hit->T && (hit->Primitive < 0 || primitive < hit->Primitive)))
-      {
-        hit->Primitive = primitive;
-        hit->T = t;
-        hit->U = u;
-        hit->V = vv;
-        hit->TError = error;
-        if (anyHit)
+        if (result.NearMiss[l])
+        {
+          hit->NearMiss = 1;
+        }
+        if (result.Hit[l] &&
+          mtRayHitOffer(
+            hit, lanes[l], result.T[l], result.U[l], result.V[l], result.TError[l], 1) &&
+          anyHit)
         {
           return;
         }
       }
+      filled = 0;
     }
     if (hit->Primitive >= 0 && hit->T + hit->TError <= t1)
     {
