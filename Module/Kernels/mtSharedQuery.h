@@ -344,12 +344,14 @@ MT_FN int mtWatertightEdgeFunctions(const mtWatertightRay* r, mt_real Ax, mt_rea
  * below and the lanes of mtRayTestLanes expand this one function, so the host's compiler runs
  * several triangles per instruction and every caller rounds alike. The vertices come relative to
  * the ray's origin, permuted to (kx, ky, kz). Returns whether the ray hits the triangle at t in
- * [tMin, tMax]; t, the barycentric weights of b and c (u, v) and, when `certified`, a bound on
- * t's rounding (tError) and whether the ray may have hit it in exact arithmetic though it does
- * not here (nearMiss) come out; see mtIntersectTriangleChecked. */
+ * [tMin, tMax]. Out come the numerators of t and of the barycentric weights of b and c (u, v)
+ * and their denominator (mtWatertightHitPoint divides, for hits only), and, when `certified`, a
+ * bound on t's rounding (tError) and whether the ray may have hit it in exact arithmetic though
+ * it does not here (nearMiss); see mtIntersectTriangleChecked. */
 MT_FN int mtWatertightLane(const mtWatertightRay* r, mt_real Ax, mt_real Ay, mt_real Az, mt_real Bx,
   mt_real By, mt_real Bz, mt_real Cx, mt_real Cy, mt_real Cz, mt_real tMin, mt_real tMax,
-  int certified, mt_real* t, mt_real* u, mt_real* v, mt_real* tError, mt_i32* nearMiss)
+  int certified, mt_real* tNumerator, mt_real* uNumerator, mt_real* vNumerator,
+  mt_real* denominator, mt_real* tError, mt_i32* nearMiss)
 {
   const mt_real zero = (mt_real)0, one = (mt_real)1;
   mt_real ax, ay, bx, by, cx, cy, U, V, W;
@@ -401,10 +403,22 @@ MT_FN int mtWatertightLane(const mtWatertightRay* r, mt_real Ax, mt_real Ay, mt_
   const int planeChecked = (certified != 0) & !mixed & (det != zero);
   *nearMiss = ((certified != 0) & nearEdges) | (planeChecked & (!bounded | nearRange));
   *tError = planeChecked ? (bounded ? error : tMax - tMin) : zero;
-  *t = T * inv;
-  *u = V * inv;
-  *v = W * inv;
+  *tNumerator = T;
+  *uNumerator = V;
+  *vNumerator = W;
+  *denominator = det;
   return !mixed & inRange;
+}
+
+/* A hit's t and barycentric weights from mtWatertightLane's numerators and denominator: divided
+ * only for a hit (det is then not zero). */
+MT_FN void mtWatertightHitPoint(mt_real tNumerator, mt_real uNumerator, mt_real vNumerator,
+  mt_real denominator, mt_real* t, mt_real* u, mt_real* v)
+{
+  const mt_real inv = (mt_real)1 / denominator;
+  *t = tNumerator * inv;
+  *u = uNumerator * inv;
+  *v = vNumerator * inv;
 }
 
 /* Whether the ray hits triangle (a, b, c) at t in [tMin, tMax]; t and the barycentric weights
@@ -427,7 +441,7 @@ MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3
   const mt_real Ax = a[r->Kx] - o[r->Kx], Ay = a[r->Ky] - o[r->Ky], Az = a[r->Kz] - o[r->Kz];
   const mt_real Bx = b[r->Kx] - o[r->Kx], By = b[r->Ky] - o[r->Ky], Bz = b[r->Kz] - o[r->Kz];
   const mt_real Cx = c[r->Kx] - o[r->Kx], Cy = c[r->Ky] - o[r->Ky], Cz = c[r->Kz] - o[r->Kz];
-  mt_real th, uh, vh, error;
+  mt_real th, uh, vh, dh, error;
   if (!nearMiss)
   {
     mt_real sheared[6], edge[3];
@@ -438,8 +452,8 @@ MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3
     }
   }
   mt_i32 near;
-  const int hit = mtWatertightLane(
-    r, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz, tMin, tMax, nearMiss != 0, &th, &uh, &vh, &error, &near);
+  const int hit = mtWatertightLane(r, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz, tMin, tMax, nearMiss != 0,
+    &th, &uh, &vh, &dh, &error, &near);
   if (nearMiss && near)
   {
     *nearMiss = 1;
@@ -450,9 +464,7 @@ MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3
   }
   if (hit)
   {
-    *t = th;
-    *u = uh;
-    *v = vh;
+    mtWatertightHitPoint(th, uh, vh, dh, t, u, v);
   }
   return hit;
 }
@@ -463,7 +475,9 @@ MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3
 /* mtRayLanes Definition: what mtRayTestLanes says of each lane's triangle. */
 typedef struct mtRayLanes
 {
-  mt_real T[MT_RAY_LANES], U[MT_RAY_LANES], V[MT_RAY_LANES], TError[MT_RAY_LANES];
+  /* mtWatertightLane's numerators of t, u and v and their denominator */
+  mt_real T[MT_RAY_LANES], U[MT_RAY_LANES], V[MT_RAY_LANES], Det[MT_RAY_LANES];
+  mt_real TError[MT_RAY_LANES];
   mt_i32 Hit[MT_RAY_LANES], NearMiss[MT_RAY_LANES];
 } mtRayLanes;
 
@@ -488,8 +502,8 @@ MT_FN void mtRayTestLanes(const mtWatertightRay* r, MT_GLOBAL const mt_real* geo
   for (int l = 0; l < MT_RAY_LANES; ++l)
   {
     out->Hit[l] = mtWatertightLane(r, x[0][l], y[0][l], z[0][l], x[1][l], y[1][l], z[1][l], x[2][l],
-      y[2][l], z[2][l], tMin, tMax, 1, &out->T[l], &out->U[l], &out->V[l], &out->TError[l],
-      &out->NearMiss[l]);
+      y[2][l], z[2][l], tMin, tMax, 1, &out->T[l], &out->U[l], &out->V[l], &out->Det[l],
+      &out->TError[l], &out->NearMiss[l]);
   }
 }
 
@@ -591,6 +605,18 @@ MT_FN int mtRayHitOffer(mtRayHit* hit, mt_i32 primitive, mt_real t, mt_real u, m
  * rarely collide); one compare tells whether p was tested. A collision only costs a test. */
 #define MT_MAILBOX 32
 
+/* Whether the ray has tested `primitive` already; if not, it is marked tested. */
+MT_FN int mtMailboxTested(mt_i32 mailbox[MT_MAILBOX], mt_i32 primitive)
+{
+  const int slot = primitive & (MT_MAILBOX - 1);
+  if (mailbox[slot] == primitive)
+  {
+    return 1;
+  }
+  mailbox[slot] = primitive;
+  return 0;
+}
+
 /* The first triangle the ray (local coordinates; invDir per axis, any value where dir is 0)
  * hits in [tMin, tMax]: leaves in order of t, each triangle tested once per ray (a small hashed
  * mailbox of tested ids; a straddling triangle found again later is skipped), the
@@ -651,70 +677,81 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, MT_GLOBAL const mt_real* geom
     }
     const mt_i32 begin = tree->LeafStart[node.Entry];
     const mt_i32 end = tree->LeafStart[node.Entry + 1];
-    /* Certified: the leaf's untested triangles go to the lanes; a full set of lanes, and the
-     * last one (padded with its first triangle), is tested at once against the range as it
-     * stood. Uncertified: each triangle at once (most tests end at the edge functions). */
-    mt_i32 lanes[MT_RAY_LANES];
-    int filled = 0;
-    for (mt_i32 k = begin; k <= end; ++k)
+    if (!trackNearMisses)
     {
-      if (k < end)
+      /* Each triangle at once: most uncertified tests end at the edge functions. */
+      for (mt_i32 k = begin; k < end; ++k)
       {
         const mt_i32 primitive = tree->LeafItems[k];
-        const int slot = primitive & (MT_MAILBOX - 1);
-        if (mailbox[slot] == primitive)
+        if (mtMailboxTested(mailbox, primitive))
         {
           continue;
         }
-        mailbox[slot] = primitive;
-        if (!trackNearMisses)
-        {
-          c->PrimitiveTests += 1;
-          mt_real v[4][3];
-          mtLoadPrimitive(geometry, 3, primitive, v);
-          mt_real t, u, vv;
-          if (mtIntersectTriangle(&w, v[0], v[1], v[2], tMin, hit->T, &t, &u, &vv) &&
-            mtRayHitOffer(hit, primitive, t, u, vv, (mt_real)0, 0) && anyHit)
-          {
-            return;
-          }
-          continue;
-        }
-        lanes[filled++] = primitive;
-        if (filled < MT_RAY_LANES)
-        {
-          continue;
-        }
-      }
-      else if (filled == 0)
-      {
-        break;
-      }
-      for (int l = filled; l < MT_RAY_LANES; ++l)
-      {
-        lanes[l] = lanes[0];
-      }
-      c->PrimitiveTests += filled;
-      mtRayLanes result;
-      /* Up to the best hit and its rounding: a triangle hit within the rounding of the best
-       * one (either side) may come first, and says so (NearMiss). */
-      mtRayTestLanes(
-        &w, geometry, lanes, tMin, hit->Primitive >= 0 ? hit->T + hit->TError : tMax, &result);
-      for (int l = 0; l < filled; ++l)
-      {
-        if (result.NearMiss[l])
-        {
-          hit->NearMiss = 1;
-        }
-        if (result.Hit[l] &&
-          mtRayHitOffer(
-            hit, lanes[l], result.T[l], result.U[l], result.V[l], result.TError[l], 1) &&
-          anyHit)
+        c->PrimitiveTests += 1;
+        mt_real v[4][3];
+        mtLoadPrimitive(geometry, 3, primitive, v);
+        mt_real t, u, vv;
+        if (mtIntersectTriangle(&w, v[0], v[1], v[2], tMin, hit->T, &t, &u, &vv) &&
+          mtRayHitOffer(hit, primitive, t, u, vv, (mt_real)0, 0) && anyHit)
         {
           return;
         }
       }
-      filled = 0;
+    }
+    else
+    {
+      /* The leaf's untested triangles go to the lanes; a full set of lanes, and the last one
+       * (padded with its first triangle), is tested at once against the range as it stood. */
+      mt_i32 lanes[MT_RAY_LANES];
+      int filled = 0;
+      for (mt_i32 k = begin; k <= end; ++k)
+      {
+        if (k < end)
+        {
+          const mt_i32 primitive = tree->LeafItems[k];
+          if (mtMailboxTested(mailbox, primitive))
+          {
+            continue;
+          }
+          lanes[filled++] = primitive;
+          if (filled < MT_RAY_LANES)
+          {
+            continue;
+          }
+        }
+        else if (filled == 0)
+        {
+          break;
+        }
+        for (int l = filled; l < MT_RAY_LANES; ++l)
+        {
+          lanes[l] = lanes[0];
+        }
+        c->PrimitiveTests += filled;
+        mtRayLanes result;
+        /* Up to the best hit and its rounding: a triangle hit within the rounding of the best
+         * one (either side) may come first, and says so (NearMiss). */
+        mtRayTestLanes(
+          &w, geometry, lanes, tMin, hit->Primitive >= 0 ? hit->T + hit->TError : tMax, &result);
+        for (int l = 0; l < filled; ++l)
+        {
+          if (result.NearMiss[l])
+          {
+            hit->NearMiss = 1;
+          }
+          if (!result.Hit[l])
+          {
+            continue;
+          }
+          mt_real t, u, v;
+          mtWatertightHitPoint(result.T[l], result.U[l], result.V[l], result.Det[l], &t, &u, &v);
+          if (mtRayHitOffer(hit, lanes[l], t, u, v, result.TError[l], 1) && anyHit)
+          {
+            return;
+          }
+        }
+        filled = 0;
+      }
     }
     if (hit->Primitive >= 0 && hit->T + hit->TError <= t1)
     {
