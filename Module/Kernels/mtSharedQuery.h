@@ -318,6 +318,15 @@ MT_FN void mtWatertightSetInputScale(mtWatertightRay* r, mt_real scale)
   r->InputError = (mt_real)4 * epsilon * scale;
 }
 
+/* A vertex relative to the ray's origin, permuted to (kx, ky, kz): what the tests below take. */
+MT_FN void mtWatertightRelative(
+  const mtWatertightRay* r, const mt_real p[3], mt_real* x, mt_real* y, mt_real* z)
+{
+  *x = p[r->Kx] - r->Org[r->Kx];
+  *y = p[r->Ky] - r->Org[r->Ky];
+  *z = p[r->Kz] - r->Org[r->Kz];
+}
+
 /* The sheared vertices (x, y; the vertices relative to the ray's origin, permuted to (kx, ky,
  * kz)) and the edge functions U, V, W of one triangle; returns whether their signs differ (the
  * ray misses it), which ends most tests. */
@@ -437,10 +446,10 @@ MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3
   const mt_real b[3], const mt_real c[3], mt_real tMin, mt_real tMax, mt_real* t, mt_real* u,
   mt_real* v, mt_i32* nearMiss, mt_real* tError)
 {
-  const mt_real* o = r->Org;
-  const mt_real Ax = a[r->Kx] - o[r->Kx], Ay = a[r->Ky] - o[r->Ky], Az = a[r->Kz] - o[r->Kz];
-  const mt_real Bx = b[r->Kx] - o[r->Kx], By = b[r->Ky] - o[r->Ky], Bz = b[r->Kz] - o[r->Kz];
-  const mt_real Cx = c[r->Kx] - o[r->Kx], Cy = c[r->Ky] - o[r->Ky], Cz = c[r->Kz] - o[r->Kz];
+  mt_real Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz;
+  mtWatertightRelative(r, a, &Ax, &Ay, &Az);
+  mtWatertightRelative(r, b, &Bx, &By, &Bz);
+  mtWatertightRelative(r, c, &Cx, &Cy, &Cz);
   mt_real th, uh, vh, dh, error;
   if (!nearMiss)
   {
@@ -491,12 +500,11 @@ MT_FN void mtRayTestLanes(const mtWatertightRay* r, MT_GLOBAL const mt_real* geo
   mt_real x[3][MT_RAY_LANES], y[3][MT_RAY_LANES], z[3][MT_RAY_LANES];
   for (int l = 0; l < MT_RAY_LANES; ++l)
   {
-    MT_GLOBAL const mt_real* g = geometry + (mt_i64)9 * primitive[l];
+    mt_real v[4][3];
+    mtLoadPrimitive(geometry, 3, primitive[l], v);
     for (int k = 0; k < 3; ++k)
     {
-      x[k][l] = g[3 * k + r->Kx] - r->Org[r->Kx];
-      y[k][l] = g[3 * k + r->Ky] - r->Org[r->Ky];
-      z[k][l] = g[3 * k + r->Kz] - r->Org[r->Kz];
+      mtWatertightRelative(r, v[k], &x[k][l], &y[k][l], &z[k][l]);
     }
   }
   for (int l = 0; l < MT_RAY_LANES; ++l)
