@@ -239,6 +239,8 @@ struct RayQuery
   vtkMatrixTreeLocatorInternals::Device* D = nullptr;
   mt::f64::mtTreeView View;
   mt::f32::mtTreeView FloatView;
+  mt::f64::mtRayGroups Groups;
+  mt::f32::mtRayGroups FloatGroups;
 
   RayQuery(const vtkMatrixTreeLocatorInternals& in, const double* rays, const double* offset,
     int flags, mt_i32* result, double* t, vtkMatrixTreeLocatorInternals::Device* device)
@@ -257,6 +259,9 @@ struct RayQuery
   {
     this->View = this->In.Tree.View();
     this->FloatView = this->In.Tree.ViewFloat();
+    this->In.PrepareRayGroups();
+    this->Groups = this->In.RayGroupsView<mt::f64::mtRayGroups>();
+    this->FloatGroups = this->In.RayGroupsView<mt::f32::mtRayGroups>();
   }
 
   bool Decided(vtkIdType i) const { return this->Result[i] != MT_LOCATE_UNCERTAIN; }
@@ -300,8 +305,8 @@ struct RayQuery
     const int flags = this->Flags | (certify ? MT_RAY_NEAR_MISSES : 0);
     mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
     mt::f32::mtRayHit hit;
-    mt::f32::mtRayCastOnPath(&this->FloatView, this->In.LocalFloat.data(), rf, rf + 3, rf + 6, 0.0f,
-      rf[9], flags, &counters.RayPath, &hit, &c);
+    mt::f32::mtRayCastOnPath(&this->FloatView, &this->FloatGroups, this->In.LocalFloat.data(), rf,
+      rf + 3, rf + 6, 0.0f, rf[9], flags, &counters.RayPath, &hit, &c);
     counters.Lookups += c.Lookups;
     counters.PrimitiveTests += c.PrimitiveTests;
     this->Answer(i, hit.Primitive, hit.T);
@@ -319,8 +324,8 @@ struct RayQuery
     const double* r = this->Rays + RayValues * i;
     mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
     mt::f64::mtRayHit hit;
-    mt::f64::mtRayCast(
-      &this->View, this->In.Local.data(), r, r + 3, r + 6, 0.0, r[9], this->Flags, &hit, &c);
+    mt::f64::mtRayCast(&this->View, &this->Groups, this->In.Local.data(), r, r + 3, r + 6, 0.0,
+      r[9], this->Flags, &hit, &c);
     counters.Lookups += c.Lookups;
     counters.PrimitiveTests += c.PrimitiveTests;
     return this->Answer(i, hit.Primitive, hit.T);
@@ -542,6 +547,75 @@ vtkMatrixTreeLocatorInternals::Device* vtkMatrixTreeLocatorInternals::PrepareDev
   }
   this->OnDevice = std::move(device);
   return this->OnDevice.get();
+}
+
+//------------------------------------------------------------------------------
+void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
+{
+  if (this->RayGroups.Ready)
+  {
+    return;
+  }
+  std::lock_guard<std::mutex> lock(this->RayGroups.Mutex);
+  if (this->RayGroups.Ready)
+  {
+    return;
+  }
+  const mt::f64::mtTreeView view = this->Tree.View();
+  const vtkIdType leaves = static_cast<vtkIdType>(this->Tree.GetNumberOfLeaves());
+  std::vector<mt_i32>& start = this->RayGroups.Start;
+  start.resize(leaves + 1);
+  start[0] = 0;
+  for (vtkIdType leaf = 0; leaf < leaves; ++leaf)
+  {
+    const mt_i32 items = view.LeafStart[leaf + 1] - view.LeafStart[leaf];
+    start[leaf + 1] = start[leaf] + (items + MT_RAY_GROUP - 1) / MT_RAY_GROUP;
+  }
+  std::vector<float>& boxes = this->RayGroups.Boxes;
+  boxes.resize(6 * static_cast<std::size_t>(start[leaves]));
+  const double* local = this->Local.data();
+  vtkSMPTools::For(0, leaves,
+    [&](vtkIdType first, vtkIdType last)
+    {
+      for (vtkIdType leaf = first; leaf < last; ++leaf)
+      {
+        const mt_i32 begin = view.LeafStart[leaf], end = view.LeafStart[leaf + 1];
+        for (mt_i32 k = begin; k < end; k += MT_RAY_GROUP)
+        {
+          double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
+          double hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+          for (mt_i32 item = k; item < std::min(k + MT_RAY_GROUP, end); ++item)
+          {
+            const double* v = local + 9 * static_cast<std::size_t>(view.LeafItems[item]);
+            for (int p = 0; p < 3; ++p)
+            {
+              for (int a = 0; a < 3; ++a)
+              {
+                lo[a] = std::min(lo[a], v[3 * p + a]);
+                hi[a] = std::max(hi[a], v[3 * p + a]);
+              }
+            }
+          }
+          // Rounded outward: the float box contains the exact vertices.
+          float* box =
+            &boxes[6 * static_cast<std::size_t>(start[leaf] + (k - begin) / MT_RAY_GROUP)];
+          for (int a = 0; a < 3; ++a)
+          {
+            box[a] = static_cast<float>(lo[a]);
+            if (box[a] > lo[a])
+            {
+              box[a] = std::nextafter(box[a], -std::numeric_limits<float>::infinity());
+            }
+            box[3 + a] = static_cast<float>(hi[a]);
+            if (box[3 + a] < hi[a])
+            {
+              box[3 + a] = std::nextafter(box[3 + a], std::numeric_limits<float>::infinity());
+            }
+          }
+        }
+      }
+    });
+  this->RayGroups.Ready = true;
 }
 
 //------------------------------------------------------------------------------

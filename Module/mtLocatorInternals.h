@@ -179,6 +179,23 @@ struct vtkMatrixTreeLocatorInternals
   std::unique_ptr<Device> OnDevice;
   std::mutex DeviceMutex; // the first batches on several threads fill OnDevice once
 
+  // Host rays: boxes over each leaf's triangles, MT_RAY_GROUP at a time (mtRayGroups), made by
+  // the first host ray batch after a build (PrepareRayGroups; point queries never need them).
+  mutable struct
+  {
+    std::vector<mt_i32> Start;
+    std::vector<float> Boxes;
+    std::atomic<bool> Ready{ false };
+    std::mutex Mutex;
+  } RayGroups;
+  /** The ray groups of the current tree, made once (thread safe). */
+  void PrepareRayGroups() const;
+  template <class Groups>
+  Groups RayGroupsView() const
+  {
+    return { this->RayGroups.Start.data(), this->RayGroups.Boxes.data() };
+  }
+
   // Queries on several threads may each find the structure stale: one builds under BuildMutex,
   // the others wait. VerifiedAt is the locator's and the data set's latest MTime when the
   // structure was last found fresh or (re)built, successfully or not, for VerifiedFor: a query

@@ -135,6 +135,9 @@ void vtkMatrixTreeLocator::FreeSearchStructure()
   in.LocalFloat.clear();
   in.Planes.clear();
   in.OnDevice.reset();
+  in.RayGroups.Start.clear();
+  in.RayGroups.Boxes.clear();
+  in.RayGroups.Ready = false;
   in.Built = false;
   this->FreeCellBounds();
 }
@@ -503,7 +506,8 @@ vtkIdType vtkMatrixTreeLocator::GetGeometryMemorySize()
 {
   const auto& in = *this->Internals;
   return static_cast<vtkIdType>(sizeof(double) * (in.Global.size() + in.Local.size()) +
-    sizeof(float) * in.LocalFloat.size() + sizeof(vtkIdType) * in.PrimitiveCell.size());
+    sizeof(float) * (in.LocalFloat.size() + in.RayGroups.Boxes.size()) +
+    sizeof(mt_i32) * in.RayGroups.Start.size() + sizeof(vtkIdType) * in.PrimitiveCell.size());
 }
 
 int vtkMatrixTreeLocator::GetLastBuildAllocations() const

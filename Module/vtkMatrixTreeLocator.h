@@ -263,6 +263,9 @@ public:
   vtkIdType GetNumberOfLeafItems();
   int GetTreeHeight();
   double GetLastBuildTime();
+  /** Bytes of the primitives' copies the queries read (global, local, float), their cells, and
+   * for triangles the boxes host rays test before a leaf's triangles (made by the first host
+   * ray batch after a build: 6 floats per four items of a leaf). */
   vtkIdType GetGeometryMemorySize();
   ///@}
 

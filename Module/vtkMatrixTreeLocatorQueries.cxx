@@ -146,7 +146,7 @@ int vtkMatrixTreeLocator::IntersectWithLine(const double p1[3], const double p2[
     const mt::f64::mtTreeView view = in.Tree.View();
     mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
     mt::f64::mtRayHit hit;
-    mt::f64::mtRayCast(&view, in.Local.data(), r, r + 3, r + 6, 0.0, r[9], 0, &hit, &c);
+    mt::f64::mtRayCast(&view, nullptr, in.Local.data(), r, r + 3, r + 6, 0.0, r[9], 0, &hit, &c);
     if (hit.Primitive >= 0)
     {
       const double* dir = r + 3;

@@ -73,7 +73,7 @@ __kernel void mtIntersectRaysKernel(MT_TREE_ARGUMENTS, __global const mt_real* g
   const int cast = flags | (certify ? MT_RAY_NEAR_MISSES : 0);
   mtTraversalCounters c = { 0, 0, 0, 0 };
   mtRayHit hit;
-  mtRayCast(&tree, geometry, org, dir, inv, (mt_real)0, r[9], cast, &hit, &c);
+  mtRayCast(&tree, 0, geometry, org, dir, inv, (mt_real)0, r[9], cast, &hit, &c);
   int primitive = hit.Primitive;
   if (certify && mtRayCastUncertain(geometry, org, &hit, cast, edgeMargin))
   {

@@ -625,6 +625,49 @@ MT_FN int mtMailboxTested(mt_i32 mailbox[MT_MAILBOX], mt_i32 primitive)
   return 0;
 }
 
+/* mtRayGroups Definition: boxes over the triangles of each leaf, MT_RAY_GROUP at a time in leaf
+ * order, which a ray tests before the triangles (host rays; kernels pass none). Group g of leaf
+ * L holds items LeafStart[L] + MT_RAY_GROUP (g - Start[L]) on, up to MT_RAY_GROUP of them; its
+ * box (min x, y, z, max x, y, z, float in every precision) contains the triangles' exact local
+ * vertices, rounded outward. */
+#define MT_RAY_GROUP 4
+typedef struct mtRayGroups
+{
+  MT_GLOBAL const mt_i32* Start; /* per leaf, its first group; one more at the end */
+  MT_GLOBAL const float* Boxes;
+} mtRayGroups;
+
+/* Whether the ray org + t dir, t in [tMin, tMax], may meet `box` grown by `pad` on every side:
+ * 0 only if it misses in exact arithmetic. The ray's slab distances carry a relative rounding of
+ * a few ulps (the difference, the product, invDir's own rounding), so the exit is stretched by
+ * it before comparing (Ize, "Robust BVH Ray Traversal", JCGT 2013); `pad` covers the rounding of
+ * the ray given in this precision, of the box's sides grown by it, and of the vertices. invDir
+ * must be finite where dir is not 0 (mtRayCastOnPath tests no boxes for a ray where it is not),
+ * and tMin not negative. */
+MT_FN int mtRayMeetsBox(const mt_real org[3], const mt_real dir[3], const mt_real invDir[3],
+  MT_GLOBAL const float* box, mt_real pad, mt_real tMin, mt_real tMax)
+{
+  const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
+  mt_real t0 = tMin, t1 = tMax;
+  for (int a = 0; a < 3; ++a)
+  {
+    const mt_real lo = ((mt_real)box[a] - pad) - org[a];
+    const mt_real hi = ((mt_real)box[3 + a] + pad) - org[a];
+    if (dir[a] == (mt_real)0)
+    {
+      if (lo > (mt_real)0 || hi < (mt_real)0)
+      {
+        return 0;
+      }
+      continue;
+    }
+    const mt_real ta = lo * invDir[a], tb = hi * invDir[a];
+    t0 = MT_MAX(t0, MT_MIN(ta, tb));
+    t1 = MT_MIN(t1, MT_MAX(ta, tb));
+  }
+  return t0 <= t1 * ((mt_real)1 + (mt_real)16 * epsilon);
+}
+
 /* The first triangle the ray (local coordinates; invDir per axis, any value where dir is 0)
  * hits in [tMin, tMax]: leaves in order of t, each triangle tested once per ray (a small hashed
  * mailbox of tested ids; a straddling triangle found again later is skipped), the
@@ -633,10 +676,13 @@ MT_FN int mtMailboxTested(mt_i32 mailbox[MT_MAILBOX], mt_i32 primitive)
  * no more than the rounding of this precision (see mtIntersectTriangleChecked). With
  * MT_RAY_ANY_HIT, the first triangle found hit in [tMin, tMax] ends the search: some hit, not
  * necessarily the first (shadow and occlusion rays). `path` (may be null): the previous ray's
- * nodes, looked at first (see mtRayPath); the answer is the same with or without it. */
-MT_FN void mtRayCastOnPath(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
-  const mt_real org[3], const mt_real dir[3], const mt_real invDir[3], mt_real tMin, mt_real tMax,
-  int flags, mtRayPath* path, mtRayHit* hit, mtTraversalCounters* c)
+ * nodes, looked at first (see mtRayPath); `groups` (may be null): boxes over a leaf's
+ * triangles, tested before them (see mtRayGroups). The answer is the same with or without
+ * either. */
+MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
+  MT_GLOBAL const mt_real* geometry, const mt_real org[3], const mt_real dir[3],
+  const mt_real invDir[3], mt_real tMin, mt_real tMax, int flags, mtRayPath* path, mtRayHit* hit,
+  mtTraversalCounters* c)
 {
   const int trackNearMisses = flags & MT_RAY_NEAR_MISSES;
   const int anyHit = flags & MT_RAY_ANY_HIT;
@@ -657,16 +703,25 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, MT_GLOBAL const mt_real* geom
   }
   mtWatertightRay w;
   mtWatertightSetup(org, dir, &w);
+  /* Local coordinates: the vertices lie in [0, Extent]. */
+  mt_real scale = (mt_real)0;
+  int testGroups = groups != 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    scale = MT_MAX(scale, MT_FABS(org[a]) + ray.Extent[a]);
+    /* no group boxes for a ray whose reciprocal direction overflowed (a subnormal component) */
+    testGroups &= dir[a] == (mt_real)0 || invDir[a] - invDir[a] == (mt_real)0;
+  }
   if (trackNearMisses)
   {
-    /* Local coordinates: the vertices lie in [0, Extent]. */
-    mt_real scale = (mt_real)0;
-    for (int a = 0; a < 3; ++a)
-    {
-      scale = MT_MAX(scale, MT_FABS(org[a]) + ray.Extent[a]);
-    }
     mtWatertightSetInputScale(&w, scale);
   }
+  /* The group boxes grow by twice the bound on the rounding of a coordinate of this magnitude
+   * (the ray's origin and direction given in this precision): a box the ray misses by more holds
+   * no triangle it hits in exact arithmetic, nor one that a certified test would find nearly hit
+   * and that could be hit. */
+  const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
+  const mt_real pad = (mt_real)8 * epsilon * scale;
   mt_i32 mailbox[MT_MAILBOX];
   for (int k = 0; k < MT_MAILBOX; ++k)
   {
@@ -690,6 +745,14 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, MT_GLOBAL const mt_real* geom
       /* Each triangle at once: most uncertified tests end at the edge functions. */
       for (mt_i32 k = begin; k < end; ++k)
       {
+        if (testGroups && (k - begin) % MT_RAY_GROUP == 0 &&
+          !mtRayMeetsBox(org, dir, invDir,
+            groups->Boxes + 6 * (groups->Start[node.Entry] + (k - begin) / MT_RAY_GROUP), pad, tMin,
+            hit->T))
+        {
+          k += MT_RAY_GROUP - 1; /* the ray misses the group's box */
+          continue;
+        }
         const mt_i32 primitive = tree->LeafItems[k];
         if (mtMailboxTested(mailbox, primitive))
         {
@@ -716,6 +779,14 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, MT_GLOBAL const mt_real* geom
       {
         if (k < end)
         {
+          if (testGroups && (k - begin) % MT_RAY_GROUP == 0 &&
+            !mtRayMeetsBox(org, dir, invDir,
+              groups->Boxes + 6 * (groups->Start[node.Entry] + (k - begin) / MT_RAY_GROUP), pad,
+              tMin, hit->Primitive >= 0 ? hit->T + hit->TError : tMax))
+          {
+            k = MT_MIN(k + MT_RAY_GROUP, end) - 1; /* missed; the lanes are flushed at `end` */
+            continue;
+          }
           const mt_i32 primitive = tree->LeafItems[k];
           if (mtMailboxTested(mailbox, primitive))
           {
@@ -769,9 +840,10 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, MT_GLOBAL const mt_real* geom
 }
 
 /* mtRayCastOnPath without a path (one ray alone, a kernel's work-item). */
-MT_FN void mtRayCast(const mtTreeView* tree, MT_GLOBAL const mt_real* geometry,
-  const mt_real org[3], const mt_real dir[3], const mt_real invDir[3], mt_real tMin, mt_real tMax,
-  int flags, mtRayHit* hit, mtTraversalCounters* c)
+MT_FN void mtRayCast(const mtTreeView* tree, const mtRayGroups* groups,
+  MT_GLOBAL const mt_real* geometry, const mt_real org[3], const mt_real dir[3],
+  const mt_real invDir[3], mt_real tMin, mt_real tMax, int flags, mtRayHit* hit,
+  mtTraversalCounters* c)
 {
-  mtRayCastOnPath(tree, geometry, org, dir, invDir, tMin, tMax, flags, 0, hit, c);
+  mtRayCastOnPath(tree, groups, geometry, org, dir, invDir, tMin, tMax, flags, 0, hit, c);
 }

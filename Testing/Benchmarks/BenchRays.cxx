@@ -284,6 +284,11 @@ int main(int argc, char* argv[])
     origins->SetArray(org.data(), 3 * n, 1);
     directions->SetNumberOfComponents(3);
     directions->SetArray(dir.data(), 3 * n, 1);
+    vtkNew<vtkDoubleArray> oneOrigin, oneDirection;
+    oneOrigin->SetNumberOfComponents(3);
+    oneOrigin->SetArray(org.data(), 3, 1);
+    oneDirection->SetNumberOfComponents(3);
+    oneDirection->SetArray(dir.data(), 3, 1);
     const std::string name = scene.Name + " (" + std::to_string(surface->GetNumberOfCells()) + ")";
 
     double embreeTrace = 0.0;
@@ -325,11 +330,16 @@ int main(int argc, char* argv[])
         locator->SetPrecision(precision);
         locator->SetLeafBudget(leafBudget);
         locator->SetMaxHeight(maxHeight);
+        vtkNew<vtkIdTypeArray> oneCell;
+        vtkNew<vtkDoubleArray> oneT;
         for (int r = 0; r < repeat; ++r)
         {
           locator->Modified();
           const auto start = Clock::now();
           locator->BuildLocator();
+          // The first host rays after a build make the boxes over each leaf's triangles: one
+          // ray here counts them in the build.
+          locator->IntersectRays(oneOrigin, oneDirection, 1.0, oneCell, oneT);
           build = std::min(build, Since(start));
         }
         vtkNew<vtkIdTypeArray> cells;

@@ -772,6 +772,105 @@ TEST(MatrixTreeLocator, RaysThroughSharedVerticesAndEdgesOfAClosedMeshNeverMiss)
 }
 
 //------------------------------------------------------------------------------
+// Host rays test a box over each four triangles of a leaf before the triangles. On a flat grid
+// parallel to the axes those boxes are flat, and their sides lie on the triangles' edges, so a
+// ray aimed at a vertex or an edge meets the boxes only on their boundaries: only a box test
+// that allows for its rounding keeps the triangles there. Rays steep and grazing (down to a
+// slope of 1e-3) aimed at every interior vertex and edge midpoint must hit at the aimed point.
+TEST(MatrixTreeLocator, RaysAimedAtTheEdgesOfAFlatAxisAlignedGridNeverMiss)
+{
+  const int cellsPerSide = 40;
+  // Dyadic coordinates: the boxes are exact in float, with no outward rounding to spare.
+  const double lo = 0.125, size = 1.0 / 64.0, height = 0.3125;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (int j = 0; j <= cellsPerSide; ++j)
+  {
+    for (int i = 0; i <= cellsPerSide; ++i)
+    {
+      points->InsertNextPoint(lo + i * size, lo + j * size, height);
+    }
+  }
+  vtkNew<vtkCellArray> triangles;
+  auto id = [&](int i, int j) { return static_cast<vtkIdType>(j * (cellsPerSide + 1) + i); };
+  for (int j = 0; j < cellsPerSide; ++j)
+  {
+    for (int i = 0; i < cellsPerSide; ++i)
+    {
+      const vtkIdType a[3] = { id(i, j), id(i + 1, j), id(i + 1, j + 1) };
+      const vtkIdType b[3] = { id(i, j), id(i + 1, j + 1), id(i, j + 1) };
+      triangles->InsertNextCell(3, a);
+      triangles->InsertNextCell(3, b);
+    }
+  }
+  vtkNew<vtkPolyData> grid;
+  grid->SetPoints(points);
+  grid->SetPolys(triangles);
+
+  vtkNew<vtkDoubleArray> origins, directions;
+  origins->SetNumberOfComponents(3);
+  directions->SetNumberOfComponents(3);
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double slopes[3] = { 1.0, 0.05, 1e-3 };
+  int aimed = 0;
+  auto aim = [&](double x, double y)
+  {
+    const double target[3] = { x, y, height };
+    const double slope = slopes[aimed++ % 3];
+    double d[3] = { unit(rng), unit(rng), 0.0 };
+    const double length = std::hypot(d[0], d[1]);
+    d[0] /= length;
+    d[1] /= length;
+    d[2] = -slope * (aimed % 2 ? 1.0 : -1.0);
+    // From 0.2 away along the ray, above or below the grid.
+    const double o[3] = { x - 0.2 * d[0], y - 0.2 * d[1], height - 0.2 * d[2] };
+    origins->InsertNextTuple(o);
+    const double dir[3] = { target[0] - o[0], target[1] - o[1], target[2] - o[2] };
+    directions->InsertNextTuple(dir);
+  };
+  for (int j = 1; j < cellsPerSide; ++j)
+  {
+    for (int i = 1; i < cellsPerSide; ++i)
+    {
+      const double x = lo + i * size, y = lo + j * size;
+      aim(x, y);                           // a vertex
+      aim(x + 0.5 * size, y);              // a horizontal edge
+      aim(x, y + 0.5 * size);              // a vertical edge
+      aim(x + 0.5 * size, y + 0.5 * size); // a diagonal edge
+    }
+  }
+  const vtkIdType n = origins->GetNumberOfTuples();
+  for (int kind : { vtkMatrixTreeLocator::OCTREE, vtkMatrixTreeLocator::KD_TREE })
+  {
+    for (int precision : { vtkMatrixTreeLocator::FLOAT32, vtkMatrixTreeLocator::ADAPTIVE })
+    {
+      vtkNew<vtkMatrixTreeLocator> locator;
+      locator->SetDataSet(grid);
+      locator->SetBackend(vtkMatrixTreeLocator::HOST);
+      locator->SetTreeType(kind);
+      locator->SetPrecision(precision);
+      locator->BuildLocator();
+      const vtkIdType geometryBefore = locator->GetGeometryMemorySize();
+      vtkNew<vtkIdTypeArray> cells;
+      vtkNew<vtkDoubleArray> t;
+      locator->IntersectRays(origins, directions, 2.0, cells, t);
+      // The first host rays made the boxes (6 floats per four leaf items or fewer).
+      EXPECT_GE(locator->GetGeometryMemorySize() - geometryBefore,
+        static_cast<vtkIdType>(6 * sizeof(float)) * (locator->GetNumberOfLeafItems() / 4));
+      // FLOAT32's t on a ray of slope 1e-3 carries the float rounding over the slope.
+      const double tolerance = precision == vtkMatrixTreeLocator::FLOAT32 ? 1e-3 : 1e-6;
+      vtkIdType misses = 0;
+      for (vtkIdType i = 0; i < n; ++i)
+      {
+        misses += cells->GetValue(i) < 0 || std::abs(t->GetValue(i) - 1.0) > tolerance;
+      }
+      EXPECT_EQ(0, misses) << "kind " << kind << " precision " << precision << " of " << n;
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
 // Rays from cameras far from a small sphere (radius 5e-4, 120 x 120, in double, 1e6 from the
 // origin), aimed at edge midpoints. Traced from the camera, the float stage's origin rounded by
 // more than the smallest leaves once the camera was some 1e5 extents away; its traversal stepped
