@@ -239,8 +239,10 @@ struct RayQuery
   vtkMatrixTreeLocatorInternals::Device* D = nullptr;
   mt::f64::mtTreeView View;
   mt::f32::mtTreeView FloatView;
-  mt::f64::mtRayGroups Groups;
-  mt::f32::mtRayGroups FloatGroups;
+  mt::f64::mtRayGroups GroupBoxes;
+  mt::f32::mtRayGroups FloatGroupBoxes;
+  const mt::f64::mtRayGroups* Groups = nullptr; // null: no boxes
+  const mt::f32::mtRayGroups* FloatGroups = nullptr;
 
   RayQuery(const vtkMatrixTreeLocatorInternals& in, const double* rays, const double* offset,
     int flags, mt_i32* result, double* t, vtkMatrixTreeLocatorInternals::Device* device)
@@ -259,9 +261,15 @@ struct RayQuery
   {
     this->View = this->In.Tree.View();
     this->FloatView = this->In.Tree.ViewFloat();
-    this->In.PrepareRayGroups();
-    this->Groups = this->In.RayGroupsView<mt::f64::mtRayGroups>();
-    this->FloatGroups = this->In.RayGroupsView<mt::f32::mtRayGroups>();
+    // The boxes are float: none for a domain whose coordinates float cannot hold.
+    if (this->In.FloatCertifies)
+    {
+      this->In.PrepareRayGroups();
+      this->GroupBoxes = this->In.RayGroupsView<mt::f64::mtRayGroups>();
+      this->FloatGroupBoxes = this->In.RayGroupsView<mt::f32::mtRayGroups>();
+      this->Groups = &this->GroupBoxes;
+      this->FloatGroups = &this->FloatGroupBoxes;
+    }
   }
 
   bool Decided(vtkIdType i) const { return this->Result[i] != MT_LOCATE_UNCERTAIN; }
@@ -305,7 +313,7 @@ struct RayQuery
     const int flags = this->Flags | (certify ? MT_RAY_NEAR_MISSES : 0);
     mt::f32::mtTraversalCounters c = { 0, 0, 0, 0 };
     mt::f32::mtRayHit hit;
-    mt::f32::mtRayCastOnPath(&this->FloatView, &this->FloatGroups, this->In.LocalFloat.data(), rf,
+    mt::f32::mtRayCastOnPath(&this->FloatView, this->FloatGroups, this->In.LocalFloat.data(), rf,
       rf + 3, rf + 6, 0.0f, rf[9], flags, &counters.RayPath, &hit, &c);
     counters.Lookups += c.Lookups;
     counters.PrimitiveTests += c.PrimitiveTests;
@@ -324,8 +332,8 @@ struct RayQuery
     const double* r = this->Rays + RayValues * i;
     mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
     mt::f64::mtRayHit hit;
-    mt::f64::mtRayCast(&this->View, &this->Groups, this->In.Local.data(), r, r + 3, r + 6, 0.0,
-      r[9], this->Flags, &hit, &c);
+    mt::f64::mtRayCast(&this->View, this->Groups, this->In.Local.data(), r, r + 3, r + 6, 0.0, r[9],
+      this->Flags, &hit, &c);
     counters.Lookups += c.Lookups;
     counters.PrimitiveTests += c.PrimitiveTests;
     return this->Answer(i, hit.Primitive, hit.T);
@@ -573,20 +581,25 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
   }
   std::vector<float>& boxes = this->RayGroups.Boxes;
   boxes.resize(6 * static_cast<std::size_t>(start[leaves]));
-  const double* local = this->Local.data();
+  // From the float vertices (half the bytes of the double ones to gather), one float step
+  // outward: a float vertex lies within half a step of the exact one, so the box contains the
+  // exact vertices.
+  const float* local = this->LocalFloat.data();
+  const float infinity = std::numeric_limits<float>::infinity();
   vtkSMPTools::For(0, leaves,
     [&](vtkIdType first, vtkIdType last)
     {
       for (vtkIdType leaf = first; leaf < last; ++leaf)
       {
         const mt_i32 begin = view.LeafStart[leaf], end = view.LeafStart[leaf + 1];
-        for (mt_i32 k = begin; k < end; k += MT_RAY_GROUP)
+        float* box = &boxes[6 * static_cast<std::size_t>(start[leaf])];
+        for (mt_i32 k = begin; k < end; k += MT_RAY_GROUP, box += 6)
         {
-          double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
-          double hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+          float lo[3] = { infinity, infinity, infinity };
+          float hi[3] = { -infinity, -infinity, -infinity };
           for (mt_i32 item = k; item < std::min(k + MT_RAY_GROUP, end); ++item)
           {
-            const double* v = local + 9 * static_cast<std::size_t>(view.LeafItems[item]);
+            const float* v = local + 9 * static_cast<std::size_t>(view.LeafItems[item]);
             for (int p = 0; p < 3; ++p)
             {
               for (int a = 0; a < 3; ++a)
@@ -596,21 +609,10 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
               }
             }
           }
-          // Rounded outward: the float box contains the exact vertices.
-          float* box =
-            &boxes[6 * static_cast<std::size_t>(start[leaf] + (k - begin) / MT_RAY_GROUP)];
           for (int a = 0; a < 3; ++a)
           {
-            box[a] = static_cast<float>(lo[a]);
-            if (box[a] > lo[a])
-            {
-              box[a] = std::nextafter(box[a], -std::numeric_limits<float>::infinity());
-            }
-            box[3 + a] = static_cast<float>(hi[a]);
-            if (box[3 + a] < hi[a])
-            {
-              box[3 + a] = std::nextafter(box[3 + a], std::numeric_limits<float>::infinity());
-            }
+            box[a] = std::nextafter(lo[a], -infinity);
+            box[3 + a] = std::nextafter(hi[a], infinity);
           }
         }
       }

@@ -593,14 +593,16 @@ MT_FN int mtRayTraversalNextOnPath(const mtTreeView* tree, mtRayTraversal* ray, 
   c->Steps += 1;
   c->Leaves += found == MT_FOUND_LEAF;
 
-  /* Where the ray leaves the node's box, and through which faces. */
+  /* Where the ray leaves the node's box, and through which faces (each face's t once). */
   mt_real exit = ray->TEnd;
+  mt_real face[3], tFace[3];
   for (int a = 0; a < 3; ++a)
   {
+    face[a] = ray->Dir[a] > (mt_real)0 ? box->Max[a] : box->Min[a];
+    tFace[a] = (face[a] - ray->Org[a]) * ray->InvDir[a];
     if (ray->Dir[a] != (mt_real)0)
     {
-      const mt_real face = ray->Dir[a] > (mt_real)0 ? box->Max[a] : box->Min[a];
-      exit = MT_MIN(exit, (face - ray->Org[a]) * ray->InvDir[a]);
+      exit = MT_MIN(exit, tFace[a]);
     }
   }
   exit = MT_MAX(exit, ray->T);
@@ -616,11 +618,10 @@ MT_FN int mtRayTraversalNextOnPath(const mtTreeView* tree, mtRayTraversal* ray, 
     mt_real x = MT_MIN(MT_MAX(ray->Org[a] + exit * ray->Dir[a], box->Min[a]), box->Max[a]);
     if (ray->Dir[a] != (mt_real)0)
     {
-      const mt_real face = ray->Dir[a] > (mt_real)0 ? box->Max[a] : box->Min[a];
-      if ((face - ray->Org[a]) * ray->InvDir[a] <= exit)
+      if (tFace[a] <= exit)
       {
-        x = face; /* leaves through this face: exactly on it */
-        leaves |= ray->Dir[a] > (mt_real)0 ? face >= ray->Extent[a] : face <= (mt_real)0;
+        x = face[a]; /* leaves through this face: exactly on it */
+        leaves |= ray->Dir[a] > (mt_real)0 ? face[a] >= ray->Extent[a] : face[a] <= (mt_real)0;
       }
     }
     ray->Next[a] = MT_MIN(MT_MAX(x, (mt_real)0), ray->Extent[a]);

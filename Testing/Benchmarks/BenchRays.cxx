@@ -2,6 +2,7 @@
 //
 //   BenchRays [--side N] [--repeat N] [--leaf-budget N] [--max-height N] (0: automatic)
 //             [--scenes sphere1e5,sphere1e6,torus1e5,needles1e4] [--open3d PYTHON]
+//             [--no-shadows] (primary rays only: for profiles)
 //
 // For each scene: side x side rays from a pinhole camera on the diagonal (the per-frame
 // section's camera of matrixtree-bench), traced by vtkMatrixTreeLocator::IntersectRays (host,
@@ -217,6 +218,7 @@ int main(int argc, char* argv[])
   int side = 1024, repeat = 3, leafBudget = 0, maxHeight = 0;
   std::string only = "sphere1e5,sphere1e6,torus1e5,needles1e4";
   std::string open3d;
+  bool shadows = true;
   for (int i = 1; i < argc; ++i)
   {
     if (!std::strcmp(argv[i], "--side") && i + 1 < argc)
@@ -243,12 +245,16 @@ int main(int argc, char* argv[])
     {
       open3d = argv[++i];
     }
+    else if (!std::strcmp(argv[i], "--no-shadows"))
+    {
+      shadows = false;
+    }
     else
     {
       std::fprintf(stderr,
         "usage: BenchRays [--side N] [--repeat N] [--leaf-budget N] [--max-height N] [--scenes "
         "sphere1e5,sphere1e6,torus1e5,"
-        "needles1e4] [--open3d PYTHON]\n");
+        "needles1e4] [--open3d PYTHON] [--no-shadows]\n");
       return 2;
     }
   }
@@ -394,7 +400,10 @@ int main(int argc, char* argv[])
           static_cast<long long>(hits), static_cast<long long>(differ));
       }
     }
-    ShadowRays(surface, org, dir, reference, referenceT, repeat, name);
+    if (shadows)
+    {
+      ShadowRays(surface, org, dir, reference, referenceT, repeat, name);
+    }
     std::fflush(stdout);
   }
   return 0;
