@@ -332,8 +332,8 @@ struct RayQuery
     const double* r = this->Rays + RayValues * i;
     mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
     mt::f64::mtRayHit hit;
-    mt::f64::mtRayCast(&this->View, this->Groups, this->In.Local.data(), r, r + 3, r + 6, 0.0, r[9],
-      this->Flags, &hit, &c);
+    mt::f64::mtRayCastOnPath(&this->View, this->Groups, this->In.Local.data(), r, r + 3, r + 6,
+      0.0, r[9], this->Flags, &counters.DoubleRayPath, &hit, &c);
     counters.Lookups += c.Lookups;
     counters.PrimitiveTests += c.PrimitiveTests;
     return this->Answer(i, hit.Primitive, hit.T);

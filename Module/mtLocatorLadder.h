@@ -57,13 +57,18 @@ struct LadderPlan
 };
 
 /** A host thread's counters (lookups, primitive tests) and what its queries keep from one to
- * the next: the nodes the previous float ray went through (a camera's rays in order go through
- * nearly the same ones). */
+ * the next: the nodes the previous ray of each precision went through (a camera's rays in order
+ * go through nearly the same ones, and so do the shadow rays from their hits). */
 struct HostCounters
 {
   vtkIdType Lookups = 0, PrimitiveTests = 0;
   mt::f32::mtRayPath RayPath;
-  HostCounters() { mt::f32::mtRayPathReset(&this->RayPath); }
+  mt::f64::mtRayPath DoubleRayPath;
+  HostCounters()
+  {
+    mt::f32::mtRayPathReset(&this->RayPath);
+    mt::f64::mtRayPathReset(&this->DoubleRayPath);
+  }
 };
 
 /** Query i up the ladder on the host from stage `first`; returns the stage that decided it. */

@@ -383,11 +383,10 @@ MT_FN int mtWatertightLane(const mtWatertightRay* r, mt_real Ax, mt_real Ay, mt_
   const mt_real errorU = k * nc * nb + e * (nb + nc);
   const mt_real errorV = k * na * nc + e * (na + nc);
   const mt_real errorW = k * nb * na + e * (nb + na);
-  /* A miss whose wrong-signed edge functions all lie within their error of zero. */
-  const int nearU = !(U * sign < zero) | (-U * sign <= errorU);
-  const int nearV = !(V * sign < zero) | (-V * sign <= errorV);
-  const int nearW = !(W * sign < zero) | (-W * sign <= errorW);
-  const int nearEdges = mixed & inRange & nearU & nearV & nearW;
+  /* A miss whose edge functions of the wrong sign all lie within their error of zero: of the
+   * sign opposite det's, or when det's own sign is not sure (below), of either. */
+  const int nearPositive = (U >= -errorU) & (V >= -errorV) & (W >= -errorW);
+  const int nearNegative = (U <= errorU) & (V <= errorV) & (W <= errorW);
   /* t = Sz (U Az + V Bz + W Cz) / det, to first order: the edge functions' errors move the
    * weights U/det, V/det, W/det, whose sum stays 1, so each error counts times its vertex's
    * distance from the hit along the ray (z - tz), not its magnitude; the z coordinates' input
@@ -410,6 +409,12 @@ MT_FN int mtWatertightLane(const mtWatertightRay* r, mt_real Ax, mt_real Ay, mt_
   /* A plane crossing whose t lies within its error outside [tMin, tMax] may lie in it. */
   const int nearRange = !inRange & (tHere >= tMin - error) & (tHere <= tMax + error);
   const int planeChecked = (certified != 0) & !mixed & (det != zero);
+  /* A near miss needs a plane crossing that may lie in range: in it, within its error of it, or
+   * not bounded at all (det within its error of zero, where the float t says nothing: a needle's
+   * side seen from a shadow ray's origin close by got t 12.7 for an exact 4e-4, and passed for a
+   * clear miss). */
+  const int nearEdges = mixed & (inRange | !bounded | nearRange) &
+    ((nearPositive & ((sign > zero) | !bounded)) | (nearNegative & ((sign < zero) | !bounded)));
   *nearMiss = ((certified != 0) & nearEdges) | (planeChecked & (!bounded | nearRange));
   *tError = planeChecked ? (bounded ? error : tMax - tMin) : zero;
   *tNumerator = T;

@@ -1908,6 +1908,57 @@ TEST(MatrixTreeLocator, NeedlesSeenFromCloseByGetTheExactFirstHits)
     });
 }
 
+// A shadow ray from a needle's side (BenchRays' shadow workload, ray 773318) to the light: it
+// crosses the side of the needle beside it 2e-3 away. In float that triangle's det lies within
+// its rounding (t came out 12.7 for 4e-4) and its edge functions within theirs of zero, so the
+// test missed it; the certified stage took that for a clear miss, since the float t lay out of
+// range. It was right before only because another near miss in the same leaf sent the ray to
+// double, and the boxes over four triangles skipped that one. An unbounded t is a plane crossing
+// that may lie in range: the near miss sends the ray to double, which finds the exact first hit.
+TEST(MatrixTreeLocator, AShadowRayFromANeedleFindsTheNeedleBesideIt)
+{
+  vtkSmartPointer<vtkPolyData> surface =
+    SurfaceScene(vtkMatrixTreeSurfaceSceneSource::NEEDLES, 10000);
+  const double org[3] = { 0x1.4b31f69add854p-1, 0x1.8674295dcddd3p-1, 0x1.461d4b710ef80p-4 };
+  const double dir[3] = { -0x1.52cc7da6b7615p+1, 0x1.1e62f5a88c88bp+1, 0x1.f5cf15a477884p+1 };
+  // Decided exactly: the first cell crossed, and where.
+  vtkNew<vtkIdList> ids;
+  auto crosses = [&](vtkIdType cell, double tMax)
+  {
+    surface->GetCellPoints(cell, ids);
+    double v[3][3];
+    for (int k = 0; k < 3; ++k)
+    {
+      surface->GetPoint(ids->GetId(k), v[k]);
+    }
+    return mt::test::RationalRayCrossesTriangleInterior(org, dir, v[0], v[1], v[2], tMax);
+  };
+  const vtkIdType blocker = 1380;
+  ASSERT_TRUE(crosses(blocker, 4.12e-4));
+  ASSERT_FALSE(crosses(blocker, 4.11e-4));
+  for (vtkIdType cell = 0; cell < surface->GetNumberOfCells(); ++cell)
+  {
+    ASSERT_FALSE(cell != blocker && crosses(cell, 4.12e-4)) << "cell " << cell;
+  }
+  vtkNew<vtkDoubleArray> origins, directions;
+  origins->SetNumberOfComponents(3);
+  directions->SetNumberOfComponents(3);
+  origins->InsertNextTuple(org);
+  directions->InsertNextTuple(dir);
+  ForEachKindAndBackend(surface,
+    [&](vtkMatrixTreeLocator* locator, int kind, int backend)
+    {
+      locator->SetPrecision(vtkMatrixTreeLocator::ADAPTIVE);
+      vtkNew<vtkIdTypeArray> first, any;
+      vtkNew<vtkDoubleArray> t;
+      locator->IntersectRays(origins, directions, 1.0, first, t);
+      locator->IntersectRaysAny(origins, directions, 1.0, any);
+      EXPECT_EQ(blocker, first->GetValue(0)) << "tree " << kind << " backend " << backend;
+      EXPECT_NEAR(4.115e-4, t->GetValue(0), 1e-6) << "tree " << kind << " backend " << backend;
+      EXPECT_GE(any->GetValue(0), 0) << "tree " << kind << " backend " << backend;
+    });
+}
+
 // Occlusion: IntersectRaysAny finds a hit exactly where IntersectRays finds a first hit, and the
 // cell it names is crossed by the ray within its range (decided exactly). The rays run from
 // outside, and from points just off the surface along random directions (shadow rays), their
