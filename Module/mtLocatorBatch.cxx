@@ -332,8 +332,8 @@ struct RayQuery
     const double* r = this->Rays + RayValues * i;
     mt::f64::mtTraversalCounters c = { 0, 0, 0, 0 };
     mt::f64::mtRayHit hit;
-    mt::f64::mtRayCastOnPath(&this->View, this->Groups, this->In.Local.data(), r, r + 3, r + 6,
-      0.0, r[9], this->Flags, &counters.DoubleRayPath, &hit, &c);
+    mt::f64::mtRayCastOnPath(&this->View, this->Groups, this->In.Local.data(), r, r + 3, r + 6, 0.0,
+      r[9], this->Flags, &counters.DoubleRayPath, &hit, &c);
     counters.Lookups += c.Lookups;
     counters.PrimitiveTests += c.PrimitiveTests;
     return this->Answer(i, hit.Primitive, hit.T);
@@ -558,6 +558,18 @@ vtkMatrixTreeLocatorInternals::Device* vtkMatrixTreeLocatorInternals::PrepareDev
 }
 
 //------------------------------------------------------------------------------
+std::size_t vtkMatrixTreeLocatorInternals::RayGroupsMemorySize() const
+{
+  std::size_t bytes = 0;
+  for (int level = 0; level < MT_RAY_GROUP_LEVELS; ++level)
+  {
+    bytes += sizeof(mt_i32) * this->RayGroups.Start[level].size() +
+      sizeof(float) * this->RayGroups.Boxes[level].size();
+  }
+  return bytes;
+}
+
+//------------------------------------------------------------------------------
 void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
 {
   if (this->RayGroups.Ready)
@@ -571,19 +583,23 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
   }
   const mt::f64::mtTreeView view = this->Tree.View();
   const vtkIdType leaves = static_cast<vtkIdType>(this->Tree.GetNumberOfLeaves());
-  std::vector<mt_i32>& start = this->RayGroups.Start;
-  start.resize(leaves + 1);
-  start[0] = 0;
-  for (vtkIdType leaf = 0; leaf < leaves; ++leaf)
+  auto& start = this->RayGroups.Start;
+  auto& boxes = this->RayGroups.Boxes;
+  for (int level = 0, size = MT_RAY_GROUP; level < MT_RAY_GROUP_LEVELS;
+       ++level, size *= MT_RAY_GROUP)
   {
-    const mt_i32 items = view.LeafStart[leaf + 1] - view.LeafStart[leaf];
-    start[leaf + 1] = start[leaf] + (items + MT_RAY_GROUP - 1) / MT_RAY_GROUP;
+    start[level].resize(leaves + 1);
+    start[level][0] = 0;
+    for (vtkIdType leaf = 0; leaf < leaves; ++leaf)
+    {
+      const mt_i32 items = view.LeafStart[leaf + 1] - view.LeafStart[leaf];
+      start[level][leaf + 1] = start[level][leaf] + (items + size - 1) / size;
+    }
+    boxes[level].resize(6 * static_cast<std::size_t>(start[level][leaves]));
   }
-  std::vector<float>& boxes = this->RayGroups.Boxes;
-  boxes.resize(6 * static_cast<std::size_t>(start[leaves]));
-  // From the float vertices (half the bytes of the double ones to gather), one float step
-  // outward: a float vertex lies within half a step of the exact one, so the box contains the
-  // exact vertices.
+  // The first level from the float vertices (half the bytes of the double ones to gather), one
+  // float step outward: a float vertex lies within half a step of the exact one, so the box
+  // contains the exact vertices. Each next level: the union of MT_RAY_GROUP boxes below.
   const float* local = this->LocalFloat.data();
   const float infinity = std::numeric_limits<float>::infinity();
   vtkSMPTools::For(0, leaves,
@@ -592,7 +608,7 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
       for (vtkIdType leaf = first; leaf < last; ++leaf)
       {
         const mt_i32 begin = view.LeafStart[leaf], end = view.LeafStart[leaf + 1];
-        float* box = &boxes[6 * static_cast<std::size_t>(start[leaf])];
+        float* box = &boxes[0][6 * static_cast<std::size_t>(start[0][leaf])];
         for (mt_i32 k = begin; k < end; k += MT_RAY_GROUP, box += 6)
         {
           float lo[3] = { infinity, infinity, infinity };
@@ -613,6 +629,27 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
           {
             box[a] = std::nextafter(lo[a], -infinity);
             box[3 + a] = std::nextafter(hi[a], infinity);
+          }
+        }
+        for (int level = 1; level < MT_RAY_GROUP_LEVELS; ++level)
+        {
+          const mt_i32 below = start[level - 1][leaf + 1] - start[level - 1][leaf];
+          const float* part =
+            &boxes[level - 1][6 * static_cast<std::size_t>(start[level - 1][leaf])];
+          float* group = &boxes[level][6 * static_cast<std::size_t>(start[level][leaf])];
+          for (mt_i32 g = 0; g < below; ++g, part += 6)
+          {
+            float* into = group + 6 * (g / MT_RAY_GROUP);
+            if (g % MT_RAY_GROUP == 0)
+            {
+              std::copy(part, part + 6, into);
+              continue;
+            }
+            for (int a = 0; a < 3; ++a)
+            {
+              into[a] = std::min(into[a], part[a]);
+              into[3 + a] = std::max(into[3 + a], part[3 + a]);
+            }
           }
         }
       }

@@ -183,8 +183,8 @@ struct vtkMatrixTreeLocatorInternals
   // the first host ray batch after a build (PrepareRayGroups; point queries never need them).
   mutable struct
   {
-    std::vector<mt_i32> Start;
-    std::vector<float> Boxes;
+    std::array<std::vector<mt_i32>, MT_RAY_GROUP_LEVELS> Start;
+    std::array<std::vector<float>, MT_RAY_GROUP_LEVELS> Boxes;
     std::atomic<bool> Ready{ false };
     std::mutex Mutex;
   } RayGroups;
@@ -193,8 +193,15 @@ struct vtkMatrixTreeLocatorInternals
   template <class Groups>
   Groups RayGroupsView() const
   {
-    return { this->RayGroups.Start.data(), this->RayGroups.Boxes.data() };
+    Groups groups;
+    for (int level = 0; level < MT_RAY_GROUP_LEVELS; ++level)
+    {
+      groups.Start[level] = this->RayGroups.Start[level].data();
+      groups.Boxes[level] = this->RayGroups.Boxes[level].data();
+    }
+    return groups;
   }
+  std::size_t RayGroupsMemorySize() const;
 
   // Queries on several threads may each find the structure stale: one builds under BuildMutex,
   // the others wait. VerifiedAt is the locator's and the data set's latest MTime when the

@@ -135,8 +135,11 @@ void vtkMatrixTreeLocator::FreeSearchStructure()
   in.LocalFloat.clear();
   in.Planes.clear();
   in.OnDevice.reset();
-  in.RayGroups.Start.clear();
-  in.RayGroups.Boxes.clear();
+  for (int level = 0; level < MT_RAY_GROUP_LEVELS; ++level)
+  {
+    in.RayGroups.Start[level].clear();
+    in.RayGroups.Boxes[level].clear();
+  }
   in.RayGroups.Ready = false;
   in.Built = false;
   this->FreeCellBounds();
@@ -506,8 +509,8 @@ vtkIdType vtkMatrixTreeLocator::GetGeometryMemorySize()
 {
   const auto& in = *this->Internals;
   return static_cast<vtkIdType>(sizeof(double) * (in.Global.size() + in.Local.size()) +
-    sizeof(float) * (in.LocalFloat.size() + in.RayGroups.Boxes.size()) +
-    sizeof(mt_i32) * in.RayGroups.Start.size() + sizeof(vtkIdType) * in.PrimitiveCell.size());
+    sizeof(float) * in.LocalFloat.size() + in.RayGroupsMemorySize() +
+    sizeof(vtkIdType) * in.PrimitiveCell.size());
 }
 
 int vtkMatrixTreeLocator::GetLastBuildAllocations() const

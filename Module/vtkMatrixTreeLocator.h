@@ -265,7 +265,7 @@ public:
   double GetLastBuildTime();
   /** Bytes of the primitives' copies the queries read (global, local, float), their cells, and
    * for triangles the boxes host rays test before a leaf's triangles (made by the first host
-   * ray batch after a build: 6 floats per four items of a leaf). */
+   * ray batch after a build: 6 floats per four items of a leaf, per 16, 64 and 256). */
   vtkIdType GetGeometryMemorySize();
   ///@}
 

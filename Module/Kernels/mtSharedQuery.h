@@ -630,16 +630,19 @@ MT_FN int mtMailboxTested(mt_i32 mailbox[MT_MAILBOX], mt_i32 primitive)
   return 0;
 }
 
-/* mtRayGroups Definition: boxes over the triangles of each leaf, MT_RAY_GROUP at a time in leaf
- * order, which a ray tests before the triangles (host rays; kernels pass none). Group g of leaf
- * L holds items LeafStart[L] + MT_RAY_GROUP (g - Start[L]) on, up to MT_RAY_GROUP of them; its
- * box (min x, y, z, max x, y, z, float in every precision) contains the triangles' exact local
- * vertices, rounded outward. */
+/* mtRayGroups Definition: boxes over the triangles of each leaf, in leaf order, which a ray
+ * tests before the triangles (host rays; kernels pass none), on MT_RAY_GROUP_LEVELS levels: a
+ * box over each MT_RAY_GROUP items, one over each MT_RAY_GROUP of those, and so on (an octree's
+ * leaf on a needle holds thousands of triangles). At level l a group holds S = MT_RAY_GROUP^(l+1)
+ * items: group g of leaf L holds items LeafStart[L] + S (g - Start[l][L]) on, up to S of them.
+ * A box (min x, y, z, max x, y, z, float in every precision) contains its triangles' exact local
+ * vertices. */
 #define MT_RAY_GROUP 4
+#define MT_RAY_GROUP_LEVELS 4 /* groups of 4, 16, 64 and 256 items */
 typedef struct mtRayGroups
 {
-  MT_GLOBAL const mt_i32* Start; /* per leaf, its first group; one more at the end */
-  MT_GLOBAL const float* Boxes;
+  MT_GLOBAL const mt_i32* Start[MT_RAY_GROUP_LEVELS]; /* per leaf, its first group; one more */
+  MT_GLOBAL const float* Boxes[MT_RAY_GROUP_LEVELS];
 } mtRayGroups;
 
 /* Whether the ray org + t dir, t in [tMin, tMax], may meet `box` grown by `pad` on every side:
@@ -671,6 +674,30 @@ MT_FN int mtRayMeetsBox(const mt_real org[3], const mt_real dir[3], const mt_rea
     t1 = MT_MIN(t1, MT_MAX(ta, tb));
   }
   return t0 <= t1 * ((mt_real)1 + (mt_real)16 * epsilon);
+}
+
+/* How many of a leaf's `items` from `offset` on (offset: from the leaf's first) the ray may
+ * skip: those of the largest group that begins there and whose box the ray misses
+ * (mtRayMeetsBox), or 0. A level whose group would hold the whole leaf, as the level below does,
+ * is not tested. */
+MT_FN mt_i32 mtRayGroupsSkip(const mtRayGroups* groups, mt_i32 leaf, mt_i32 offset, mt_i32 items,
+  const mt_real org[3], const mt_real dir[3], const mt_real invDir[3], mt_real pad, mt_real tMin,
+  mt_real tMax)
+{
+  mt_i32 size = MT_RAY_GROUP << (2 * (MT_RAY_GROUP_LEVELS - 1));
+  for (int level = MT_RAY_GROUP_LEVELS - 1; level >= 0; --level, size /= MT_RAY_GROUP)
+  {
+    if (offset % size != 0 || (level > 0 && items <= size / MT_RAY_GROUP))
+    {
+      continue;
+    }
+    if (!mtRayMeetsBox(org, dir, invDir,
+          groups->Boxes[level] + 6 * (groups->Start[level][leaf] + offset / size), pad, tMin, tMax))
+    {
+      return size;
+    }
+  }
+  return 0;
 }
 
 /* The first triangle the ray (local coordinates; invDir per axis, any value where dir is 0)
@@ -750,12 +777,12 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
       /* Each triangle at once: most uncertified tests end at the edge functions. */
       for (mt_i32 k = begin; k < end; ++k)
       {
-        if (testGroups && (k - begin) % MT_RAY_GROUP == 0 &&
-          !mtRayMeetsBox(org, dir, invDir,
-            groups->Boxes + 6 * (groups->Start[node.Entry] + (k - begin) / MT_RAY_GROUP), pad, tMin,
-            hit->T))
+        const mt_i32 skip = testGroups ? mtRayGroupsSkip(groups, node.Entry, k - begin, end - begin,
+                                           org, dir, invDir, pad, tMin, hit->T)
+                                       : 0;
+        if (skip)
         {
-          k += MT_RAY_GROUP - 1; /* the ray misses the group's box */
+          k = MT_MIN(k + skip, end) - 1; /* the ray misses their box */
           continue;
         }
         const mt_i32 primitive = tree->LeafItems[k];
@@ -784,12 +811,13 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
       {
         if (k < end)
         {
-          if (testGroups && (k - begin) % MT_RAY_GROUP == 0 &&
-            !mtRayMeetsBox(org, dir, invDir,
-              groups->Boxes + 6 * (groups->Start[node.Entry] + (k - begin) / MT_RAY_GROUP), pad,
-              tMin, hit->Primitive >= 0 ? hit->T + hit->TError : tMax))
+          const mt_i32 skip = testGroups
+            ? mtRayGroupsSkip(groups, node.Entry, k - begin, end - begin, org, dir, invDir, pad,
+                tMin, hit->Primitive >= 0 ? hit->T + hit->TError : tMax)
+            : 0;
+          if (skip)
           {
-            k = MT_MIN(k + MT_RAY_GROUP, end) - 1; /* missed; the lanes are flushed at `end` */
+            k = MT_MIN(k + skip, end) - 1; /* missed; the lanes are flushed at `end` */
             continue;
           }
           const mt_i32 primitive = tree->LeafItems[k];
