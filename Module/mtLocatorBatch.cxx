@@ -592,8 +592,11 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
     start[level][0] = 0;
     for (vtkIdType leaf = 0; leaf < leaves; ++leaf)
     {
+      // A level's groups only where mtRayGroupsSkip tests them: the leaf holds more items than
+      // a group of the level below.
       const mt_i32 items = view.LeafStart[leaf + 1] - view.LeafStart[leaf];
-      start[level][leaf + 1] = start[level][leaf] + (items + size - 1) / size;
+      const bool tested = level == 0 || items > size / MT_RAY_GROUP;
+      start[level][leaf + 1] = start[level][leaf] + (tested ? (items + size - 1) / size : 0);
     }
     boxes[level].resize(6 * static_cast<std::size_t>(start[level][leaves]));
   }
@@ -633,6 +636,10 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
         }
         for (int level = 1; level < MT_RAY_GROUP_LEVELS; ++level)
         {
+          if (start[level][leaf + 1] == start[level][leaf])
+          {
+            break; // no groups at this level, nor above
+          }
           const mt_i32 below = start[level - 1][leaf + 1] - start[level - 1][leaf];
           const float* part =
             &boxes[level - 1][6 * static_cast<std::size_t>(start[level - 1][leaf])];

@@ -635,8 +635,9 @@ MT_FN int mtMailboxTested(mt_i32 mailbox[MT_MAILBOX], mt_i32 primitive)
  * box over each MT_RAY_GROUP items, one over each MT_RAY_GROUP of those, and so on (an octree's
  * leaf on a needle holds thousands of triangles). At level l a group holds S = MT_RAY_GROUP^(l+1)
  * items: group g of leaf L holds items LeafStart[L] + S (g - Start[l][L]) on, up to S of them.
- * A box (min x, y, z, max x, y, z, float in every precision) contains its triangles' exact local
- * vertices. */
+ * Above the first level a leaf has groups only where it holds more than S / MT_RAY_GROUP items
+ * (where mtRayGroupsSkip tests them). A box (min x, y, z, max x, y, z, float in every precision)
+ * contains its triangles' exact local vertices. */
 #define MT_RAY_GROUP 4
 #define MT_RAY_GROUP_LEVELS 4 /* groups of 4, 16, 64 and 256 items */
 typedef struct mtRayGroups
