@@ -638,7 +638,8 @@ MT_FN int mtMailboxTested(mt_i32 mailbox[MT_MAILBOX], mt_i32 primitive)
  * Above the first level a leaf has groups only where it holds more than S / MT_RAY_GROUP items
  * (where mtRayGroupsSkip tests them). A box (min x, y, z, max x, y, z, float in every precision)
  * contains its triangles' exact local vertices. */
-#define MT_RAY_GROUP 4
+#define MT_RAY_GROUP_BITS 2
+#define MT_RAY_GROUP (1 << MT_RAY_GROUP_BITS)
 #define MT_RAY_GROUP_LEVELS 4 /* groups of 4, 16, 64 and 256 items */
 typedef struct mtRayGroups
 {
@@ -685,17 +686,20 @@ MT_FN mt_i32 mtRayGroupsSkip(const mtRayGroups* groups, mt_i32 leaf, mt_i32 offs
   const mt_real org[3], const mt_real dir[3], const mt_real invDir[3], mt_real pad, mt_real tMin,
   mt_real tMax)
 {
-  mt_i32 size = MT_RAY_GROUP << (2 * (MT_RAY_GROUP_LEVELS - 1));
-  for (int level = MT_RAY_GROUP_LEVELS - 1; level >= 0; --level, size /= MT_RAY_GROUP)
+  for (int level = MT_RAY_GROUP_LEVELS - 1; level >= 0; --level)
   {
-    if (offset % size != 0 || (level > 0 && items <= size / MT_RAY_GROUP))
+    /* shifts, not divisions: the group sizes are powers of two */
+    const int bits = MT_RAY_GROUP_BITS * (level + 1);
+    if ((level > 0 && items <= (1 << (bits - MT_RAY_GROUP_BITS))) ||
+      (offset & ((1 << bits) - 1)) != 0)
     {
       continue;
     }
     if (!mtRayMeetsBox(org, dir, invDir,
-          groups->Boxes[level] + 6 * (groups->Start[level][leaf] + offset / size), pad, tMin, tMax))
+          groups->Boxes[level] + 6 * (groups->Start[level][leaf] + (offset >> bits)), pad, tMin,
+          tMax))
     {
-      return size;
+      return 1 << bits;
     }
   }
   return 0;
