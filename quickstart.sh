@@ -70,6 +70,13 @@ tsan_known_bugs=()
 # PoCL's dlopen'ed kernels land there by chance. intercept_tls_get_addr=0 turns that guess off (the
 # static TLS and the threads' stacks are still scanned), so every test runs with leaks checked.
 sanitizer_common_options=intercept_tls_get_addr=0
+# AddressSanitizer unmaps, at a thread's exit, whatever alternate signal stack the thread has
+# registered, taking it for its own (google/sanitizers#1152; compiler-rt fixed it in 2026, after
+# GCC 12). PoCL's LLVM registers its own on the threads that compile kernels, and
+# OpenCLRuntime.FirstUseOnEightThreads.100Processes then died at a thread's exit with "failed to
+# deallocate ... unable to unmap" (three runs of three on 2026-12-21). use_sigaltstack=0: ASan
+# sets up no stack of its own, so it unmaps none (it only loses its report of stack overflows).
+asan_options="$sanitizer_common_options:use_sigaltstack=0"
 
 sanitizers="${MATRIXTREE_SANITIZERS:-1}"
 if [ "$mode" != test ] || [ "$sanitizers" = 0 ]; then
@@ -141,7 +148,7 @@ asan_suite() {
   export POCL_CACHE_DIR="$(cd "$dir" && pwd)/pocl-cache"
   export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
   export LSAN_OPTIONS="suppressions=$sanitizers_dir/lsan.supp:print_suppressions=0"
-  export ASAN_OPTIONS=detect_leaks=0:$sanitizer_common_options
+  export ASAN_OPTIONS=detect_leaks=0:$asan_options
   unset LD_PRELOAD VTK_SMP_BACKEND_IN_USE
   sanitized_build "$dir" address,undefined ON matrixtree_gtests matrixtree_python_modules ||
     { failed "ASan+UBSan build ($dir/build.log)"; return; }
@@ -152,7 +159,7 @@ asan_suite() {
   # tests: Mesa unloads its driver at exit, and what the driver still held then shows as leaks
   # allocated from an unknown module, which no suppression can name.
   echo "   C++ tests, leaks checked"
-  ASAN_OPTIONS=detect_leaks=1:$sanitizer_common_options sanitized_ctest "$dir" ctest-unit -L unit \
+  ASAN_OPTIONS=detect_leaks=1:$asan_options sanitized_ctest "$dir" ctest-unit -L unit \
     "${excluded[@]}" || failed "ASan+UBSan C++ tests ($dir/ctest-unit.log)"
   echo "   rendering tests (Xvfb), leaks not checked"
   sanitized_ctest "$dir" ctest-rendering -L rendering "${excluded[@]}" ||
