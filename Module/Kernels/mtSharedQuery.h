@@ -39,6 +39,12 @@ MT_FN mt_real mtUnitRoundoff(void)
   return sizeof(mt_real) == 8 ? (mt_real)1.1102230246251565e-16 : (mt_real)5.9604644775390625e-8;
 }
 
+/* Machine epsilon of mt_real: the gap from 1 to the next number, twice the unit roundoff. */
+MT_FN mt_real mtMachineEpsilon(void)
+{
+  return (mt_real)2 * mtUnitRoundoff();
+}
+
 /* orient3d(a, b, c, d) as computed, without a certificate (the plain tests). The same
  * arithmetic, in the same order, as mtOrient3dCertified's determinant. */
 MT_FN mt_real mtOrient3dPlain(
@@ -314,7 +320,7 @@ MT_FN void mtWatertightSetup(const mt_real org[3], const mt_real dir[3], mtWater
  * of `scale`, however small it is itself (a long thin triangle seen from close by). */
 MT_FN void mtWatertightSetInputScale(mtWatertightRay* r, mt_real scale)
 {
-  const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
+  const mt_real epsilon = mtMachineEpsilon();
   r->InputError = (mt_real)4 * epsilon * scale;
 }
 
@@ -373,7 +379,7 @@ MT_FN int mtWatertightLane(const mtWatertightRay* r, mt_real Ax, mt_real Ay, mt_
   const mt_real sign = det < zero ? -one : one;
   const int inRange =
     (det != zero) & !((T * sign < tMin * det * sign) | (T * sign > tMax * det * sign));
-  const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
+  const mt_real epsilon = mtMachineEpsilon();
   /* Rounding bounds of the edge functions: the products and the difference (a few ulps of the
    * operands' magnitudes), and each sheared coordinate's input error times the other factors. */
   const mt_real na = MT_FABS(ax) + MT_FABS(ay), nb = MT_FABS(bx) + MT_FABS(by),
@@ -559,7 +565,7 @@ MT_FN int mtRayHitNeedsDouble(
   const mt_real n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
     e1[0] * e2[1] - e1[1] * e2[0] };
   const mt_real size = MT_SQRT(MT_SQRT(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]));
-  const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
+  const mt_real epsilon = mtMachineEpsilon();
   mt_real margin = floorMargin;
   if (size > (mt_real)0)
   {
@@ -657,7 +663,7 @@ typedef struct mtRayGroups
 MT_FN int mtRayMeetsBox(const mt_real org[3], const mt_real dir[3], const mt_real invDir[3],
   MT_GLOBAL const float* box, mt_real pad, mt_real tMin, mt_real tMax)
 {
-  const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
+  const mt_real epsilon = mtMachineEpsilon();
   mt_real t0 = tMin, t1 = tMax;
   for (int a = 0; a < 3; ++a)
   {
@@ -757,7 +763,7 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
    * (the ray's origin and direction given in this precision): a box the ray misses by more holds
    * no triangle it hits in exact arithmetic, nor one that a certified test would find nearly hit
    * and that could be hit. */
-  const mt_real epsilon = sizeof(mt_real) == 4 ? (mt_real)1.1920929e-7 : (mt_real)2.220446e-16;
+  const mt_real epsilon = mtMachineEpsilon();
   const mt_real pad = (mt_real)8 * epsilon * scale;
   mt_i32 mailbox[MT_MAILBOX];
   for (int k = 0; k < MT_MAILBOX; ++k)
