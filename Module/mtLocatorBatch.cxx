@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <string>
@@ -560,7 +561,7 @@ vtkMatrixTreeLocatorInternals::Device* vtkMatrixTreeLocatorInternals::PrepareDev
 //------------------------------------------------------------------------------
 std::size_t vtkMatrixTreeLocatorInternals::RayGroupsMemorySize() const
 {
-  std::size_t bytes = 0;
+  std::size_t bytes = sizeof(mt_i32) * this->RayGroups.Items.size();
   for (int level = 0; level < MT_RAY_GROUP_LEVELS; ++level)
   {
     bytes += sizeof(mt_i32) * this->RayGroups.Start[level].size() +
@@ -583,6 +584,69 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
   }
   const mt::f64::mtTreeView view = this->Tree.View();
   const vtkIdType leaves = static_cast<vtkIdType>(this->Tree.GetNumberOfLeaves());
+  const float* local = this->LocalFloat.data();
+  const float infinity = std::numeric_limits<float>::infinity();
+  // Each leaf's items ordered so that a group's triangles lie close together and its box is
+  // tight: the items split in two at a group boundary by their centroids along the axis where
+  // these spread most, and each part again, down to single groups (a small kd-tree in the leaf).
+  // The leaf's own order, by id, serves point queries' ties; a ray's answer does not depend on
+  // the order it tests triangles in.
+  auto& items = this->RayGroups.Items;
+  items.assign(view.LeafItems, view.LeafItems + view.LeafStart[leaves]);
+  vtkSMPTools::For(0, leaves,
+    [&](vtkIdType first, vtkIdType last)
+    {
+      std::vector<std::array<mt_i32, 2>> ranges;
+      for (vtkIdType leaf = first; leaf < last; ++leaf)
+      {
+        ranges.push_back({ view.LeafStart[leaf], view.LeafStart[leaf + 1] });
+        while (!ranges.empty())
+        {
+          const mt_i32 begin = ranges.back()[0], end = ranges.back()[1];
+          ranges.pop_back();
+          if (end - begin <= MT_RAY_GROUP)
+          {
+            continue;
+          }
+          // The largest group size below the range's, and a split at a multiple of it.
+          mt_i32 unit = MT_RAY_GROUP;
+          while (unit * MT_RAY_GROUP < end - begin)
+          {
+            unit *= MT_RAY_GROUP;
+          }
+          const mt_i32 pieces = (end - begin + unit - 1) / unit;
+          const mt_i32 middle = begin + unit * ((pieces + 1) / 2);
+          float lo[3] = { infinity, infinity, infinity };
+          float hi[3] = { -infinity, -infinity, -infinity };
+          auto centroid = [&](mt_i32 item, int a)
+          {
+            const float* v = local + 9 * static_cast<std::size_t>(item);
+            return v[a] + v[3 + a] + v[6 + a];
+          };
+          for (mt_i32 k = begin; k < end; ++k)
+          {
+            for (int a = 0; a < 3; ++a)
+            {
+              lo[a] = std::min(lo[a], centroid(items[k], a));
+              hi[a] = std::max(hi[a], centroid(items[k], a));
+            }
+          }
+          int axis = 0;
+          for (int a = 1; a < 3; ++a)
+          {
+            axis = hi[a] - lo[a] > hi[axis] - lo[axis] ? a : axis;
+          }
+          std::nth_element(items.begin() + begin, items.begin() + middle, items.begin() + end,
+            [&](mt_i32 a, mt_i32 b)
+            {
+              const float ca = centroid(a, axis), cb = centroid(b, axis);
+              return ca < cb || (ca == cb && a < b);
+            });
+          ranges.push_back({ begin, middle });
+          ranges.push_back({ middle, end });
+        }
+      }
+    });
   auto& start = this->RayGroups.Start;
   auto& boxes = this->RayGroups.Boxes;
   for (int level = 0, size = MT_RAY_GROUP; level < MT_RAY_GROUP_LEVELS;
@@ -603,8 +667,6 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
   // The first level from the float vertices (half the bytes of the double ones to gather), one
   // float step outward: a float vertex lies within half a step of the exact one, so the box
   // contains the exact vertices. Each next level: the union of MT_RAY_GROUP boxes below.
-  const float* local = this->LocalFloat.data();
-  const float infinity = std::numeric_limits<float>::infinity();
   vtkSMPTools::For(0, leaves,
     [&](vtkIdType first, vtkIdType last)
     {
@@ -618,7 +680,7 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
           float hi[3] = { -infinity, -infinity, -infinity };
           for (mt_i32 item = k; item < std::min(k + MT_RAY_GROUP, end); ++item)
           {
-            const float* v = local + 9 * static_cast<std::size_t>(view.LeafItems[item]);
+            const float* v = local + 9 * static_cast<std::size_t>(items[item]);
             for (int p = 0; p < 3; ++p)
             {
               for (int a = 0; a < 3; ++a)

@@ -135,6 +135,7 @@ void vtkMatrixTreeLocator::FreeSearchStructure()
   in.LocalFloat.clear();
   in.Planes.clear();
   in.OnDevice.reset();
+  in.RayGroups.Items.clear();
   for (int level = 0; level < MT_RAY_GROUP_LEVELS; ++level)
   {
     in.RayGroups.Start[level].clear();

@@ -355,6 +355,33 @@ MT_FN int mtWatertightEdgeFunctions(const mtWatertightRay* r, mt_real Ax, mt_rea
   return ((*U < zero) | (*V < zero) | (*W < zero)) & ((*U > zero) | (*V > zero) | (*W > zero));
 }
 
+/* The edge functions of one triangle (mtWatertightEdgeFunctions) with bounds on their rounding
+ * (errorU, errorV, errorW): the products and the difference (a few ulps of the operands'
+ * magnitudes), and each sheared coordinate's input error times the other factors. nearPositive
+ * (nearNegative): every edge function is positive (negative) or within its error of zero.
+ * Returns whether their signs differ. A triangle whose edge functions differ in sign and are
+ * neither near positive nor near negative is missed in exact arithmetic too (no near miss). */
+MT_FN int mtWatertightEdgeBounds(const mtWatertightRay* r, mt_real Ax, mt_real Ay, mt_real Az,
+  mt_real Bx, mt_real By, mt_real Bz, mt_real Cx, mt_real Cy, mt_real Cz, mt_real* U, mt_real* V,
+  mt_real* W, mt_real* errorU, mt_real* errorV, mt_real* errorW, int* nearPositive,
+  int* nearNegative)
+{
+  mt_real ax, ay, bx, by, cx, cy;
+  const int mixed = mtWatertightEdgeFunctions(
+    r, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz, &ax, &ay, &bx, &by, &cx, &cy, U, V, W);
+  const mt_real epsilon = mtMachineEpsilon();
+  const mt_real na = MT_FABS(ax) + MT_FABS(ay), nb = MT_FABS(bx) + MT_FABS(by),
+                nc = MT_FABS(cx) + MT_FABS(cy);
+  const mt_real k = (mt_real)16 * epsilon;
+  const mt_real e = (mt_real)2 * r->InputError;
+  *errorU = k * nc * nb + e * (nb + nc);
+  *errorV = k * na * nc + e * (na + nc);
+  *errorW = k * nb * na + e * (nb + na);
+  *nearPositive = (*U >= -*errorU) & (*V >= -*errorV) & (*W >= -*errorW);
+  *nearNegative = (*U <= *errorU) & (*V <= *errorV) & (*W <= *errorW);
+  return mixed;
+}
+
 /* The watertight test of one triangle, branch-free (docs/design.md section 4): the scalar test
  * below and the lanes of mtRayTestLanes expand this one function, so the host's compiler runs
  * several triangles per instruction and every caller rounds alike. The vertices come relative to
@@ -369,9 +396,10 @@ MT_FN int mtWatertightLane(const mtWatertightRay* r, mt_real Ax, mt_real Ay, mt_
   mt_real* denominator, mt_real* tError, mt_i32* nearMiss)
 {
   const mt_real zero = (mt_real)0, one = (mt_real)1;
-  mt_real ax, ay, bx, by, cx, cy, U, V, W;
-  const int mixed = mtWatertightEdgeFunctions(
-    r, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz, &ax, &ay, &bx, &by, &cx, &cy, &U, &V, &W);
+  mt_real U, V, W, errorU, errorV, errorW;
+  int nearPositive, nearNegative;
+  const int mixed = mtWatertightEdgeBounds(r, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz, &U, &V, &W,
+    &errorU, &errorV, &errorW, &nearPositive, &nearNegative);
   const mt_real det = U + V + W;
   const mt_real sum = U * Az + V * Bz + W * Cz;
   const mt_real T = sum * r->Sz;
@@ -380,19 +408,8 @@ MT_FN int mtWatertightLane(const mtWatertightRay* r, mt_real Ax, mt_real Ay, mt_
   const int inRange =
     (det != zero) & !((T * sign < tMin * det * sign) | (T * sign > tMax * det * sign));
   const mt_real epsilon = mtMachineEpsilon();
-  /* Rounding bounds of the edge functions: the products and the difference (a few ulps of the
-   * operands' magnitudes), and each sheared coordinate's input error times the other factors. */
-  const mt_real na = MT_FABS(ax) + MT_FABS(ay), nb = MT_FABS(bx) + MT_FABS(by),
-                nc = MT_FABS(cx) + MT_FABS(cy);
-  const mt_real k = (mt_real)16 * epsilon;
-  const mt_real e = (mt_real)2 * r->InputError;
-  const mt_real errorU = k * nc * nb + e * (nb + nc);
-  const mt_real errorV = k * na * nc + e * (na + nc);
-  const mt_real errorW = k * nb * na + e * (nb + na);
-  /* A miss whose edge functions of the wrong sign all lie within their error of zero: of the
-   * sign opposite det's, or when det's own sign is not sure (below), of either. */
-  const int nearPositive = (U >= -errorU) & (V >= -errorV) & (W >= -errorW);
-  const int nearNegative = (U <= errorU) & (V <= errorV) & (W <= errorW);
+  /* A near miss (below) is a miss whose edge functions of the wrong sign all lie within their
+   * error of zero: of the sign opposite det's, or when det's own sign is not sure, of either. */
   /* t = Sz (U Az + V Bz + W Cz) / det, to first order: the edge functions' errors move the
    * weights U/det, V/det, W/det, whose sum stays 1, so each error counts times its vertex's
    * distance from the hit along the ray (z - tz), not its magnitude; the z coordinates' input
@@ -517,6 +534,27 @@ MT_FN void mtRayTestLanes(const mtWatertightRay* r, MT_GLOBAL const mt_real* geo
     {
       mtWatertightRelative(r, v[k], &x[k][l], &y[k][l], &z[k][l]);
     }
+  }
+  /* Most lanes' edge functions differ in sign by more than their rounding: when all do, no lane
+   * is hit or nearly hit, and the rest of the test (t, its bound, a division) is not needed. */
+  int open = 0;
+  for (int l = 0; l < MT_RAY_LANES; ++l)
+  {
+    mt_real U, V, W, errorU, errorV, errorW;
+    int nearPositive, nearNegative;
+    const int mixed =
+      mtWatertightEdgeBounds(r, x[0][l], y[0][l], z[0][l], x[1][l], y[1][l], z[1][l], x[2][l],
+        y[2][l], z[2][l], &U, &V, &W, &errorU, &errorV, &errorW, &nearPositive, &nearNegative);
+    open |= !mixed | nearPositive | nearNegative;
+  }
+  if (!open)
+  {
+    for (int l = 0; l < MT_RAY_LANES; ++l)
+    {
+      out->Hit[l] = 0;
+      out->NearMiss[l] = 0;
+    }
+    return;
   }
   for (int l = 0; l < MT_RAY_LANES; ++l)
   {
@@ -649,6 +687,7 @@ MT_FN int mtMailboxTested(mt_i32 mailbox[MT_MAILBOX], mt_i32 primitive)
 #define MT_RAY_GROUP_LEVELS 4 /* groups of 4, 16, 64 and 256 items */
 typedef struct mtRayGroups
 {
+  MT_GLOBAL const mt_i32* Items; /* the leaves' items, each leaf's in the groups' order */
   MT_GLOBAL const mt_i32* Start[MT_RAY_GROUP_LEVELS]; /* per leaf, its first group; one more */
   MT_GLOBAL const float* Boxes[MT_RAY_GROUP_LEVELS];
 } mtRayGroups;
@@ -770,6 +809,7 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
   {
     mailbox[k] = -1;
   }
+  MT_GLOBAL const mt_i32* items = groups ? groups->Items : tree->LeafItems;
   mtNodeRef node;
   mtBounds box;
   mt_real t0, t1;
@@ -796,7 +836,7 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
           k = MT_MIN(k + skip, end) - 1; /* the ray misses their box */
           continue;
         }
-        const mt_i32 primitive = tree->LeafItems[k];
+        const mt_i32 primitive = items[k];
         if (mtMailboxTested(mailbox, primitive))
         {
           continue;
@@ -831,7 +871,7 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
             k = MT_MIN(k + skip, end) - 1; /* missed; the lanes are flushed at `end` */
             continue;
           }
-          const mt_i32 primitive = tree->LeafItems[k];
+          const mt_i32 primitive = items[k];
           if (mtMailboxTested(mailbox, primitive))
           {
             continue;
