@@ -586,67 +586,8 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
   const vtkIdType leaves = static_cast<vtkIdType>(this->Tree.GetNumberOfLeaves());
   const float* local = this->LocalFloat.data();
   const float infinity = std::numeric_limits<float>::infinity();
-  // Each leaf's items ordered so that a group's triangles lie close together and its box is
-  // tight: the items split in two at a group boundary by their centroids along the axis where
-  // these spread most, and each part again, down to single groups (a small kd-tree in the leaf).
-  // The leaf's own order, by id, serves point queries' ties; a ray's answer does not depend on
-  // the order it tests triangles in.
   auto& items = this->RayGroups.Items;
-  items.assign(view.LeafItems, view.LeafItems + view.LeafStart[leaves]);
-  vtkSMPTools::For(0, leaves,
-    [&](vtkIdType first, vtkIdType last)
-    {
-      std::vector<std::array<mt_i32, 2>> ranges;
-      for (vtkIdType leaf = first; leaf < last; ++leaf)
-      {
-        ranges.push_back({ view.LeafStart[leaf], view.LeafStart[leaf + 1] });
-        while (!ranges.empty())
-        {
-          const mt_i32 begin = ranges.back()[0], end = ranges.back()[1];
-          ranges.pop_back();
-          if (end - begin <= MT_RAY_GROUP)
-          {
-            continue;
-          }
-          // The largest group size below the range's, and a split at a multiple of it.
-          mt_i32 unit = MT_RAY_GROUP;
-          while (unit * MT_RAY_GROUP < end - begin)
-          {
-            unit *= MT_RAY_GROUP;
-          }
-          const mt_i32 pieces = (end - begin + unit - 1) / unit;
-          const mt_i32 middle = begin + unit * ((pieces + 1) / 2);
-          float lo[3] = { infinity, infinity, infinity };
-          float hi[3] = { -infinity, -infinity, -infinity };
-          auto centroid = [&](mt_i32 item, int a)
-          {
-            const float* v = local + 9 * static_cast<std::size_t>(item);
-            return v[a] + v[3 + a] + v[6 + a];
-          };
-          for (mt_i32 k = begin; k < end; ++k)
-          {
-            for (int a = 0; a < 3; ++a)
-            {
-              lo[a] = std::min(lo[a], centroid(items[k], a));
-              hi[a] = std::max(hi[a], centroid(items[k], a));
-            }
-          }
-          int axis = 0;
-          for (int a = 1; a < 3; ++a)
-          {
-            axis = hi[a] - lo[a] > hi[axis] - lo[axis] ? a : axis;
-          }
-          std::nth_element(items.begin() + begin, items.begin() + middle, items.begin() + end,
-            [&](mt_i32 a, mt_i32 b)
-            {
-              const float ca = centroid(a, axis), cb = centroid(b, axis);
-              return ca < cb || (ca == cb && a < b);
-            });
-          ranges.push_back({ begin, middle });
-          ranges.push_back({ middle, end });
-        }
-      }
-    });
+  items.resize(static_cast<std::size_t>(view.LeafStart[leaves]));
   auto& start = this->RayGroups.Start;
   auto& boxes = this->RayGroups.Boxes;
   for (int level = 0, size = MT_RAY_GROUP; level < MT_RAY_GROUP_LEVELS;
@@ -658,42 +599,111 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
     {
       // A level's groups only where mtRayGroupsSkip tests them: the leaf holds more items than
       // a group of the level below.
-      const mt_i32 items = view.LeafStart[leaf + 1] - view.LeafStart[leaf];
-      const bool tested = level == 0 || items > size / MT_RAY_GROUP;
-      start[level][leaf + 1] = start[level][leaf] + (tested ? (items + size - 1) / size : 0);
+      const mt_i32 count = view.LeafStart[leaf + 1] - view.LeafStart[leaf];
+      const bool tested = level == 0 || count > size / MT_RAY_GROUP;
+      start[level][leaf + 1] = start[level][leaf] + (tested ? (count + size - 1) / size : 0);
     }
     boxes[level].resize(6 * static_cast<std::size_t>(start[level][leaves]));
   }
-  // The first level from the float vertices (half the bytes of the double ones to gather), one
-  // float step outward: a float vertex lies within half a step of the exact one, so the box
-  // contains the exact vertices. Each next level: the union of MT_RAY_GROUP boxes below.
+  // Per leaf, in one pass over its triangles' float vertices (half the bytes of the double ones
+  // to gather, each gathered once):
+  // - Its items in an order of their own, so that a group's triangles lie close together and its
+  //   box is tight: split in two at a group boundary by their boxes' centres along the axis
+  //   where these spread most, and each part again, down to single groups (a small kd-tree in
+  //   the leaf). The leaf's own order, by id, serves point queries' ties; a ray's answer does
+  //   not depend on the order it tests triangles in.
+  // - The first level's boxes, one float step outward: a float vertex lies within half a step
+  //   of the exact one, so the box contains the exact vertices. Each next level: the union of
+  //   MT_RAY_GROUP boxes below.
   vtkSMPTools::For(0, leaves,
     [&](vtkIdType first, vtkIdType last)
     {
+      std::vector<float> bounds; // per item of the leaf: its triangle's min and max corners
+      std::vector<float> centres;
+      std::vector<mt_i32> order;
+      std::vector<std::array<mt_i32, 2>> ranges;
       for (vtkIdType leaf = first; leaf < last; ++leaf)
       {
         const mt_i32 begin = view.LeafStart[leaf], end = view.LeafStart[leaf + 1];
-        float* box = &boxes[0][6 * static_cast<std::size_t>(start[0][leaf])];
-        for (mt_i32 k = begin; k < end; k += MT_RAY_GROUP, box += 6)
+        const mt_i32 count = end - begin;
+        bounds.resize(6 * static_cast<std::size_t>(count));
+        for (mt_i32 i = 0; i < count; ++i)
         {
-          float lo[3] = { infinity, infinity, infinity };
-          float hi[3] = { -infinity, -infinity, -infinity };
-          for (mt_i32 item = k; item < std::min(k + MT_RAY_GROUP, end); ++item)
+          const float* v = local + 9 * static_cast<std::size_t>(view.LeafItems[begin + i]);
+          float* b = &bounds[6 * static_cast<std::size_t>(i)];
+          for (int a = 0; a < 3; ++a)
           {
-            const float* v = local + 9 * static_cast<std::size_t>(items[item]);
-            for (int p = 0; p < 3; ++p)
+            b[a] = std::min(std::min(v[a], v[3 + a]), v[6 + a]);
+            b[3 + a] = std::max(std::max(v[a], v[3 + a]), v[6 + a]);
+          }
+        }
+        centres.resize(3 * static_cast<std::size_t>(count)); // twice each box's centre
+        for (mt_i32 i = 0; i < 3 * count; ++i)
+        {
+          centres[i] = bounds[2 * i - i % 3] + bounds[2 * i - i % 3 + 3];
+        }
+        auto centre = [&](mt_i32 i, int a) { return centres[3 * i + a]; };
+        order.resize(static_cast<std::size_t>(count));
+        std::iota(order.begin(), order.end(), 0);
+        ranges.push_back({ 0, count });
+        while (!ranges.empty())
+        {
+          const mt_i32 lo = ranges.back()[0], hi = ranges.back()[1];
+          ranges.pop_back();
+          if (hi - lo <= MT_RAY_GROUP)
+          {
+            continue;
+          }
+          // The largest group size below the range's, and a split at a multiple of it.
+          mt_i32 unit = MT_RAY_GROUP;
+          while (unit * MT_RAY_GROUP < hi - lo)
+          {
+            unit *= MT_RAY_GROUP;
+          }
+          const mt_i32 middle = lo + unit * ((hi - lo + 2 * unit - 1) / (2 * unit));
+          float low[3] = { infinity, infinity, infinity };
+          float high[3] = { -infinity, -infinity, -infinity };
+          for (mt_i32 k = lo; k < hi; ++k)
+          {
+            for (int a = 0; a < 3; ++a)
             {
-              for (int a = 0; a < 3; ++a)
-              {
-                lo[a] = std::min(lo[a], v[3 * p + a]);
-                hi[a] = std::max(hi[a], v[3 * p + a]);
-              }
+              low[a] = std::min(low[a], centre(order[k], a));
+              high[a] = std::max(high[a], centre(order[k], a));
+            }
+          }
+          int axis = 0;
+          for (int a = 1; a < 3; ++a)
+          {
+            axis = high[a] - low[a] > high[axis] - low[axis] ? a : axis;
+          }
+          std::nth_element(order.begin() + lo, order.begin() + middle, order.begin() + hi,
+            [&](mt_i32 i, mt_i32 j)
+            {
+              const float ci = centre(i, axis), cj = centre(j, axis);
+              return ci < cj || (ci == cj && i < j);
+            });
+          ranges.push_back({ lo, middle });
+          ranges.push_back({ middle, hi });
+        }
+        float* box = &boxes[0][6 * static_cast<std::size_t>(start[0][leaf])];
+        for (mt_i32 k = 0; k < count; k += MT_RAY_GROUP, box += 6)
+        {
+          float low[3] = { infinity, infinity, infinity };
+          float high[3] = { -infinity, -infinity, -infinity };
+          for (mt_i32 i = k; i < std::min(k + MT_RAY_GROUP, count); ++i)
+          {
+            items[begin + i] = view.LeafItems[begin + order[i]];
+            const float* b = &bounds[6 * static_cast<std::size_t>(order[i])];
+            for (int a = 0; a < 3; ++a)
+            {
+              low[a] = std::min(low[a], b[a]);
+              high[a] = std::max(high[a], b[3 + a]);
             }
           }
           for (int a = 0; a < 3; ++a)
           {
-            box[a] = std::nextafter(lo[a], -infinity);
-            box[3 + a] = std::nextafter(hi[a], infinity);
+            box[a] = std::nextafter(low[a], -infinity);
+            box[3 + a] = std::nextafter(high[a], infinity);
           }
         }
         for (int level = 1; level < MT_RAY_GROUP_LEVELS; ++level)
