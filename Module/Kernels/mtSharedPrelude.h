@@ -34,6 +34,7 @@ typedef ulong mt_u64;
 #define MT_FLOOR(x) floor(x)
 #define MT_FABS(x) fabs(x)
 #define MT_SQRT(x) sqrt(x)
+#define MT_INFINITY INFINITY
 #define MT_PREFETCH(p)
 #else
 #include <cmath>
@@ -50,6 +51,7 @@ typedef std::uint64_t mt_u64;
 #define MT_FLOOR(x) std::floor(x)
 #define MT_FABS(x) std::fabs(x)
 #define MT_SQRT(x) std::sqrt(x)
+#define MT_INFINITY HUGE_VALF /* float infinity, converted to either precision */
 /* A hint to fetch what a loop reads a few items ahead (the host's caches; kernels hide latency
  * by running many items at once). */
 #define MT_PREFETCH(p) __builtin_prefetch(p)

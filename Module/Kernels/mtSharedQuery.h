@@ -781,7 +781,7 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
   }
   if (path)
   {
-    mtRayPathBeginRay(path);
+    mtRayPathBeginRay(tree, path);
   }
   mtWatertightRay w;
   mtWatertightSetup(org, dir, &w);

@@ -331,14 +331,20 @@ typedef struct mtRayPathNode
 {
   mtNodeRef Node;
   mt_i32 Found; /* MT_FOUND_LEAF or MT_FOUND_EMPTY */
+  mtBounds Box; /* the node's closed box */
+  /* Box with its faces on the domain's boundary moved to infinity: a point of the closed domain
+   * lies in the node exactly when it lies in this box, the face the ray goes away from
+   * included and the one it goes to excluded (see mtRayPathNodeHolds). */
+  mtBounds Holds;
 } mtRayPathNode;
 
 typedef struct mtRayPath
 {
   mtRayPathNode Nodes[2][MT_RAY_PATH];
   mt_i32 Count[2];
-  mt_i32 Previous; /* which Nodes row holds the previous ray's path; the other is the current */
-  mt_i32 Cursor;   /* where in the previous path the next step looks first */
+  mt_i32 Previous;   /* which Nodes row holds the previous ray's path; the other is the current */
+  mt_i32 Cursor;     /* where in the previous path the next step looks first */
+  mt_real Extent[3]; /* the domain's far corner (local coordinates) */
 } mtRayPath;
 
 MT_FN void mtRayPathReset(mtRayPath* path)
@@ -350,11 +356,32 @@ MT_FN void mtRayPathReset(mtRayPath* path)
 }
 
 /* A new ray: the path recorded so far becomes the previous one. */
-MT_FN void mtRayPathBeginRay(mtRayPath* path)
+MT_FN void mtRayPathBeginRay(const mtTreeView* tree, mtRayPath* path)
 {
   path->Previous = 1 - path->Previous;
   path->Count[1 - path->Previous] = 0;
   path->Cursor = 0;
+  MT_GLOBAL const mtTreeLevel* root = tree->Levels;
+  for (int a = 0; a < 3; ++a)
+  {
+    path->Extent[a] = (mt_real)root->Grid.Dims[a] * root->Grid.CellSize[a];
+  }
+}
+
+/* Whether node `record` holds local point p (in the closed domain) for a ray with direction
+ * dir: what mtLevelCellIndexToward at the node's level would say, without its arithmetic. The
+ * cell index of p is floor(p / CellSize) exactly, so p lies in cell i when i CellSize <= p <
+ * (i + 1) CellSize; on a face, the cell the ray goes to (below it when dir < 0); on the domain's
+ * boundary, the cell inside (there Holds is unbounded). */
+MT_FN int mtRayPathNodeHolds(const mtRayPathNode* record, const mt_real p[3], const mt_real dir[3])
+{
+  int holds = 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    const mt_real lo = record->Holds.Min[a], hi = record->Holds.Max[a];
+    holds &= dir[a] < (mt_real)0 ? (lo < p[a]) & (p[a] <= hi) : (lo <= p[a]) & (p[a] < hi);
+  }
+  return holds;
 }
 
 /* mtTreeFindLeafNear, looking first at the next two nodes of the previous ray's path (path may
@@ -374,14 +401,10 @@ MT_FN int mtTreeFindLeafOnPath(const mtTreeView* tree, mtRayPath* path, const mt
     for (int k = path->Cursor; k < last && found == MT_FOUND_NONE; ++k)
     {
       const mtRayPathNode* candidate = &path->Nodes[previous][k];
-      mtLevel grid = tree->Levels[candidate->Node.Level].Grid;
-      mt_i32 ijk[3];
-      if (mtLevelCellIndexToward(&grid, p, dir, ijk) == MT_OK &&
-        ijk[0] == candidate->Node.Index[0] && ijk[1] == candidate->Node.Index[1] &&
-        ijk[2] == candidate->Node.Index[2])
+      if (mtRayPathNodeHolds(candidate, p, dir))
       {
         *node = candidate->Node;
-        mtLevelNodeBounds(&grid, ijk, box);
+        *box = candidate->Box;
         found = candidate->Found;
         path->Cursor = k + 1;
       }
@@ -397,6 +420,12 @@ MT_FN int mtTreeFindLeafOnPath(const mtTreeView* tree, mtRayPath* path, const mt
     mtRayPathNode* record = &path->Nodes[current][path->Count[current]++];
     record->Node = *node;
     record->Found = found;
+    record->Box = *box;
+    for (int a = 0; a < 3; ++a)
+    {
+      record->Holds.Min[a] = box->Min[a] > (mt_real)0 ? box->Min[a] : -MT_INFINITY;
+      record->Holds.Max[a] = box->Max[a] < path->Extent[a] ? box->Max[a] : MT_INFINITY;
+    }
   }
   return found;
 }
@@ -624,7 +653,7 @@ MT_FN int mtRayTraversalNextOnPath(const mtTreeView* tree, mtRayTraversal* ray, 
         leaves |= ray->Dir[a] > (mt_real)0 ? face[a] >= ray->Extent[a] : face[a] <= (mt_real)0;
       }
     }
-    ray->Next[a] = MT_MIN(MT_MAX(x, (mt_real)0), ray->Extent[a]);
+    ray->Next[a] = x; /* in the domain: node boxes lie in it */
   }
   ray->T = exit;
   if (leaves || exit >= ray->TEnd)

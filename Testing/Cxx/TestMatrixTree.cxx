@@ -822,7 +822,8 @@ INSTANTIATE_TEST_SUITE_P(
 // The float traversal of a camera's rays in order, each step looking first on the previous ray's
 // path (mtRayPath, as the host's batches do): the same nodes, boxes and parameter ranges, bit for
 // bit, as the traversal without a path; fewer lookups. Random rays are interleaved so that many
-// paths do not continue their predecessor's.
+// paths do not continue their predecessor's; some lie in a plane of nodes or in a face of the
+// domain.
 TEST_P(MatrixTreeScenes, RaysOnThePreviousRaysPathStepThroughTheSameNodes)
 {
   const mtMatrixTree tree =
@@ -853,6 +854,14 @@ TEST_P(MatrixTreeScenes, RaysOnThePreviousRaysPathStepThroughTheSameNodes)
     {
       dir[r % 3] = 0.0f; // axis-parallel to a plane of nodes
     }
+    const int row = r / side;
+    if (row % 8 == 7)
+    {
+      // Rows of rays in a face of the domain, where a node's far face is the domain's (closed)
+      const int a = (row / 8) % 3;
+      org[a] = (row / 8) % 2 ? 0.0f : static_cast<float>(tree.Extent[a]);
+      dir[a] = 0.0f;
+    }
     float inv[3];
     for (int a = 0; a < 3; ++a)
     {
@@ -866,7 +875,7 @@ TEST_P(MatrixTreeScenes, RaysOnThePreviousRaysPathStepThroughTheSameNodes)
     {
       continue;
     }
-    mt::f32::mtRayPathBeginRay(&path);
+    mt::f32::mtRayPathBeginRay(&view, &path);
     for (;;)
     {
       mt::f32::mtNodeRef nodeA, nodeB;
