@@ -482,7 +482,8 @@ namespace
 {
 
 // Reads N x 3 tuples of any real array into global coordinates.
-bool ReadTuples(vtkDataArray* array, const char* what, vtkObject* self, std::vector<double>& out)
+bool ReadTuples(vtkDataArray* array, const char* what, vtkObject* self,
+  std::vector<double>& storage, const double*& values, vtkDataArray* output = nullptr)
 {
   if (!array || array->GetNumberOfComponents() != 3)
   {
@@ -491,15 +492,24 @@ bool ReadTuples(vtkDataArray* array, const char* what, vtkObject* self, std::vec
     return false;
   }
   const vtkIdType n = array->GetNumberOfTuples();
-  out.resize(3 * static_cast<std::size_t>(n));
+  // A double array is read where it lies (most are: vtkPoints of double, numpy's float64),
+  // unless it is also the output, which is resized before it is read.
+  vtkDoubleArray* doubles = vtkDoubleArray::FastDownCast(array);
+  if (doubles && array != output)
+  {
+    values = doubles->GetPointer(0);
+    return true;
+  }
+  storage.resize(3 * static_cast<std::size_t>(n));
   vtkSMPTools::For(0, n,
     [&](vtkIdType b, vtkIdType e)
     {
       for (vtkIdType i = b; i < e; ++i)
       {
-        array->GetTuple(i, &out[3 * i]);
+        array->GetTuple(i, &storage[3 * i]);
       }
     });
+  values = storage.data();
   return true;
 }
 
@@ -755,8 +765,9 @@ void mt::locator::FindCellsForPoints(vtkObject* self, vtkMatrixTreeLocatorIntern
   vtkDataSet* data, const mtBatchSettings& settings, vtkDataArray* points, vtkIdTypeArray* cellIds,
   vtkDoubleArray* pcoords, BatchCounts& counts)
 {
-  std::vector<double> x;
-  if (!ReadTuples(points, "FindCellsForPoints: the points", self, x))
+  std::vector<double> xStorage;
+  const double* x = nullptr;
+  if (!ReadTuples(points, "FindCellsForPoints: the points", self, xStorage, x))
   {
     cellIds->SetNumberOfTuples(0);
     return;
@@ -824,7 +835,8 @@ void mt::locator::FindCellsForPoints(vtkObject* self, vtkMatrixTreeLocatorIntern
   }
   // The points in that order, global and local (in double; the float ones are rounded from
   // them).
-  std::vector<double> sorted(x.size()), local(x.size());
+  std::vector<double> sorted(3 * static_cast<std::size_t>(n)),
+    local(3 * static_cast<std::size_t>(n));
   vtkSMPTools::For(0, n,
     [&](vtkIdType b, vtkIdType e)
     {
@@ -895,9 +907,10 @@ void mt::locator::IntersectRays(vtkObject* self, vtkMatrixTreeLocatorInternals& 
   bool anyHit, vtkIdTypeArray* cellIds, vtkDoubleArray* t, BatchCounts& counts)
 {
   const std::string name = anyHit ? "IntersectRaysAny" : "IntersectRays";
-  std::vector<double> o, d;
-  if (!ReadTuples(origins, (name + ": the origins").c_str(), self, o) ||
-    !ReadTuples(directions, (name + ": the directions").c_str(), self, d))
+  std::vector<double> oStorage, dStorage;
+  const double *o = nullptr, *d = nullptr;
+  if (!ReadTuples(origins, (name + ": the origins").c_str(), self, oStorage, o, t) ||
+    !ReadTuples(directions, (name + ": the directions").c_str(), self, dStorage, d, t))
   {
     cellIds->SetNumberOfTuples(0);
     t->SetNumberOfTuples(0);
@@ -917,8 +930,11 @@ void mt::locator::IntersectRays(vtkObject* self, vtkMatrixTreeLocatorInternals& 
   cellIds->SetNumberOfTuples(n);
   t->SetNumberOfComponents(1);
   t->SetNumberOfTuples(n);
-  cellIds->Fill(-1);
-  t->Fill(tMax);
+  if (!settings.Built || in.N != 3)
+  {
+    cellIds->Fill(-1);
+    t->Fill(tMax);
+  }
   if (!settings.Built)
   {
     return;
@@ -931,35 +947,54 @@ void mt::locator::IntersectRays(vtkObject* self, vtkMatrixTreeLocatorInternals& 
             "IntersectWithLine).");
     return;
   }
-  // Rays in local coordinates with their reciprocal directions, from where they enter the
-  // domain (EnterDomain).
-  std::vector<double> rays(RayValues * static_cast<std::size_t>(n));
-  std::vector<double> offset(n, 0.0);
-  vtkSMPTools::For(0, n,
-    [&](vtkIdType b, vtkIdType e)
-    {
-      for (vtkIdType i = b; i < e; ++i)
-      {
-        double* r = &rays[RayValues * i];
-        in.ToLocal(&o[3 * i], r);
-        for (int a = 0; a < 3; ++a)
-        {
-          r[3 + a] = d[3 * i + a];
-          r[6 + a] = d[3 * i + a] != 0.0 ? 1.0 / d[3 * i + a] : 0.0;
-        }
-        EnterDomain(&o[3 * i], in.Tree, tMax, r, offset[i]);
-      }
-    });
-  std::vector<mt_i32> result(n, -1);
-  std::vector<double> hitT(n, tMax);
   vtkMatrixTreeLocatorInternals::Device* device = settings.UseOpenCL ? in.PrepareDevice() : nullptr;
   const LadderPlan plan = MakePlan(in, settings, device);
-  RayQuery q(in, rays.data(), offset.data(), anyHit ? MT_RAY_ANY_HIT : 0, result.data(),
-    hitT.data(), device);
-  RunLadder(q, n, plan, counts);
-  for (vtkIdType i = 0; i < n; ++i)
+  vtkIdType* cellOut = cellIds->GetPointer(0);
+  double* tOut = t->GetPointer(0);
+  // In chunks whose scratch (about 100 bytes a ray) is reused from chunk to chunk: a fresh 100 MB
+  // for a million rays cost more in page faults than their setup. The device takes its own
+  // chunks (ChunkSize) at once.
+  const vtkIdType chunk = std::max<vtkIdType>(
+    1, std::min<vtkIdType>(n, plan.OnDevice ? plan.ChunkSize : vtkIdType(1) << 16));
+  std::vector<double> rays(RayValues * static_cast<std::size_t>(chunk));
+  std::vector<double> offset(chunk), hitT(chunk);
+  std::vector<mt_i32> result(chunk);
+  for (vtkIdType begin = 0; begin < n; begin += chunk)
   {
-    cellIds->SetValue(i, result[i] >= 0 ? in.PrimitiveCell[result[i]] : -1);
-    t->SetValue(i, result[i] >= 0 ? hitT[i] : tMax);
+    const vtkIdType count = std::min(chunk, n - begin);
+    // Rays in local coordinates with their reciprocal directions, from where they enter the
+    // domain (EnterDomain).
+    vtkSMPTools::For(0, count,
+      [&](vtkIdType b, vtkIdType e)
+      {
+        for (vtkIdType k = b; k < e; ++k)
+        {
+          const vtkIdType i = begin + k;
+          double* r = &rays[RayValues * k];
+          in.ToLocal(&o[3 * i], r);
+          for (int a = 0; a < 3; ++a)
+          {
+            r[3 + a] = d[3 * i + a];
+            r[6 + a] = d[3 * i + a] != 0.0 ? 1.0 / d[3 * i + a] : 0.0;
+          }
+          EnterDomain(&o[3 * i], in.Tree, tMax, r, offset[k]);
+          result[k] = -1;
+          hitT[k] = tMax;
+        }
+      });
+    RayQuery q(in, rays.data(), offset.data(), anyHit ? MT_RAY_ANY_HIT : 0, result.data(),
+      hitT.data(), device);
+    RunLadder(q, count, plan, counts);
+    vtkSMPTools::For(0, count,
+      [&](vtkIdType b, vtkIdType e)
+      {
+        for (vtkIdType k = b; k < e; ++k)
+        {
+          cellOut[begin + k] = result[k] >= 0 ? in.PrimitiveCell[result[k]] : -1;
+          tOut[begin + k] = result[k] >= 0 ? hitT[k] : tMax;
+        }
+      });
   }
+  cellIds->Modified();
+  t->Modified();
 }

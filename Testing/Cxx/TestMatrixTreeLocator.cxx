@@ -22,6 +22,7 @@
 #include "vtkCylinderSource.h"
 #include "vtkDataSetTriangleFilter.h"
 #include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
 #include "vtkGenericCell.h"
 #include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
@@ -498,6 +499,92 @@ TEST(MatrixTreeLocator, RaysFromTheOuterSphereAllHitTheInnerOne)
     }
     EXPECT_EQ(n, batchHits);
   }
+}
+
+// A batch of more rays than the host traces at once (2^16, in chunks that reuse their scratch)
+// gets, ray for ray, the answers of small batches of the same rays; a float array of rays (read
+// through a copy, not where it lies) gets them too, and so does a direction array that is also
+// the output t (read before it is resized).
+TEST(MatrixTreeLocator, ABatchLargerThanAChunkAnswersAsSmallBatchesDo)
+{
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetThetaResolution(60);
+  sphere->SetPhiResolution(60);
+  sphere->SetRadius(1.0);
+  sphere->Update();
+  vtkNew<vtkMatrixTreeLocator> locator;
+  locator->SetDataSet(sphere->GetOutput());
+  locator->SetBackend(vtkMatrixTreeLocator::HOST);
+  locator->BuildLocator();
+  const vtkIdType n = 3 * 65536 / 2 + 17;
+  vtkNew<vtkDoubleArray> origins, directions;
+  vtkNew<vtkFloatArray> originsFloat, directionsFloat;
+  for (vtkDataArray* array :
+    std::initializer_list<vtkDataArray*>{ origins, directions, originsFloat, directionsFloat })
+  {
+    array->SetNumberOfComponents(3);
+    array->SetNumberOfTuples(n);
+  }
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    // dyadic coordinates: the float arrays hold the same rays exactly
+    const double o[3] = { std::ldexp(std::round(unit(rng) * 1024), -10),
+      std::ldexp(std::round(unit(rng) * 1024), -10), 2.5 };
+    const double d[3] = { std::ldexp(std::round(unit(rng) * 1024), -12),
+      std::ldexp(std::round(unit(rng) * 1024), -12), -1.0 };
+    origins->SetTuple(i, o);
+    directions->SetTuple(i, d);
+    originsFloat->SetTuple(i, o);
+    directionsFloat->SetTuple(i, d);
+  }
+  vtkNew<vtkIdTypeArray> ids, idsFloat;
+  vtkNew<vtkDoubleArray> t, tFloat;
+  locator->IntersectRays(origins, directions, 10.0, ids, t);
+  locator->IntersectRays(originsFloat, directionsFloat, 10.0, idsFloat, tFloat);
+  ASSERT_EQ(n, ids->GetNumberOfTuples());
+  ASSERT_EQ(n, t->GetNumberOfTuples());
+  vtkIdType hits = 0, differ = 0;
+  const vtkIdType small = 1000;
+  for (vtkIdType begin = 0; begin < n; begin += small)
+  {
+    const vtkIdType count = std::min(small, n - begin);
+    vtkNew<vtkDoubleArray> o, d;
+    o->SetNumberOfComponents(3);
+    d->SetNumberOfComponents(3);
+    for (vtkIdType i = begin; i < begin + count; ++i)
+    {
+      o->InsertNextTuple(origins->GetTuple(i));
+      d->InsertNextTuple(directions->GetTuple(i));
+    }
+    vtkNew<vtkIdTypeArray> someIds;
+    vtkNew<vtkDoubleArray> someT;
+    locator->IntersectRays(o, d, 10.0, someIds, someT);
+    for (vtkIdType k = 0; k < count; ++k)
+    {
+      hits += someIds->GetValue(k) >= 0;
+      differ += someIds->GetValue(k) != ids->GetValue(begin + k) ||
+        someT->GetValue(k) != t->GetValue(begin + k) ||
+        someIds->GetValue(k) != idsFloat->GetValue(begin + k) ||
+        someT->GetValue(k) != tFloat->GetValue(begin + k);
+    }
+  }
+  EXPECT_EQ(0, differ);
+  EXPECT_GT(hits, n / 2); // most rays aim at the unit sphere
+  // The directions array is also the output t.
+  vtkNew<vtkIdTypeArray> aliasIds;
+  vtkNew<vtkDoubleArray> alias;
+  alias->DeepCopy(directions);
+  locator->IntersectRays(origins, alias, 10.0, aliasIds, alias);
+  ASSERT_EQ(n, alias->GetNumberOfTuples());
+  ASSERT_EQ(1, alias->GetNumberOfComponents());
+  differ = 0;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    differ += aliasIds->GetValue(i) != ids->GetValue(i) || alias->GetValue(i) != t->GetValue(i);
+  }
+  EXPECT_EQ(0, differ);
 }
 
 // VTK's TestStaticCellLocator: closest points on a capped cylinder, against vtkCellLocator.
