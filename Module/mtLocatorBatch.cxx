@@ -618,13 +618,18 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
   // Per leaf, in one pass over its triangles' float vertices (half the bytes of the double ones
   // to gather, each gathered once):
   // - Its items in an order of their own, so that a group's triangles lie close together and its
-  //   box is tight: split in two at a group boundary by their boxes' centres along the axis
-  //   where these spread most, and each part again, down to single groups (a small kd-tree in
-  //   the leaf). The leaf's own order, by id, serves point queries' ties; a ray's answer does
-  //   not depend on the order it tests triangles in.
+  //   box is tight: each block of a largest group (in the leaf's order) split in two at a group
+  //   boundary by their boxes' centres along the axis where these spread most, and each part
+  //   again, down to single groups (a small kd-tree). The leaf's own order, by id, serves point
+  //   queries' ties; a ray's answer does not depend on the order it tests triangles in.
   // - The first level's boxes, one float step outward: a float vertex lies within half a step
   //   of the exact one, so the box contains the exact vertices. Each next level: the union of
   //   MT_RAY_GROUP boxes below.
+  mt_i32 largest = 1; // the largest group's items
+  for (int level = 0; level < MT_RAY_GROUP_LEVELS; ++level)
+  {
+    largest *= MT_RAY_GROUP;
+  }
   vtkSMPTools::For(0, leaves,
     [&](vtkIdType first, vtkIdType last)
     {
@@ -662,6 +667,17 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
           ranges.pop_back();
           if (hi - lo <= MT_RAY_GROUP)
           {
+            continue;
+          }
+          if (hi - lo > largest)
+          {
+            // Above the largest group the mesh's own order stands: it keeps a needle's
+            // triangles together, where the split by centres cut needles across (tests per
+            // ray on the needles' octree, leaves of thousands: 10.6 kept, 16.0 split).
+            for (mt_i32 k = lo; k < hi; k += largest)
+            {
+              ranges.push_back({ k, std::min(k + largest, hi) });
+            }
             continue;
           }
           // The largest group size below the range's, and a split at a multiple of it.
