@@ -323,10 +323,43 @@ struct RayQuery
       mt::f32::mtRayCastUncertain(
         this->In.LocalFloat.data(), rf, &hit, flags, static_cast<float>(mt::RayEdgeMargin)))
     {
+      // Uncertain for its near misses alone: the certified double test of the few triangles
+      // kept decides most such rays (on the needles, a third of all rays) without tracing them
+      // again; a hit too close to its triangle's edge for float is traced again.
+      if (hit.NearMiss &&
+        (hit.Primitive < 0 ||
+          !mt::f32::mtRayHitNeedsDouble(
+            this->In.LocalFloat.data(), rf, &hit, static_cast<float>(mt::RayEdgeMargin))) &&
+        this->ResolveCandidates(i, hit))
+      {
+        return true;
+      }
       this->Result[i] = MT_LOCATE_UNCERTAIN;
       return false;
     }
     return !certify || this->Confirm(i);
+  }
+  // The first hit among a certified float cast's candidates, in double (mtRayResolveCandidates).
+  bool ResolveCandidates(vtkIdType i, const mt::f32::mtRayHit& cast)
+  {
+    const double* r = this->Rays + RayValues * i;
+    double scale = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      scale = std::max(scale, std::abs(r[a]) + this->In.Tree.Extent[a]);
+    }
+    mt::f64::mtRayHit candidates;
+    candidates.CandidateCount = cast.CandidateCount;
+    candidates.CandidateHits = cast.CandidateHits;
+    std::copy(cast.Candidates, cast.Candidates + MT_RAY_CANDIDATES, candidates.Candidates);
+    mt::f64::mtRayHit hit;
+    if (!mt::f64::mtRayResolveCandidates(
+          this->In.Local.data(), r, r + 3, scale, 0.0, r[9], &candidates, &hit))
+    {
+      return false;
+    }
+    this->Answer(i, hit.Primitive, hit.T);
+    return true;
   }
   bool Double(vtkIdType i, bool, HostCounters& counters)
   {

@@ -570,6 +570,10 @@ MT_FN int mtIntersectTriangle(const mtWatertightRay* r, const mt_real a[3], cons
   return mtIntersectTriangleChecked(r, a, b, c, tMin, tMax, t, u, v, 0, 0);
 }
 
+/* How many candidates (mtRayHit) a certified cast keeps: a ray beside a needle's edges meets a
+ * few triangles within the rounding. */
+#define MT_RAY_CANDIDATES 8
+
 /* mtRayHit Definition: the first hit of a ray. */
 typedef struct mtRayHit
 {
@@ -579,7 +583,33 @@ typedef struct mtRayHit
   mt_real T;
   mt_real U, V;   /* barycentric weights of the triangle's second and third points */
   mt_real TError; /* certified casts: a bound on T's rounding */
+  /* Certified casts: the triangles found hit in range or nearly hit, the hit among them; the
+   * first hit in exact arithmetic is one of them (see mtRayResolveCandidates). More than
+   * MT_RAY_CANDIDATES: the list is incomplete. */
+  mt_i32 CandidateCount;
+  mt_i32 CandidateHits; /* bit k: candidate k was found hit */
+  mt_i32 Candidates[MT_RAY_CANDIDATES];
 } mtRayHit;
+
+/* Adds a triangle to a certified cast's candidates, once; `found`: it was found hit. */
+MT_FN void mtRayHitAddCandidate(mtRayHit* hit, mt_i32 primitive, int found)
+{
+  const int known = MT_MIN(hit->CandidateCount, MT_RAY_CANDIDATES);
+  for (int k = 0; k < known; ++k)
+  {
+    if (hit->Candidates[k] == primitive)
+    {
+      hit->CandidateHits |= (found != 0) << k;
+      return;
+    }
+  }
+  if (hit->CandidateCount < MT_RAY_CANDIDATES)
+  {
+    hit->Candidates[hit->CandidateCount] = primitive;
+    hit->CandidateHits |= (found != 0) << hit->CandidateCount;
+  }
+  hit->CandidateCount = MT_MIN(hit->CandidateCount + 1, MT_RAY_CANDIDATES + 1);
+}
 
 /* Whether a first hit found in this precision must be decided again in double: it lies closer
  * to an edge of its triangle (in barycentric terms) than the rounding of the edge functions can
@@ -774,6 +804,8 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
   hit->U = (mt_real)0;
   hit->V = (mt_real)0;
   hit->TError = (mt_real)0;
+  hit->CandidateCount = 0;
+  hit->CandidateHits = 0;
   mtRayTraversal ray;
   if (!mtRayTraversalBegin(tree, org, dir, invDir, tMin, tMax, &ray))
   {
@@ -898,6 +930,10 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
           &w, geometry, lanes, tMin, hit->Primitive >= 0 ? hit->T + hit->TError : tMax, &result);
         for (int l = 0; l < filled; ++l)
         {
+          if (result.NearMiss[l] | result.Hit[l])
+          {
+            mtRayHitAddCandidate(hit, lanes[l], result.Hit[l]);
+          }
           if (result.NearMiss[l])
           {
             hit->NearMiss = 1;
@@ -921,6 +957,55 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
       return; /* no later leaf can hold a closer hit */
     }
   }
+}
+
+/* The first hit of a ray among a certified cast's candidates (hit->Candidates, complete), by
+ * the certified test in this precision: 1 and the answer in *out (a miss: Primitive -1) when
+ * that test is sure of every candidate and of which hit comes first, else 0 (the ray must be
+ * traced again). The cast (in any precision; this ray is the same one, given in this one) says
+ * that every triangle it did not keep is missed, or lies behind a kept one that it found hit,
+ * in exact arithmetic; so if each of those is found hit here too, the first hit in exact
+ * arithmetic is the first of the candidates. A candidate found hit there and missed here
+ * leaves the ray undecided: what lay behind it was not kept. `scale` bounds the magnitude of the
+ * coordinates (see mtWatertightSetInputScale). */
+MT_FN int mtRayResolveCandidates(MT_GLOBAL const mt_real* geometry, const mt_real org[3],
+  const mt_real dir[3], mt_real scale, mt_real tMin, mt_real tMax, const mtRayHit* cast,
+  mtRayHit* out)
+{
+  if (cast->CandidateCount > MT_RAY_CANDIDATES)
+  {
+    return 0;
+  }
+  mtWatertightRay w;
+  mtWatertightSetup(org, dir, &w);
+  mtWatertightSetInputScale(&w, scale);
+  out->Primitive = -1;
+  out->NearMiss = 0;
+  out->T = tMax;
+  out->U = (mt_real)0;
+  out->V = (mt_real)0;
+  out->TError = (mt_real)0;
+  out->CandidateCount = 0;
+  out->CandidateHits = 0;
+  for (int k = 0; k < cast->CandidateCount; ++k)
+  {
+    const mt_i32 primitive = cast->Candidates[k];
+    mt_real v[4][3];
+    mtLoadPrimitive(geometry, 3, primitive, v);
+    mt_real t, u, vv, tError;
+    mt_i32 nearMiss = 0;
+    const int hit =
+      mtIntersectTriangleChecked(&w, v[0], v[1], v[2], tMin, tMax, &t, &u, &vv, &nearMiss, &tError);
+    if (nearMiss || (((cast->CandidateHits >> k) & 1) && !hit))
+    {
+      return 0;
+    }
+    if (hit)
+    {
+      mtRayHitOffer(out, primitive, t, u, vv, tError, 1);
+    }
+  }
+  return !out->NearMiss;
 }
 
 /* mtRayCastOnPath without a path (one ray alone, a kernel's work-item). */

@@ -29,6 +29,7 @@
 #include "vtkImageData.h"
 #include "vtkLinearSubdivisionFilter.h"
 #include "vtkMaskFields.h"
+#include "vtkMath.h"
 #include "vtkMatrixTreeLocator.h"
 #include "vtkMatrixTreeOpenCLContext.h"
 #include "vtkMatrixTreeSurfaceSceneSource.h"
@@ -2002,6 +2003,112 @@ TEST(MatrixTreeLocator, NeedlesSeenFromCloseByGetTheExactFirstHits)
 // range. It was right before only because another near miss in the same leaf sent the ray to
 // double, and the boxes over four triangles skipped that one. An unbounded t is a plane crossing
 // that may lie in range: the near miss sends the ray to double, which finds the exact first hit.
+// Rays aimed beside the long edges of a needle's side triangles (0.0025 wide, 100 long), from a
+// hundredth of the width to either side down to a millionth, against the exact reference.
+// - A hundredth or a three-hundredth: float cannot rule out the triangle beside the one it finds
+//   hit, and the certified cast keeps the few triangles it could not rule out (mtRayHit's
+//   candidates) for the certified double test, which decides nearly all these rays without
+//   tracing them again.
+// - A millionth: too close to the edge for float (mtRayHitNeedsDouble); traced again in double.
+TEST(MatrixTreeLocator, RaysBesideANeedlesEdgesGetTheExactFirstHit)
+{
+  vtkSmartPointer<vtkPolyData> surface =
+    SurfaceScene(vtkMatrixTreeSurfaceSceneSource::NEEDLES, 10000);
+  const mt::test::RayReference reference(surface);
+  double b[6];
+  surface->GetBounds(b);
+  const double center[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+  const double radius = 0.5 * (b[1] - b[0]);
+  const double eye[3] = { center[0] + 3 * radius, center[1] + 2 * radius,
+    center[2] + 2.5 * radius };
+  for (const std::vector<double>& besides :
+    { std::vector<double>{ -1e-2, -3e-3, 3e-3, 1e-2 }, std::vector<double>{ -1e-6, 1e-6 } })
+  {
+    vtkNew<vtkDoubleArray> origins, directions;
+    origins->SetNumberOfComponents(3);
+    directions->SetNumberOfComponents(3);
+    vtkNew<vtkIdList> points;
+    for (vtkIdType cell = 0; cell < surface->GetNumberOfCells(); cell += 11)
+    {
+      surface->GetCellPoints(cell, points);
+      double v[3][3];
+      for (int k = 0; k < 3; ++k)
+      {
+        surface->GetPoint(points->GetId(k), v[k]);
+      }
+      // The longest edge (p, q) and the third vertex r.
+      int longest = 0;
+      double best = 0.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        const double length = vtkMath::Distance2BetweenPoints(v[k], v[(k + 1) % 3]);
+        if (length > best)
+        {
+          best = length;
+          longest = k;
+        }
+      }
+      if (best < 100.0) // a cap's triangle
+      {
+        continue;
+      }
+      const double* p = v[longest];
+      const double* q = v[(longest + 1) % 3];
+      const double* r = v[(longest + 2) % 3];
+      for (double along : { 0.3, 0.5, 0.7 })
+      {
+        for (double beside : besides)
+        {
+          double target[3];
+          for (int a = 0; a < 3; ++a)
+          {
+            const double m = p[a] + along * (q[a] - p[a]);
+            target[a] = m + beside * (r[a] - m);
+          }
+          origins->InsertNextTuple(eye);
+          const double d[3] = { 2.0 * (target[0] - eye[0]), 2.0 * (target[1] - eye[1]),
+            2.0 * (target[2] - eye[2]) };
+          directions->InsertNextTuple(d);
+        }
+      }
+    }
+    const vtkIdType n = origins->GetNumberOfTuples();
+    ASSERT_GT(n, 1000);
+    std::vector<vtkIdType> expected(n);
+    vtkIdType hits = 0;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      double t;
+      expected[i] = reference.FirstHit(origins->GetTuple3(i), directions->GetTuple3(i), 1.0, t);
+      hits += expected[i] >= 0;
+    }
+    EXPECT_EQ(n, hits); // every ray meets the needle (its near side, or the aimed edge)
+    const bool nearEdge = besides[0] == -1e-6;
+    ForEachKindAndBackend(surface,
+      [&](vtkMatrixTreeLocator* locator, int kind, int backend)
+      {
+        vtkNew<vtkIdTypeArray> ids;
+        vtkNew<vtkDoubleArray> t;
+        locator->IntersectRays(origins, directions, 1.0, ids, t);
+        vtkIdType wrong = 0;
+        for (vtkIdType i = 0; i < n; ++i)
+        {
+          wrong += ids->GetValue(i) != expected[i];
+        }
+        EXPECT_EQ(0, wrong) << "tree " << kind << " backend " << backend;
+        if (!nearEdge && backend == vtkMatrixTreeLocator::HOST)
+        {
+          // Traced again in double without the candidates: nearly all (as the kernels, which
+          // keep none, still are).
+          EXPECT_LT(locator->GetLastRedoneInDouble(), n / 10) << "tree " << kind;
+        }
+        std::cout << "[ needle edges ] " << (nearEdge ? "1e-6" : "1e-2 and 3e-3") << " tree "
+                  << kind << " backend " << backend << ": " << wrong << " of " << n << " wrong, "
+                  << locator->GetLastRedoneInDouble() << " redone in double\n";
+      });
+  }
+}
+
 TEST(MatrixTreeLocator, AShadowRayFromANeedleFindsTheNeedleBesideIt)
 {
   vtkSmartPointer<vtkPolyData> surface =
