@@ -591,6 +591,19 @@ typedef struct mtRayHit
   mt_i32 Candidates[MT_RAY_CANDIDATES];
 } mtRayHit;
 
+/* No hit yet, in [., tMax]. */
+MT_FN void mtRayHitReset(mtRayHit* hit, mt_real tMax)
+{
+  hit->Primitive = -1;
+  hit->NearMiss = 0;
+  hit->T = tMax;
+  hit->U = (mt_real)0;
+  hit->V = (mt_real)0;
+  hit->TError = (mt_real)0;
+  hit->CandidateCount = 0;
+  hit->CandidateHits = 0;
+}
+
 /* Adds a triangle to a certified cast's candidates, once; `found`: it was found hit. */
 MT_FN void mtRayHitAddCandidate(mtRayHit* hit, mt_i32 primitive, int found)
 {
@@ -798,14 +811,7 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
 {
   const int trackNearMisses = flags & MT_RAY_NEAR_MISSES;
   const int anyHit = flags & MT_RAY_ANY_HIT;
-  hit->Primitive = -1;
-  hit->NearMiss = 0;
-  hit->T = tMax;
-  hit->U = (mt_real)0;
-  hit->V = (mt_real)0;
-  hit->TError = (mt_real)0;
-  hit->CandidateCount = 0;
-  hit->CandidateHits = 0;
+  mtRayHitReset(hit, tMax);
   mtRayTraversal ray;
   if (!mtRayTraversalBegin(tree, org, dir, invDir, tMin, tMax, &ray))
   {
@@ -979,14 +985,7 @@ MT_FN int mtRayResolveCandidates(MT_GLOBAL const mt_real* geometry, const mt_rea
   mtWatertightRay w;
   mtWatertightSetup(org, dir, &w);
   mtWatertightSetInputScale(&w, scale);
-  out->Primitive = -1;
-  out->NearMiss = 0;
-  out->T = tMax;
-  out->U = (mt_real)0;
-  out->V = (mt_real)0;
-  out->TError = (mt_real)0;
-  out->CandidateCount = 0;
-  out->CandidateHits = 0;
+  mtRayHitReset(out, tMax);
   for (int k = 0; k < cast->CandidateCount; ++k)
   {
     const mt_i32 primitive = cast->Candidates[k];

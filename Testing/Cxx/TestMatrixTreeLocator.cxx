@@ -1923,6 +1923,33 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
   }
 }
 
+// The needles scene (1e4 triangles), its exact ray reference, and an eye close by (as the
+// benchmarks' pinhole camera sees it).
+struct NeedlesCloseBy
+{
+  vtkSmartPointer<vtkPolyData> Surface =
+    SurfaceScene(vtkMatrixTreeSurfaceSceneSource::NEEDLES, 10000);
+  const mt::test::RayReference Reference{ Surface };
+  double Center[3];
+  double Radius;
+  double Eye[3];
+  NeedlesCloseBy()
+  {
+    double b[6];
+    this->Surface->GetBounds(b);
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Center[a] = 0.5 * (b[2 * a] + b[2 * a + 1]);
+    }
+    this->Radius = 0.5 * (b[1] - b[0]);
+    const double offset[3] = { 3.0, 2.0, 2.5 };
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Eye[a] = this->Center[a] + offset[a] * this->Radius;
+    }
+  }
+};
+
 // A camera close to the needles (as the benchmarks' pinhole camera sees them: 1024^2 rays, this
 // window of them): the side triangles are 100 long and 0.0025 wide, so in float their hits' t
 // carry errors of a few percent and the near side's hit can come out behind the far side's. The
@@ -1930,15 +1957,12 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
 // ADAPTIVE gives the exact reference's first hits, while plain FLOAT32 gets some wrong.
 TEST(MatrixTreeLocator, NeedlesSeenFromCloseByGetTheExactFirstHits)
 {
-  vtkSmartPointer<vtkPolyData> surface =
-    SurfaceScene(vtkMatrixTreeSurfaceSceneSource::NEEDLES, 10000);
-  const mt::test::RayReference reference(surface);
-  double b[6];
-  surface->GetBounds(b);
-  const double center[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-  const double radius = 0.5 * (b[1] - b[0]);
-  const double eye[3] = { center[0] + 3 * radius, center[1] + 2 * radius,
-    center[2] + 2.5 * radius };
+  const NeedlesCloseBy scene;
+  vtkPolyData* surface = scene.Surface;
+  const mt::test::RayReference& reference = scene.Reference;
+  const double* center = scene.Center;
+  const double radius = scene.Radius;
+  const double* eye = scene.Eye;
   vtkNew<vtkDoubleArray> origins, directions;
   origins->SetNumberOfComponents(3);
   directions->SetNumberOfComponents(3);
@@ -2012,15 +2036,9 @@ TEST(MatrixTreeLocator, NeedlesSeenFromCloseByGetTheExactFirstHits)
 // - A millionth: too close to the edge for float (mtRayHitNeedsDouble); traced again in double.
 TEST(MatrixTreeLocator, RaysBesideANeedlesEdgesGetTheExactFirstHit)
 {
-  vtkSmartPointer<vtkPolyData> surface =
-    SurfaceScene(vtkMatrixTreeSurfaceSceneSource::NEEDLES, 10000);
-  const mt::test::RayReference reference(surface);
-  double b[6];
-  surface->GetBounds(b);
-  const double center[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-  const double radius = 0.5 * (b[1] - b[0]);
-  const double eye[3] = { center[0] + 3 * radius, center[1] + 2 * radius,
-    center[2] + 2.5 * radius };
+  const NeedlesCloseBy scene;
+  vtkPolyData* surface = scene.Surface;
+  const double* eye = scene.Eye;
   for (const std::vector<double>& besides :
     { std::vector<double>{ -1e-2, -3e-3, 3e-3, 1e-2 }, std::vector<double>{ -1e-6, 1e-6 } })
   {
@@ -2079,7 +2097,8 @@ TEST(MatrixTreeLocator, RaysBesideANeedlesEdgesGetTheExactFirstHit)
     for (vtkIdType i = 0; i < n; ++i)
     {
       double t;
-      expected[i] = reference.FirstHit(origins->GetTuple3(i), directions->GetTuple3(i), 1.0, t);
+      expected[i] =
+        scene.Reference.FirstHit(origins->GetTuple3(i), directions->GetTuple3(i), 1.0, t);
       hits += expected[i] >= 0;
     }
     EXPECT_EQ(n, hits); // every ray meets the needle (its near side, or the aimed edge)
