@@ -766,26 +766,46 @@ MT_FN int mtRayMeetsBox(const mt_real org[3], const mt_real dir[3], const mt_rea
   return t0 <= t1 * ((mt_real)1 + (mt_real)16 * epsilon);
 }
 
-/* How many of a leaf's `items` from `offset` on (offset: from the leaf's first) the ray may
- * skip: those of the largest group that begins there and whose box the ray misses
- * (mtRayMeetsBox), or 0. A level whose group would hold the whole leaf, as the level below does,
- * is not tested. */
-MT_FN mt_i32 mtRayGroupsSkip(const mtRayGroups* groups, mt_i32 leaf, mt_i32 offset, mt_i32 items,
-  const mt_real org[3], const mt_real dir[3], const mt_real invDir[3], mt_real pad, mt_real tMin,
-  mt_real tMax)
+/* mtRayLeafGroups Definition: one leaf's group boxes, per level from the leaf's first group
+ * there, and the highest level with groups in it (made once per leaf a ray enters). Above the
+ * first level a leaf has groups only where it holds more than a group of the level below (as
+ * the level's group would otherwise hold the whole leaf, as the level below does). */
+typedef struct mtRayLeafGroups
 {
-  for (int level = MT_RAY_GROUP_LEVELS - 1; level >= 0; --level)
+  MT_GLOBAL const float* Boxes[MT_RAY_GROUP_LEVELS];
+  mt_i32 Top;
+} mtRayLeafGroups;
+
+MT_FN void mtRayLeafGroupsInit(
+  const mtRayGroups* groups, mt_i32 leaf, mt_i32 items, mtRayLeafGroups* out)
+{
+  out->Top = 0;
+  for (int level = 0; level < MT_RAY_GROUP_LEVELS; ++level)
+  {
+    if (level == 0 || items > (1 << (MT_RAY_GROUP_BITS * level)))
+    {
+      out->Boxes[level] = groups->Boxes[level] + 6 * groups->Start[level][leaf];
+      out->Top = level;
+    }
+  }
+}
+
+/* How many of a leaf's items from `offset` on (offset: from the leaf's first, a multiple of
+ * MT_RAY_GROUP) the ray may skip: those of the largest group that begins there and whose box the
+ * ray misses (mtRayMeetsBox), or 0. */
+MT_FN mt_i32 mtRayGroupsSkip(const mtRayLeafGroups* leaf, mt_i32 offset, const mt_real org[3],
+  const mt_real dir[3], const mt_real invDir[3], mt_real pad, mt_real tMin, mt_real tMax)
+{
+  for (int level = leaf->Top; level >= 0; --level)
   {
     /* shifts, not divisions: the group sizes are powers of two */
     const int bits = MT_RAY_GROUP_BITS * (level + 1);
-    if ((level > 0 && items <= (1 << (bits - MT_RAY_GROUP_BITS))) ||
-      (offset & ((1 << bits) - 1)) != 0)
+    if ((offset & ((1 << bits) - 1)) != 0)
     {
       continue;
     }
-    if (!mtRayMeetsBox(org, dir, invDir,
-          groups->Boxes[level] + 6 * (groups->Start[level][leaf] + (offset >> bits)), pad, tMin,
-          tMax))
+    if (!mtRayMeetsBox(
+          org, dir, invDir, leaf->Boxes[level] + 6 * (offset >> bits), pad, tMin, tMax))
     {
       return 1 << bits;
     }
@@ -861,14 +881,19 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
     }
     const mt_i32 begin = tree->LeafStart[node.Entry];
     const mt_i32 end = tree->LeafStart[node.Entry + 1];
+    mtRayLeafGroups leafGroups;
+    if (testGroups)
+    {
+      mtRayLeafGroupsInit(groups, node.Entry, end - begin, &leafGroups);
+    }
     if (!trackNearMisses)
     {
       /* Each triangle at once: most uncertified tests end at the edge functions. */
       for (mt_i32 k = begin; k < end; ++k)
       {
-        const mt_i32 skip = testGroups ? mtRayGroupsSkip(groups, node.Entry, k - begin, end - begin,
-                                           org, dir, invDir, pad, tMin, hit->T)
-                                       : 0;
+        const mt_i32 skip = testGroups && ((k - begin) & (MT_RAY_GROUP - 1)) == 0
+          ? mtRayGroupsSkip(&leafGroups, k - begin, org, dir, invDir, pad, tMin, hit->T)
+          : 0;
         if (skip)
         {
           k = MT_MIN(k + skip, end) - 1; /* the ray misses their box */
@@ -900,9 +925,9 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
       {
         if (k < end)
         {
-          const mt_i32 skip = testGroups
-            ? mtRayGroupsSkip(groups, node.Entry, k - begin, end - begin, org, dir, invDir, pad,
-                tMin, hit->Primitive >= 0 ? hit->T + hit->TError : tMax)
+          const mt_i32 skip = testGroups && ((k - begin) & (MT_RAY_GROUP - 1)) == 0
+            ? mtRayGroupsSkip(&leafGroups, k - begin, org, dir, invDir, pad, tMin,
+                hit->Primitive >= 0 ? hit->T + hit->TError : tMax)
             : 0;
           if (skip)
           {
