@@ -438,7 +438,11 @@ MT_FN int mtWatertightLane(const mtWatertightRay* r, mt_real Ax, mt_real Ay, mt_
    * clear miss). */
   const int nearEdges = mixed & (inRange | !bounded | nearRange) &
     ((nearPositive & ((sign > zero) | !bounded)) | (nearNegative & ((sign < zero) | !bounded)));
-  *nearMiss = ((certified != 0) & nearEdges) | (planeChecked & (!bounded | nearRange));
+  /* Edge functions that all came out 0 (det 0, not mixed) say nothing either: rounding can
+   * cancel a nearly coplanar ray's small ones (a vertex rounded into the ray's plane), and the
+   * exact ones may hit. */
+  const int flat = !mixed & (det == zero);
+  *nearMiss = ((certified != 0) & (nearEdges | flat)) | (planeChecked & (!bounded | nearRange));
   *tError = planeChecked ? (bounded ? error : tMax - tMin) : zero;
   *tNumerator = T;
   *uNumerator = V;

@@ -2128,6 +2128,51 @@ TEST(MatrixTreeLocator, RaysBesideANeedlesEdgesGetTheExactFirstHit)
   }
 }
 
+// A ray nearly in the plane of a triangle whose third vertex lies 1e-9 above the other two's
+// plane y = 1: in local float coordinates (the domain is 1 high) the vertex and the ray's origin
+// round into that plane, every edge function comes out 0, and the certified float test had
+// taken that for a clear miss. The ray crosses the triangle's interior (decided in rationals in
+// the test); ADAPTIVE must find it on every tree kind and backend, first hit and any hit.
+TEST(MatrixTreeLocator, ARayThatFloatRoundsIntoATrianglesPlaneStillHitsIt)
+{
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  const double v[6][3] = { { 0, 1, 0 }, { 1, 1, 0 }, { 0, 1 + 1e-9, 1 }, // the triangle
+    { 5, 0, 0 }, { 6, 0, 0 }, { 5, 0.5, 1 } }; // another, which makes the domain 1 high
+  for (const auto& p : v)
+  {
+    points->InsertNextPoint(p);
+  }
+  vtkNew<vtkCellArray> cells;
+  const vtkIdType ids[2][3] = { { 0, 1, 2 }, { 3, 4, 5 } };
+  for (const auto& c : ids)
+  {
+    cells->InsertNextCell(3, c);
+  }
+  vtkNew<vtkPolyData> surface;
+  surface->SetPoints(points);
+  surface->SetPolys(cells);
+  const double org[3] = { 0.2, 1 + 0.5e-9, -1 };
+  const double dir[3] = { 0, 0, 1 };
+  ASSERT_TRUE(mt::test::RationalRayCrossesTriangleInterior(org, dir, v[0], v[1], v[2], 10.0));
+  vtkNew<vtkDoubleArray> origins, directions;
+  origins->SetNumberOfComponents(3);
+  directions->SetNumberOfComponents(3);
+  origins->InsertNextTuple(org);
+  directions->InsertNextTuple(dir);
+  ForEachKindAndBackend(surface,
+    [&](vtkMatrixTreeLocator* locator, int kind, int backend)
+    {
+      vtkNew<vtkIdTypeArray> hit, any;
+      vtkNew<vtkDoubleArray> t;
+      locator->IntersectRays(origins, directions, 10.0, hit, t);
+      locator->IntersectRaysAny(origins, directions, 10.0, any);
+      EXPECT_EQ(0, hit->GetValue(0)) << "tree " << kind << " backend " << backend;
+      EXPECT_NEAR(1.5, t->GetValue(0), 1e-6) << "tree " << kind << " backend " << backend;
+      EXPECT_EQ(0, any->GetValue(0)) << "tree " << kind << " backend " << backend;
+    });
+}
+
 TEST(MatrixTreeLocator, AShadowRayFromANeedleFindsTheNeedleBesideIt)
 {
   vtkSmartPointer<vtkPolyData> surface =
