@@ -2128,6 +2128,32 @@ TEST(MatrixTreeLocator, RaysBesideANeedlesEdgesGetTheExactFirstHit)
   }
 }
 
+namespace
+{
+// One ray's first hit (cell and t) and any hit, cast through the batch API.
+struct OneRayAnswer
+{
+  vtkIdType FirstHit;
+  double T;
+  vtkIdType AnyHit;
+};
+
+OneRayAnswer CastOneRay(
+  vtkMatrixTreeLocator* locator, const double org[3], const double dir[3], double tMax)
+{
+  vtkNew<vtkDoubleArray> origins, directions;
+  origins->SetNumberOfComponents(3);
+  directions->SetNumberOfComponents(3);
+  origins->InsertNextTuple(org);
+  directions->InsertNextTuple(dir);
+  vtkNew<vtkIdTypeArray> first, any;
+  vtkNew<vtkDoubleArray> t;
+  locator->IntersectRays(origins, directions, tMax, first, t);
+  locator->IntersectRaysAny(origins, directions, tMax, any);
+  return { first->GetValue(0), t->GetValue(0), any->GetValue(0) };
+}
+} // namespace
+
 // A ray nearly in the plane of a triangle whose third vertex lies 1e-9 above the other two's
 // plane y = 1: in local float coordinates (the domain is 1 high) the vertex and the ray's origin
 // round into that plane, every edge function comes out 0, and the certified float test had
@@ -2155,21 +2181,13 @@ TEST(MatrixTreeLocator, ARayThatFloatRoundsIntoATrianglesPlaneStillHitsIt)
   const double org[3] = { 0.2, 1 + 0.5e-9, -1 };
   const double dir[3] = { 0, 0, 1 };
   ASSERT_TRUE(mt::test::RationalRayCrossesTriangleInterior(org, dir, v[0], v[1], v[2], 10.0));
-  vtkNew<vtkDoubleArray> origins, directions;
-  origins->SetNumberOfComponents(3);
-  directions->SetNumberOfComponents(3);
-  origins->InsertNextTuple(org);
-  directions->InsertNextTuple(dir);
   ForEachKindAndBackend(surface,
     [&](vtkMatrixTreeLocator* locator, int kind, int backend)
     {
-      vtkNew<vtkIdTypeArray> hit, any;
-      vtkNew<vtkDoubleArray> t;
-      locator->IntersectRays(origins, directions, 10.0, hit, t);
-      locator->IntersectRaysAny(origins, directions, 10.0, any);
-      EXPECT_EQ(0, hit->GetValue(0)) << "tree " << kind << " backend " << backend;
-      EXPECT_NEAR(1.5, t->GetValue(0), 1e-6) << "tree " << kind << " backend " << backend;
-      EXPECT_EQ(0, any->GetValue(0)) << "tree " << kind << " backend " << backend;
+      const OneRayAnswer answer = CastOneRay(locator, org, dir, 10.0);
+      EXPECT_EQ(0, answer.FirstHit) << "tree " << kind << " backend " << backend;
+      EXPECT_NEAR(1.5, answer.T, 1e-6) << "tree " << kind << " backend " << backend;
+      EXPECT_EQ(0, answer.AnyHit) << "tree " << kind << " backend " << backend;
     });
 }
 
@@ -2198,22 +2216,14 @@ TEST(MatrixTreeLocator, AShadowRayFromANeedleFindsTheNeedleBesideIt)
   {
     ASSERT_FALSE(cell != blocker && crosses(cell, 4.12e-4)) << "cell " << cell;
   }
-  vtkNew<vtkDoubleArray> origins, directions;
-  origins->SetNumberOfComponents(3);
-  directions->SetNumberOfComponents(3);
-  origins->InsertNextTuple(org);
-  directions->InsertNextTuple(dir);
   ForEachKindAndBackend(surface,
     [&](vtkMatrixTreeLocator* locator, int kind, int backend)
     {
       locator->SetPrecision(vtkMatrixTreeLocator::ADAPTIVE);
-      vtkNew<vtkIdTypeArray> first, any;
-      vtkNew<vtkDoubleArray> t;
-      locator->IntersectRays(origins, directions, 1.0, first, t);
-      locator->IntersectRaysAny(origins, directions, 1.0, any);
-      EXPECT_EQ(blocker, first->GetValue(0)) << "tree " << kind << " backend " << backend;
-      EXPECT_NEAR(4.115e-4, t->GetValue(0), 1e-6) << "tree " << kind << " backend " << backend;
-      EXPECT_GE(any->GetValue(0), 0) << "tree " << kind << " backend " << backend;
+      const OneRayAnswer answer = CastOneRay(locator, org, dir, 1.0);
+      EXPECT_EQ(blocker, answer.FirstHit) << "tree " << kind << " backend " << backend;
+      EXPECT_NEAR(4.115e-4, answer.T, 1e-6) << "tree " << kind << " backend " << backend;
+      EXPECT_GE(answer.AnyHit, 0) << "tree " << kind << " backend " << backend;
     });
 }
 
