@@ -383,49 +383,155 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
   return count;
 }
 
+/* mtChildBoxes Definition: the boxes that the children of a node being split test its
+ * primitives against, set up once per node. On each axis a child's box is one of two ranges
+ * (its side: the lower or upper part where the level splits that axis; the parent's own range,
+ * side 0, where it does not), so the boxes' own axes are tested per side and axis, for all
+ * children at once, and the other axes an axis at a time for the children still in question
+ * (mtChildOverlapMask). The values are the ones
+ * mtSeparatingAxesMeetNode would compute for each child, so the answers are the same. */
+typedef struct mtChildBoxes
+{
+  mtBounds Parent;   /* the parent's exact box */
+  mt_real Origin[3]; /* its center: the separating axes' origin */
+  mt_real Lo[2][3];  /* per side and axis: the membership box (mtMembershipBox) */
+  mt_real Hi[2][3];
+  mt_real Center[8][3]; /* per child: its membership box grown by the pad, relative to Origin */
+  mt_real Half[8][3];
+  mt_u32 Side[2][3]; /* the children on each side of each axis, as a bit mask */
+  mt_u32 All;        /* every child */
+  mt_i32 Sides[3];   /* 2 where the level splits the axis, else 1 */
+} mtChildBoxes;
+
+MT_FN void mtChildBoxesInit(const mtTreeLevel* level, const mtTreeLevel* child, int kind,
+  const mt_i32 parentIndex[3], const mtBounds* parentBox, mt_real split, const mtMembership* m,
+  mtChildBoxes* out)
+{
+  out->Parent = *parentBox;
+  mtBoundsCenter(parentBox, out->Origin);
+  const int children = mtLevelNumberOfChildren(&level->Grid, &child->Grid);
+  out->All = ((mt_u32)1 << children) - 1u;
+  int bit = 0;
+  mt_i32 bits[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    /* the bits of a child's number go to the split axes in x, y, z order (mtLevelChildIndex) */
+    const int splits = child->Grid.Depth[a] != level->Grid.Depth[a];
+    bits[a] = splits ? bit++ : -1;
+    out->Sides[a] = splits ? 2 : 1;
+    out->Side[0][a] = 0;
+    out->Side[1][a] = 0;
+  }
+  for (int c = 0; c < children; ++c)
+  {
+    mt_i32 childIndex[3];
+    mtBounds exact, box;
+    mtChildBounds(level, child, kind, parentIndex, parentBox, split, c, childIndex, &exact);
+    mtMembershipBox(&child->Grid, &exact, m, &box);
+    for (int a = 0; a < 3; ++a)
+    {
+      const int side = bits[a] < 0 ? 0 : (c >> bits[a]) & 1;
+      out->Side[side][a] |= (mt_u32)1 << c;
+      out->Lo[side][a] = box.Min[a];
+      out->Hi[side][a] = box.Max[a];
+      /* as mtSeparatingAxesOverlap grows and centres the box */
+      const mt_real lo = box.Min[a] - m->Pad - out->Origin[a];
+      const mt_real hi = box.Max[a] + m->Pad - out->Origin[a];
+      out->Center[c][a] = (lo + hi) * (mt_real)0.5;
+      out->Half[c][a] = (hi - lo) * (mt_real)0.5;
+    }
+  }
+}
+
+/* The children of `boxes` among `alive` that axis k (direction `axis`) of the primitive does
+ * not separate from their boxes (mtAxisClass for each), and in *inside those whose box's
+ * projection lies inside the primitive's. */
+MT_FN mt_u32 mtChildBoxesAxis(const mtChildBoxes* boxes, const mtSeparatingAxes* s, int k,
+  const mt_real axis[3], mt_u32 alive, mt_u32* inside)
+{
+  mt_u32 kept = 0, within = 0;
+  for (int c = 0; (alive >> c) != 0u; ++c)
+  {
+    if ((alive >> c) & 1u)
+    {
+      const int seen = mtAxisClass(s, k, axis, boxes->Center[c], boxes->Half[c]);
+      kept |= (mt_u32)(seen != 0) << c;
+      within |= (mt_u32)(seen == 2) << c;
+    }
+  }
+  *inside = within;
+  return kept;
+}
+
 /* Per pair of a node being split: which children list its primitive, as a bit mask (bit c:
- * child c). `parentBox` is the parent's exact box. Bounds first: the separating axes are set up
- * only for a primitive whose bounds meet several children or leave the parent's box. */
-MT_FN mt_u32 mtChildOverlapMask(const mtTreeLevel* level, const mtTreeLevel* child, int kind,
-  MT_GLOBAL const mt_real* geometry, int n, mt_i64 primitive, const mt_i32 parentIndex[3],
-  const mtBounds* parentBox, mt_real split, const mtMembership* m)
+ * child c), the answer of mtSeparatingAxesMeetNode for each child. Bounds first: the separating
+ * axes are set up only for a primitive whose bounds meet several children or leave the parent's
+ * box. */
+MT_FN mt_u32 mtChildOverlapMask(const mtChildBoxes* boxes, MT_GLOBAL const mt_real* geometry, int n,
+  mt_i64 primitive, const mtMembership* m)
 {
   mt_real v[4][3];
   mtLoadPrimitive(geometry, n, primitive, v);
   mtBounds b;
   mtPrimitiveBounds(v, n, &b);
-  const int children = mtLevelNumberOfChildren(&level->Grid, &child->Grid);
-  mt_u32 candidates = 0;
-  mtBounds boxes[8];
-  for (int c = 0; c < children; ++c)
-  {
-    mt_i32 childIndex[3];
-    mtChildBounds(level, child, kind, parentIndex, parentBox, split, c, childIndex, &boxes[c]);
-    candidates |= (mt_u32)mtBoundsMeetNode(&b, &child->Grid, &boxes[c], m) << c;
-  }
-  /* Bounds in the parent's box that meet one child only: the primitive lies in that child. */
+  /* The boxes' own axes, exactly (mtBoxAxesSeparate), per side; and on them whether the bounds
+   * lie in the closed box. */
+  mt_u32 candidates = boxes->All, contained = boxes->All;
   int inParent = 1;
   for (int a = 0; a < 3; ++a)
   {
-    inParent &= parentBox->Min[a] <= b.Min[a] && b.Max[a] <= parentBox->Max[a];
+    for (int side = 0; side < boxes->Sides[a]; ++side)
+    {
+      const mt_real lo = boxes->Lo[side][a], hi = boxes->Hi[side][a];
+      const int separate =
+        m->Open ? (b.Min[a] >= hi || b.Max[a] <= lo) : (b.Min[a] > hi || b.Max[a] < lo);
+      const mt_u32 these = boxes->Sides[a] == 2 ? boxes->Side[side][a] : boxes->All;
+      candidates &= separate ? ~these : boxes->All;
+      contained &= lo <= b.Min[a] && b.Max[a] <= hi ? boxes->All : ~these;
+    }
+    inParent &= boxes->Parent.Min[a] <= b.Min[a] && b.Max[a] <= boxes->Parent.Max[a];
   }
+  /* Bounds in the parent's box that meet one child only: the primitive lies in that child. */
   if (candidates == 0 || (inParent && mtPopCount8(candidates) == 1))
   {
     return candidates;
   }
-  mt_real origin[3];
-  mtBoundsCenter(parentBox, origin);
-  mtSeparatingAxes axes;
-  mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
-  mt_u32 mask = 0;
-  for (int c = 0; c < children; ++c)
+  /* Bounds in a child's closed box: the primitive meets it (see mtSeparatingAxesOverlap). */
+  mt_u32 mask = candidates & contained;
+  mt_u32 alive = candidates & ~contained;
+  if (alive == 0)
   {
-    if (((candidates >> c) & 1u) && mtSeparatingAxesMeetNode(&axes, &child->Grid, &boxes[c], m))
+    return mask;
+  }
+  mtSeparatingAxes axes;
+  mtSeparatingAxesInit((const mt_real(*)[3])v, n, boxes->Origin, &axes);
+  const int normals = 3 * axes.Edges;
+  mt_u32 inside = axes.Normals == 4 ? alive : 0;
+  for (int f = 0; f < axes.Normals && alive; ++f)
+  {
+    mt_u32 within;
+    alive = mtChildBoxesAxis(boxes, &axes, normals + f, axes.Normal[f], alive, &within);
+    inside &= within;
+  }
+  /* A box inside all four faces' slabs of a tetrahedron lies inside it. */
+  mask |= alive & inside;
+  alive &= ~inside;
+  if (alive == 0)
+  {
+    return mask;
+  }
+  mtProjectEdgeAxes(&axes);
+  for (int e = 0; e < axes.Edges && alive; ++e)
+  {
+    for (int a = 0; a < 3 && alive; ++a)
     {
-      mask |= (mt_u32)1 << c;
+      mt_real axis[3];
+      mtEdgeAxis(axes.Edge[e], a, axis);
+      mt_u32 within;
+      alive = mtChildBoxesAxis(boxes, &axes, 3 * e + a, axis, alive, &within);
     }
   }
-  return mask;
+  return mask | alive;
 }
 
 /* mtPass Functions: item i of each build pass (mtMatrixTreeBuilder.cxx runs them in order).
@@ -673,6 +779,8 @@ MT_FN void mtPassChildMasks(mt_i64 j, mtTreeLevel level, mtTreeLevel child, int 
   mtBounds box;
   mtLoadNode(j, index, boxes, ijk, &box);
   const mt_real s = kind == MT_GENERAL_KD_TREE ? nodeSplits[j] : (mt_real)0;
+  mtChildBoxes childBoxes;
+  mtChildBoxesInit(&level, &child, kind, ijk, &box, s, &m, &childBoxes);
   mt_u32 any = 0, total = 0;
   const mt_u32 begin = first[j], end = first[j] + counts[j];
   for (mt_u32 k = begin; k < end; ++k)
@@ -681,8 +789,7 @@ MT_FN void mtPassChildMasks(mt_i64 j, mtTreeLevel level, mtTreeLevel child, int 
     {
       MT_PREFETCH(geometry + (mt_i64)(3 * n) * pairs[k + 8]);
     }
-    const mt_u32 mask =
-      mtChildOverlapMask(&level, &child, kind, geometry, n, pairs[k], ijk, &box, s, &m);
+    const mt_u32 mask = mtChildOverlapMask(&childBoxes, geometry, n, pairs[k], &m);
     masks[k] = (mt_u8)mask;
     any |= mask;
     total += mtPopCount8(mask);

@@ -213,11 +213,29 @@ struct Recursion
     const mt::f64::mtMembership m = { rule.Margin, rule.Pad, rule.Open ? 1 : 0, 0 };
     const mt_u32 next[3] = { count, history[0], history[1] };
     const int children = mt::f64::mtLevelNumberOfChildren(&parent.Grid, &child.Grid);
+    // Each child by its own separating-axes test (mtSeparatingAxesMeetNode), from the parent's
+    // center as the build: the build's mtChildOverlapMask tests all children at once.
+    double origin[3];
+    mt::f64::mtBoundsCenter(&box, origin);
     std::vector<mt_u32> masks;
     for (mt_i32 p : items)
     {
-      masks.push_back(mt::f64::mtChildOverlapMask(
-        &parent, &child, this->Tree.Kind, this->Local.data(), this->N, p, ijk, &box, split, &m));
+      double v[4][3];
+      mt::f64::mtLoadPrimitive(this->Local.data(), this->N, p, v);
+      mt::f64::mtSeparatingAxes axes;
+      mt::f64::mtSeparatingAxesInit(v, this->N, origin, &axes);
+      mt_u32 mask = 0;
+      for (int c = 0; c < children; ++c)
+      {
+        mt_i32 childIndex[3];
+        mt::f64::mtBounds exact;
+        mt::f64::mtChildBounds(
+          &parent, &child, this->Tree.Kind, ijk, &box, split, c, childIndex, &exact);
+        mask |=
+          static_cast<mt_u32>(mt::f64::mtSeparatingAxesMeetNode(&axes, &child.Grid, &exact, &m))
+          << c;
+      }
+      masks.push_back(mask);
     }
     for (int c = 0; c < children; ++c)
     {

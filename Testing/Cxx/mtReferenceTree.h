@@ -4,9 +4,10 @@
  *
  * It builds the same tree as mtMatrixTreeBuilder by plain recursion: the start level's cells
  * list the primitives that meet them (mtVisitStartCells; their ancestors are inner nodes), a
- * node's primitives are those of its parent that its box lists (mtChildOverlapMask, the
- * membership rule of mtMatrixTreeBuilder::LevelMembership), a node is split by the same rule
- * (mtShouldSplit), general kd-trees choose the same split positions (mtChooseSplit). What it
+ * node's primitives are those of its parent that its box lists (mtSeparatingAxesMeetNode per
+ * child, where the builder's mtChildOverlapMask tests all children at once; the membership rule
+ * of mtMatrixTreeBuilder::LevelMembership), a node is split by the same rule (mtShouldSplit),
+ * general kd-trees choose the same split positions (mtChooseSplit). What it
  * does not share with the builder is everything the builder's passes do to get there: sorting,
  * scans, segments, pair order, block and directory allocation, entries. The result is a map from
  * (level, node index) to the node, which tests compare with a built tree's storage.
