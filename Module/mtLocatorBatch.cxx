@@ -640,11 +640,13 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
     start[level][0] = 0;
     for (vtkIdType leaf = 0; leaf < leaves; ++leaf)
     {
-      // A level's groups only where mtRayGroupsSkip tests them: the leaf holds more items than
-      // a group of the level below.
+      // A level's groups only where mtRayGroupsSkip tests them (more than one there), in whole
+      // quads.
       const mt_i32 count = view.LeafStart[leaf + 1] - view.LeafStart[leaf];
-      const bool tested = level == 0 || count > size / MT_RAY_GROUP;
-      start[level][leaf + 1] = start[level][leaf] + (tested ? (count + size - 1) / size : 0);
+      const mt_i32 groups =
+        mt::f32::mtRayGroupsAtLevel(count, level) ? (count + size - 1) / size : 0;
+      const mt_i32 quads = (groups + MT_RAY_GROUP - 1) / MT_RAY_GROUP;
+      start[level][leaf + 1] = start[level][leaf] + MT_RAY_GROUP * quads;
     }
     boxes[level].resize(6 * static_cast<std::size_t>(start[level][leaves]));
   }
@@ -744,9 +746,14 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
           ranges.push_back({ lo, middle });
           ranges.push_back({ middle, hi });
         }
-        float* box = &boxes[0][6 * static_cast<std::size_t>(start[0][leaf])];
-        for (mt_i32 k = 0; k < count; k += MT_RAY_GROUP, box += 6)
+        // The first level in quads (see mtRayGroups), padded with boxes every ray misses.
+        float* quads = &boxes[0][6 * static_cast<std::size_t>(start[0][leaf])];
+        std::fill(quads, quads + 6 * (start[0][leaf + 1] - start[0][leaf]), infinity);
+        for (mt_i32 k = 0; k < count; k += MT_RAY_GROUP)
         {
+          const mt_i32 group = k / MT_RAY_GROUP;
+          float* quad = quads + 6 * MT_RAY_GROUP * (group / MT_RAY_GROUP);
+          const int lane = group % MT_RAY_GROUP;
           float low[3] = { infinity, infinity, infinity };
           float high[3] = { -infinity, -infinity, -infinity };
           for (mt_i32 i = k; i < std::min(k + MT_RAY_GROUP, count); ++i)
@@ -761,10 +768,11 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
           }
           for (int a = 0; a < 3; ++a)
           {
-            box[a] = std::nextafter(low[a], -infinity);
-            box[3 + a] = std::nextafter(high[a], infinity);
+            quad[MT_RAY_GROUP * a + lane] = std::nextafter(low[a], -infinity);
+            quad[MT_RAY_GROUP * (3 + a) + lane] = std::nextafter(high[a], infinity);
           }
         }
+        // Each next level: the union of MT_RAY_GROUP boxes below, a quad's real ones.
         for (int level = 1; level < MT_RAY_GROUP_LEVELS; ++level)
         {
           if (start[level][leaf + 1] == start[level][leaf])
@@ -772,21 +780,26 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
             break; // no groups at this level, nor above
           }
           const mt_i32 below = start[level - 1][leaf + 1] - start[level - 1][leaf];
-          const float* part =
+          const float* parts =
             &boxes[level - 1][6 * static_cast<std::size_t>(start[level - 1][leaf])];
-          float* group = &boxes[level][6 * static_cast<std::size_t>(start[level][leaf])];
-          for (mt_i32 g = 0; g < below; ++g, part += 6)
+          float* groups = &boxes[level][6 * static_cast<std::size_t>(start[level][leaf])];
+          std::fill(groups, groups + 6 * (start[level][leaf + 1] - start[level][leaf]), infinity);
+          for (mt_i32 g = 0; g < below; ++g)
           {
-            float* into = group + 6 * (g / MT_RAY_GROUP);
-            if (g % MT_RAY_GROUP == 0)
+            const float* part = parts + 6 * MT_RAY_GROUP * (g / MT_RAY_GROUP) + g % MT_RAY_GROUP;
+            if (part[0] == infinity)
             {
-              std::copy(part, part + 6, into);
-              continue;
+              continue; // a quad's padding
             }
-            for (int a = 0; a < 3; ++a)
+            const mt_i32 into = g / MT_RAY_GROUP;
+            float* group = groups + 6 * MT_RAY_GROUP * (into / MT_RAY_GROUP) + into % MT_RAY_GROUP;
+            for (int c = 0; c < 6; ++c)
             {
-              into[a] = std::min(into[a], part[a]);
-              into[3 + a] = std::max(into[3 + a], part[3 + a]);
+              const float value = part[MT_RAY_GROUP * c];
+              float& bound = group[MT_RAY_GROUP * c];
+              bound = g % MT_RAY_GROUP == 0 ? value
+                : c < 3                     ? std::min(bound, value)
+                                            : std::max(bound, value);
             }
           }
         }

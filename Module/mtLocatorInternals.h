@@ -183,7 +183,7 @@ struct vtkMatrixTreeLocatorInternals
   // the first host ray batch after a build (PrepareRayGroups; point queries never need them).
   mutable struct
   {
-    std::vector<mt_i32> Items; // LeafItems, each leaf's in Morton order of their centroids
+    std::vector<mt_i32> Items; // LeafItems, each leaf's in the groups' order
     std::array<std::vector<mt_i32>, MT_RAY_GROUP_LEVELS> Start;
     std::array<std::vector<float>, MT_RAY_GROUP_LEVELS> Boxes;
     std::atomic<bool> Ready{ false };

@@ -20,6 +20,7 @@ namespace mt
 namespace f32
 {
 typedef float mt_real;
+typedef float mt_real4 __attribute__((vector_size(4 * sizeof(float)))); // a quad's lanes
 #include "Kernels/mtSharedLevel.h"
 #include "Kernels/mtSharedOverlap.h"
 #include "Kernels/mtSharedTree.h"
@@ -30,6 +31,7 @@ typedef float mt_real;
 namespace f64
 {
 typedef double mt_real;
+typedef double mt_real4 __attribute__((vector_size(4 * sizeof(double))));
 #include "Kernels/mtSharedLevel.h"
 #include "Kernels/mtSharedOverlap.h"
 #include "Kernels/mtSharedTree.h"

@@ -724,11 +724,14 @@ MT_FN int mtMailboxTested(mt_i32 mailbox[MT_MAILBOX], mt_i32 primitive)
 /* mtRayGroups Definition: boxes over the triangles of each leaf, in leaf order, which a ray
  * tests before the triangles (host rays; kernels pass none), on MT_RAY_GROUP_LEVELS levels: a
  * box over each MT_RAY_GROUP items, one over each MT_RAY_GROUP of those, and so on (an octree's
- * leaf on a needle holds thousands of triangles). At level l a group holds S = MT_RAY_GROUP^(l+1)
- * items: group g of leaf L holds items LeafStart[L] + S (g - Start[l][L]) on, up to S of them.
- * Above the first level a leaf has groups only where it holds more than S / MT_RAY_GROUP items
- * (where mtRayGroupsSkip tests them). A box (min x, y, z, max x, y, z, float in every precision)
- * contains its triangles' exact local vertices. */
+ * leaf on a needle holds thousands of triangles): a fixed 4-wide tree over the leaf's items. At
+ * level l a group holds S = MT_RAY_GROUP^(l+1) items: group g of leaf L holds items
+ * LeafStart[L] + S (g - Start[l][L]) on, up to S of them. Above the first level a leaf has
+ * groups only where it holds more than S items (more than one group there; mtRayGroupsSkip tests
+ * them). A box (min, max per axis, float in every precision) contains its triangles' exact local
+ * vertices. The boxes are stored MT_RAY_GROUP at a time, coordinate by coordinate (the four min
+ * x, then the four min y, ..., max z: a quad, tested at once by mtRayMeetsQuad), each leaf's
+ * padded to whole quads with boxes of +infinity, which every ray misses. */
 #define MT_RAY_GROUP_BITS 2
 #define MT_RAY_GROUP (1 << MT_RAY_GROUP_BITS)
 #define MT_RAY_GROUP_LEVELS 4 /* groups of 4, 16, 64 and 256 items */
@@ -739,46 +742,87 @@ typedef struct mtRayGroups
   MT_GLOBAL const float* Boxes[MT_RAY_GROUP_LEVELS];
 } mtRayGroups;
 
-/* Whether the ray org + t dir, t in [tMin, tMax], may meet `box` grown by `pad` on every side:
- * 0 only if it misses in exact arithmetic. The ray's slab distances carry a relative rounding of
- * a few ulps (the difference, the product, invDir's own rounding), so the exit is stretched by
- * it before comparing (Ize, "Robust BVH Ray Traversal", JCGT 2013); `pad` covers the rounding of
- * the ray given in this precision, of the box's sides grown by it, and of the vertices. invDir
- * must be finite where dir is not 0 (mtRayCastOnPath tests no boxes for a ray where it is not),
- * and tMin not negative. */
-MT_FN int mtRayMeetsBox(const mt_real org[3], const mt_real dir[3], const mt_real invDir[3],
-  MT_GLOBAL const float* box, mt_real pad, mt_real tMin, mt_real tMax)
+/* mt_real4 (OpenCL's vector type; GCC's vector extension on the host, mtShared.h): a quad's row
+ * loaded from floats; a value in every lane; lane l of a comparison's result. */
+MT_FN mt_real4 mtLoadQuadRow(MT_GLOBAL const float* p)
 {
-  const mt_real epsilon = mtMachineEpsilon();
-  mt_real t0 = tMin, t1 = tMax;
+#if defined(__OPENCL_C_VERSION__)
+  return MT_REAL4_FROM_FLOAT4(vload4(0, p));
+#else
+  typedef float Floats __attribute__((vector_size(4 * sizeof(float))));
+  Floats row;
+  __builtin_memcpy(&row, p, sizeof(row));
+  return __builtin_convertvector(row, mt_real4);
+#endif
+}
+
+MT_FN mt_real4 mtSplat4(mt_real x)
+{
+#if defined(__OPENCL_C_VERSION__)
+  return (mt_real4)(x);
+#else
+  const mt_real4 lanes = { x, x, x, x };
+  return lanes;
+#endif
+}
+
+#if defined(__OPENCL_C_VERSION__)
+#define MT_LANE(v, l) ((l) == 0 ? (v).s0 : (l) == 1 ? (v).s1 : (l) == 2 ? (v).s2 : (v).s3)
+#else
+#define MT_LANE(v, l) ((v)[l])
+#endif
+
+/* Which of the MT_RAY_GROUP boxes of a quad (see mtRayGroups) the ray org + t dir, t in [tMin,
+ * tMax], may meet, each grown by `pad` on every side, as a bit mask (bit l: box l), tested at
+ * once in SIMD lanes: a bit is 0 only if the ray misses that box in exact arithmetic. The ray's
+ * slab distances carry a relative rounding of a few ulps (the difference, the product, invDir's
+ * own rounding), so the exit is stretched by it before comparing (Ize, "Robust BVH Ray
+ * Traversal", JCGT 2013); `pad` covers the rounding of the ray given in this precision, of the
+ * boxes' sides grown by it, and of the vertices. A ray parallel to an axis misses a box whose
+ * slab there does not hold its origin: its range is emptied (exit -infinity, below any entry, as
+ * tMin is not negative). invDir must be finite where dir is not 0 (mtRayCastOnPath tests no boxes
+ * for a ray where it is not). */
+MT_FN mt_u32 mtRayMeetsQuad(const mt_real org[3], const mt_real dir[3], const mt_real invDir[3],
+  MT_GLOBAL const float* quad, mt_real pad, mt_real tMin, mt_real tMax)
+{
+  mt_real4 t0 = mtSplat4(tMin), t1 = mtSplat4(tMax);
   for (int a = 0; a < 3; ++a)
   {
-    const mt_real lo = ((mt_real)box[a] - pad) - org[a];
-    const mt_real hi = ((mt_real)box[3 + a] + pad) - org[a];
+    const mt_real4 lo = (mtLoadQuadRow(quad + MT_RAY_GROUP * a) - pad) - org[a];
+    const mt_real4 hi = (mtLoadQuadRow(quad + MT_RAY_GROUP * (3 + a)) + pad) - org[a];
     if (dir[a] == (mt_real)0)
     {
-      if (lo > (mt_real)0 || hi < (mt_real)0)
-      {
-        return 0;
-      }
+      t1 = ((lo > (mt_real)0) | (hi < (mt_real)0)) ? mtSplat4(-MT_INFINITY) : t1;
       continue;
     }
-    const mt_real ta = lo * invDir[a], tb = hi * invDir[a];
+    const mt_real4 ta = lo * invDir[a], tb = hi * invDir[a];
     t0 = MT_MAX(t0, MT_MIN(ta, tb));
     t1 = MT_MIN(t1, MT_MAX(ta, tb));
   }
-  return t0 <= t1 * ((mt_real)1 + (mt_real)16 * epsilon);
+  const mt_real stretch = (mt_real)1 + (mt_real)16 * mtMachineEpsilon();
+  mt_u32 mask = 0;
+  for (int l = 0; l < MT_RAY_GROUP; ++l)
+  {
+    mask |= (mt_u32)(MT_LANE(t0 <= t1 * stretch, l) != 0) << l;
+  }
+  return mask;
 }
 
 /* mtRayLeafGroups Definition: one leaf's group boxes, per level from the leaf's first group
- * there, and the highest level with groups in it (made once per leaf a ray enters). Above the
- * first level a leaf has groups only where it holds more than a group of the level below (as
- * the level's group would otherwise hold the whole leaf, as the level below does). */
+ * there, and the highest level with groups in it (made once per leaf a ray enters); Quad: per
+ * level, which boxes of the current quad there the ray may meet (mtRayGroupsSkip). */
 typedef struct mtRayLeafGroups
 {
   MT_GLOBAL const float* Boxes[MT_RAY_GROUP_LEVELS];
+  mt_u32 Quad[MT_RAY_GROUP_LEVELS];
   mt_i32 Top;
 } mtRayLeafGroups;
+
+/* Whether a leaf of `items` items has groups at `level` (see mtRayGroups). */
+MT_FN int mtRayGroupsAtLevel(mt_i32 items, int level)
+{
+  return level == 0 || items > (1 << (MT_RAY_GROUP_BITS * (level + 1)));
+}
 
 MT_FN void mtRayLeafGroupsInit(
   const mtRayGroups* groups, mt_i32 leaf, mt_i32 items, mtRayLeafGroups* out)
@@ -786,7 +830,8 @@ MT_FN void mtRayLeafGroupsInit(
   out->Top = 0;
   for (int level = 0; level < MT_RAY_GROUP_LEVELS; ++level)
   {
-    if (level == 0 || items > (1 << (MT_RAY_GROUP_BITS * level)))
+    out->Quad[level] = 0;
+    if (mtRayGroupsAtLevel(items, level))
     {
       out->Boxes[level] = groups->Boxes[level] + 6 * groups->Start[level][leaf];
       out->Top = level;
@@ -795,21 +840,33 @@ MT_FN void mtRayLeafGroupsInit(
 }
 
 /* How many of a leaf's items from `offset` on (offset: from the leaf's first, a multiple of
- * MT_RAY_GROUP) the ray may skip: those of the largest group that begins there and whose box the
- * ray misses (mtRayMeetsBox), or 0. */
-MT_FN mt_i32 mtRayGroupsSkip(const mtRayLeafGroups* leaf, mt_i32 offset, const mt_real org[3],
+ * MT_RAY_GROUP) the ray may skip: those of the largest groups that begin there, one after the
+ * other in their quad, whose boxes the ray misses, or 0. A level's quad is tested when the ray
+ * reaches its first item (mtRayMeetsQuad), against the range as it stood then. */
+MT_FN mt_i32 mtRayGroupsSkip(mtRayLeafGroups* leaf, mt_i32 offset, const mt_real org[3],
   const mt_real dir[3], const mt_real invDir[3], mt_real pad, mt_real tMin, mt_real tMax)
 {
   for (int level = leaf->Top; level >= 0; --level)
   {
     /* shifts, not divisions: the group sizes are powers of two */
-    const int bits = MT_RAY_GROUP_BITS * (level + 1);
+    const int bits = MT_RAY_GROUP_BITS * (level + 1); /* a group's items */
     if ((offset & ((1 << bits) - 1)) != 0)
     {
       continue;
     }
-    if (!mtRayMeetsBox(
-          org, dir, invDir, leaf->Boxes[level] + 6 * (offset >> bits), pad, tMin, tMax))
+    const int group = offset >> bits;
+    if ((group & (MT_RAY_GROUP - 1)) == 0)
+    {
+      leaf->Quad[level] =
+        mtRayMeetsQuad(org, dir, invDir, leaf->Boxes[level] + 6 * group, pad, tMin, tMax);
+    }
+    const int lane = group & (MT_RAY_GROUP - 1);
+    const mt_u32 ahead = leaf->Quad[level] >> lane;
+    if (ahead == 0u)
+    {
+      return (MT_RAY_GROUP - lane) << bits; /* the rest of the quad */
+    }
+    if ((ahead & 1u) == 0u)
     {
       return 1 << bits;
     }

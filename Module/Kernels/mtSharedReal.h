@@ -14,8 +14,12 @@
 #if MT_USE_DOUBLE
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 typedef double mt_real;
+typedef double4 mt_real4; /* four lanes: a quad of boxes (mtRayMeetsQuad) */
+#define MT_REAL4_FROM_FLOAT4(v) convert_double4(v)
 #else
 typedef float mt_real;
+typedef float4 mt_real4;
+#define MT_REAL4_FROM_FLOAT4(v) (v)
 #endif
 
 #endif /* mtSharedReal_h */
