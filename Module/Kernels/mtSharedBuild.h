@@ -323,6 +323,36 @@ MT_FN int mtBoundsMeetNode(
   return !mtBoxAxesSeparate(b->Min, b->Max, &box, m->Open);
 }
 
+/* Whether coordinate x lies in [lo, hi] (in (lo, hi) for a membership of open boxes): on each
+ * of a node's own axes, compared exactly, whether a vertex lies in the node's box. A primitive
+ * with a vertex in the box meets it, and the separating axes, which never separate what meets,
+ * would find the same at many times the cost (most straddling triangles have a vertex in each
+ * node they meet). */
+MT_FN int mtMembershipWithin(mt_real lo, mt_real hi, mt_real x, const mtMembership* m)
+{
+  return m->Open ? (lo < x && x < hi) : (lo <= x && x <= hi);
+}
+
+/* Whether one of the primitive's n vertices lies in the box that the node of `grid` whose exact
+ * box is `exact` tests primitives against (see mtMembershipWithin). */
+MT_FN int mtVertexInNode(
+  const mt_real v[4][3], int n, const mtLevel* grid, const mtBounds* exact, const mtMembership* m)
+{
+  mtBounds box;
+  mtMembershipBox(grid, exact, m, &box);
+  int any = 0;
+  for (int k = 0; k < n; ++k)
+  {
+    int in = 1;
+    for (int a = 0; a < 3; ++a)
+    {
+      in &= mtMembershipWithin(box.Min[a], box.Max[a], v[k][a], m);
+    }
+    any |= in;
+  }
+  return any;
+}
+
 /* The start level, per primitive: visits the cells of `level` that list it: counts them, or,
  * when `keys` is not null, writes their (key, primitive) pairs from `offset` on. The separating
  * axes are set up only when the bounds meet several cells. */
@@ -350,14 +380,11 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
       }
     }
   }
+  /* Several cells: a cell is listed when the bounds meet it and a vertex lies in it, or else
+   * by the separating axes, set up for the first cell that needs them. */
   const int several = candidates > 1;
   mtSeparatingAxes axes;
-  if (several)
-  {
-    mt_real origin[3];
-    mtBoundsCenter(&b, origin);
-    mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
-  }
+  int axesReady = 0;
   mt_u32 count = 0;
   for (ijk[2] = lo[2]; ijk[2] <= hi[2]; ++ijk[2])
   {
@@ -367,8 +394,20 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
       {
         mtBounds cell;
         mtLevelNodeBounds(&level->Grid, ijk, &cell);
-        if (several ? mtSeparatingAxesMeetNode(&axes, &level->Grid, &cell, &m)
-                    : mtBoundsMeetNode(&b, &level->Grid, &cell, &m))
+        int listed = mtBoundsMeetNode(&b, &level->Grid, &cell, &m);
+        if (listed && several &&
+          !mtVertexInNode((const mt_real(*)[3])v, n, &level->Grid, &cell, &m))
+        {
+          if (!axesReady)
+          {
+            mt_real origin[3];
+            mtBoundsCenter(&b, origin);
+            mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
+            axesReady = 1;
+          }
+          listed = mtSeparatingAxesMeetNode(&axes, &level->Grid, &cell, &m);
+        }
+        if (listed)
         {
           if (keys)
           {
@@ -496,9 +535,25 @@ MT_FN mt_u32 mtChildOverlapMask(const mtChildBoxes* boxes, MT_GLOBAL const mt_re
   {
     return candidates;
   }
-  /* Bounds in a child's closed box: the primitive meets it (see mtSeparatingAxesOverlap). */
-  mt_u32 mask = candidates & contained;
-  mt_u32 alive = candidates & ~contained;
+  /* Bounds in a child's closed box: the primitive meets it (see mtSeparatingAxesOverlap). So
+   * does a vertex in its box (mtMembershipWithin, per side and axis). */
+  mt_u32 vertexIn = 0;
+  for (int k = 0; k < n; ++k)
+  {
+    mt_u32 in = boxes->All;
+    for (int a = 0; a < 3; ++a)
+    {
+      for (int side = 0; side < boxes->Sides[a]; ++side)
+      {
+        const int within = mtMembershipWithin(boxes->Lo[side][a], boxes->Hi[side][a], v[k][a], m);
+        in &= within ? boxes->All : ~(boxes->Sides[a] == 2 ? boxes->Side[side][a] : boxes->All);
+      }
+    }
+    vertexIn |= in;
+  }
+  const mt_u32 meets = contained | vertexIn;
+  mt_u32 mask = candidates & meets;
+  mt_u32 alive = candidates & ~meets;
   if (alive == 0)
   {
     return mask;
