@@ -688,9 +688,12 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
           }
         }
         centres.resize(3 * static_cast<std::size_t>(count)); // twice each box's centre
-        for (mt_i32 i = 0; i < 3 * count; ++i)
+        for (mt_i32 i = 0; i < count; ++i)
         {
-          centres[i] = bounds[2 * i - i % 3] + bounds[2 * i - i % 3 + 3];
+          for (int a = 0; a < 3; ++a)
+          {
+            centres[3 * i + a] = bounds[6 * i + a] + bounds[6 * i + 3 + a];
+          }
         }
         auto centre = [&](mt_i32 i, int a) { return centres[3 * i + a]; };
         order.resize(static_cast<std::size_t>(count));
@@ -737,12 +740,31 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
           {
             axis = high[a] - low[a] > high[axis] - low[axis] ? a : axis;
           }
-          std::nth_element(order.begin() + lo, order.begin() + middle, order.begin() + hi,
-            [&](mt_i32 i, mt_i32 j)
+          auto before = [&](mt_i32 i, mt_i32 j)
+          {
+            const float ci = centre(i, axis), cj = centre(j, axis);
+            return ci < cj || (ci == cj && i < j);
+          };
+          if (hi - lo <= 2 * MT_RAY_GROUP * MT_RAY_GROUP)
+          {
+            // Small ranges (most leaves): sorted in place by insertion, which splits them as
+            // nth_element would (the order is total) at a fraction of its cost.
+            for (mt_i32 k = lo + 1; k < hi; ++k)
             {
-              const float ci = centre(i, axis), cj = centre(j, axis);
-              return ci < cj || (ci == cj && i < j);
-            });
+              const mt_i32 item = order[k];
+              mt_i32 at = k;
+              for (; at > lo && before(item, order[at - 1]); --at)
+              {
+                order[at] = order[at - 1];
+              }
+              order[at] = item;
+            }
+          }
+          else
+          {
+            std::nth_element(
+              order.begin() + lo, order.begin() + middle, order.begin() + hi, before);
+          }
           ranges.push_back({ lo, middle });
           ranges.push_back({ middle, hi });
         }
