@@ -38,10 +38,7 @@ find_package(TetGen REQUIRED) # cmake/FindTetGen.cmake
 # No trapping math either: nothing here enables floating-point traps, and without the flag GCC
 # keeps a branch around every comparison of a branch-free test (mtWatertightLane), so the lanes
 # of mtRayTestLanes are never vectorized. Rounding is unchanged.
-# And no note that passing a double mt_real4 (32 bytes, mtRayMeetsQuad) by value would change
-# the ABI with AVX: the shared functions are static inline, never called across objects.
-add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off> $<$<COMPILE_LANGUAGE:CXX>:-fno-trapping-math>
-  $<$<COMPILE_LANGUAGE:CXX>:-Wno-psabi>)
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off> $<$<COMPILE_LANGUAGE:CXX>:-fno-trapping-math>)
 
 # Sanitized builds (./quickstart.sh test builds build-asan and build-tsan with these): every
 # target of this project compiles and links with -fsanitize=<list>, e.g. "address,undefined" or

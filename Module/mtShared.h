@@ -14,13 +14,16 @@
 
 #include "Kernels/mtSharedPrelude.h"
 
+// Lane l of a vector (GCC's vector extension; OpenCL's in mtSharedReal.h).
+#define MT_LANE(v, l) ((v)[l])
+
 // clang-format off
 namespace mt
 {
 namespace f32
 {
 typedef float mt_real;
-typedef float mt_real4 __attribute__((vector_size(4 * sizeof(float)))); // a quad's lanes
+typedef float mt_realv __attribute__((vector_size(16))); // SIMD lanes (mtRayMeetsQuad)
 #include "Kernels/mtSharedLevel.h"
 #include "Kernels/mtSharedOverlap.h"
 #include "Kernels/mtSharedTree.h"
@@ -31,7 +34,7 @@ typedef float mt_real4 __attribute__((vector_size(4 * sizeof(float)))); // a qua
 namespace f64
 {
 typedef double mt_real;
-typedef double mt_real4 __attribute__((vector_size(4 * sizeof(double))));
+typedef double mt_realv __attribute__((vector_size(16)));
 #include "Kernels/mtSharedLevel.h"
 #include "Kernels/mtSharedOverlap.h"
 #include "Kernels/mtSharedTree.h"

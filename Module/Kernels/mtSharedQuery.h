@@ -742,39 +742,34 @@ typedef struct mtRayGroups
   MT_GLOBAL const float* Boxes[MT_RAY_GROUP_LEVELS];
 } mtRayGroups;
 
-/* mt_real4 (OpenCL's vector type; GCC's vector extension on the host, mtShared.h): a quad's row
- * loaded from floats; a value in every lane; lane l of a comparison's result. */
-MT_FN mt_real4 mtLoadQuadRow(MT_GLOBAL const float* p)
+/* mt_realv (mtShared.h, mtSharedReal.h): SIMD lanes of mt_real, 16 bytes (4 floats or 2 doubles,
+ * what SSE2 holds): a row of a quad's lanes loaded from floats, and a value in every lane.
+ * MT_LANE(v, l): lane l of a comparison's result. */
+MT_FN mt_realv mtLoadLanes(MT_GLOBAL const float* p)
 {
 #if defined(__OPENCL_C_VERSION__)
-  return MT_REAL4_FROM_FLOAT4(vload4(0, p));
+  return MT_LOAD_REALV(p);
 #else
-  typedef float Floats __attribute__((vector_size(4 * sizeof(float))));
+  typedef float Floats __attribute__((vector_size(sizeof(mt_realv) / sizeof(mt_real) * 4)));
   Floats row;
   __builtin_memcpy(&row, p, sizeof(row));
-  return __builtin_convertvector(row, mt_real4);
+  return __builtin_convertvector(row, mt_realv);
 #endif
 }
 
-MT_FN mt_real4 mtSplat4(mt_real x)
+MT_FN mt_realv mtSplat(mt_real x)
 {
 #if defined(__OPENCL_C_VERSION__)
-  return (mt_real4)(x);
+  return (mt_realv)(x);
 #else
-  const mt_real4 lanes = { x, x, x, x };
-  return lanes;
+  const mt_realv zero = {};
+  return zero + x;
 #endif
 }
-
-#if defined(__OPENCL_C_VERSION__)
-#define MT_LANE(v, l) ((l) == 0 ? (v).s0 : (l) == 1 ? (v).s1 : (l) == 2 ? (v).s2 : (v).s3)
-#else
-#define MT_LANE(v, l) ((v)[l])
-#endif
 
 /* Which of the MT_RAY_GROUP boxes of a quad (see mtRayGroups) the ray org + t dir, t in [tMin,
  * tMax], may meet, each grown by `pad` on every side, as a bit mask (bit l: box l), tested at
- * once in SIMD lanes: a bit is 0 only if the ray misses that box in exact arithmetic. The ray's
+ * once in SIMD lanes (mt_realv, as many at a time as it holds): a bit is 0 only if the ray misses that box in exact arithmetic. The ray's
  * slab distances carry a relative rounding of a few ulps (the difference, the product, invDir's
  * own rounding), so the exit is stretched by it before comparing (Ize, "Robust BVH Ray
  * Traversal", JCGT 2013); `pad` covers the rounding of the ray given in this precision, of the
@@ -785,25 +780,29 @@ MT_FN mt_real4 mtSplat4(mt_real x)
 MT_FN mt_u32 mtRayMeetsQuad(const mt_real org[3], const mt_real dir[3], const mt_real invDir[3],
   MT_GLOBAL const float* quad, mt_real pad, mt_real tMin, mt_real tMax)
 {
-  mt_real4 t0 = mtSplat4(tMin), t1 = mtSplat4(tMax);
-  for (int a = 0; a < 3; ++a)
-  {
-    const mt_real4 lo = (mtLoadQuadRow(quad + MT_RAY_GROUP * a) - pad) - org[a];
-    const mt_real4 hi = (mtLoadQuadRow(quad + MT_RAY_GROUP * (3 + a)) + pad) - org[a];
-    if (dir[a] == (mt_real)0)
-    {
-      t1 = ((lo > (mt_real)0) | (hi < (mt_real)0)) ? mtSplat4(-MT_INFINITY) : t1;
-      continue;
-    }
-    const mt_real4 ta = lo * invDir[a], tb = hi * invDir[a];
-    t0 = MT_MAX(t0, MT_MIN(ta, tb));
-    t1 = MT_MIN(t1, MT_MAX(ta, tb));
-  }
+  const int lanes = (int)(sizeof(mt_realv) / sizeof(mt_real));
   const mt_real stretch = (mt_real)1 + (mt_real)16 * mtMachineEpsilon();
   mt_u32 mask = 0;
-  for (int l = 0; l < MT_RAY_GROUP; ++l)
+  for (int first = 0; first < MT_RAY_GROUP; first += lanes)
   {
-    mask |= (mt_u32)(MT_LANE(t0 <= t1 * stretch, l) != 0) << l;
+    mt_realv t0 = mtSplat(tMin), t1 = mtSplat(tMax);
+    for (int a = 0; a < 3; ++a)
+    {
+      const mt_realv lo = (mtLoadLanes(quad + MT_RAY_GROUP * a + first) - pad) - org[a];
+      const mt_realv hi = (mtLoadLanes(quad + MT_RAY_GROUP * (3 + a) + first) + pad) - org[a];
+      if (dir[a] == (mt_real)0)
+      {
+        t1 = ((lo > (mt_real)0) | (hi < (mt_real)0)) ? mtSplat(-MT_INFINITY) : t1;
+        continue;
+      }
+      const mt_realv ta = lo * invDir[a], tb = hi * invDir[a];
+      t0 = MT_MAX(t0, MT_MIN(ta, tb));
+      t1 = MT_MIN(t1, MT_MAX(ta, tb));
+    }
+    for (int l = 0; l < lanes; ++l)
+    {
+      mask |= (mt_u32)(MT_LANE(t0 <= t1 * stretch, l) != 0) << (first + l);
+    }
   }
   return mask;
 }

@@ -14,12 +14,16 @@
 #if MT_USE_DOUBLE
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 typedef double mt_real;
-typedef double4 mt_real4; /* four lanes: a quad of boxes (mtRayMeetsQuad) */
-#define MT_REAL4_FROM_FLOAT4(v) convert_double4(v)
+/* SIMD lanes of mt_real, 16 bytes, as on the host (mtRayMeetsQuad): loaded from floats, and a
+ * lane of a comparison's result */
+typedef double2 mt_realv;
+#define MT_LOAD_REALV(p) convert_double2(vload2(0, p))
+#define MT_LANE(v, l) ((l) == 0 ? (v).s0 : (v).s1)
 #else
 typedef float mt_real;
-typedef float4 mt_real4;
-#define MT_REAL4_FROM_FLOAT4(v) (v)
+typedef float4 mt_realv;
+#define MT_LOAD_REALV(p) vload4(0, p)
+#define MT_LANE(v, l) ((l) == 0 ? (v).s0 : (l) == 1 ? (v).s1 : (l) == 2 ? (v).s2 : (v).s3)
 #endif
 
 #endif /* mtSharedReal_h */
