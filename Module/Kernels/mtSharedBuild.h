@@ -427,8 +427,8 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
  * (its side: the lower or upper part where the level splits that axis; the parent's own range,
  * side 0, where it does not), so the boxes' own axes are tested per side and axis, for all
  * children at once, and the other axes an axis at a time for the children still in question
- * (mtChildOverlapMask). The values are the ones
- * mtSeparatingAxesMeetNode would compute for each child, so the answers are the same. */
+ * (mtChildOverlapMask). The values are the ones mtSeparatingAxesMeetNode would compute for each
+ * child, so the answers are the same. */
 typedef struct mtChildBoxes
 {
   mtBounds Parent;   /* the parent's exact box */
@@ -437,7 +437,8 @@ typedef struct mtChildBoxes
   mt_real Hi[2][3];
   mt_real Center[8][3]; /* per child: its membership box grown by the pad, relative to Origin */
   mt_real Half[8][3];
-  mt_u32 Side[2][3]; /* the children on each side of each axis, as a bit mask */
+  mt_u32 Side[2][3]; /* the children on each side of each axis, as a bit mask (side 0: all of
+                      * them on an axis the level does not split) */
   mt_u32 All;        /* every child */
   mt_i32 Sides[3];   /* 2 where the level splits the axis, else 1 */
 } mtChildBoxes;
@@ -522,13 +523,11 @@ MT_FN mt_u32 mtChildOverlapMask(const mtChildBoxes* boxes, MT_GLOBAL const mt_re
     for (int side = 0; side < boxes->Sides[a]; ++side)
     {
       const mt_real lo = boxes->Lo[side][a], hi = boxes->Hi[side][a];
-      const int separate =
-        m->Open ? (b.Min[a] >= hi || b.Max[a] <= lo) : (b.Min[a] > hi || b.Max[a] < lo);
-      const mt_u32 these = boxes->Sides[a] == 2 ? boxes->Side[side][a] : boxes->All;
-      candidates &= separate ? ~these : boxes->All;
-      contained &= lo <= b.Min[a] && b.Max[a] <= hi ? boxes->All : ~these;
+      const mt_u32 these = boxes->Side[side][a];
+      candidates &= mtRangesSeparate(b.Min[a], b.Max[a], lo, hi, m->Open) ? ~these : boxes->All;
+      contained &= mtRangeWithin(b.Min[a], b.Max[a], lo, hi) ? boxes->All : ~these;
     }
-    inParent &= boxes->Parent.Min[a] <= b.Min[a] && b.Max[a] <= boxes->Parent.Max[a];
+    inParent &= mtRangeWithin(b.Min[a], b.Max[a], boxes->Parent.Min[a], boxes->Parent.Max[a]);
   }
   /* Bounds in the parent's box that meet one child only: the primitive lies in that child. */
   if (candidates == 0 || (inParent && mtPopCount8(candidates) == 1))
@@ -546,7 +545,7 @@ MT_FN mt_u32 mtChildOverlapMask(const mtChildBoxes* boxes, MT_GLOBAL const mt_re
       for (int side = 0; side < boxes->Sides[a]; ++side)
       {
         const int within = mtMembershipWithin(boxes->Lo[side][a], boxes->Hi[side][a], v[k][a], m);
-        in &= within ? boxes->All : ~(boxes->Sides[a] == 2 ? boxes->Side[side][a] : boxes->All);
+        in &= within ? boxes->All : ~boxes->Side[side][a];
       }
     }
     vertexIn |= in;

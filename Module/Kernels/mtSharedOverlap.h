@@ -169,16 +169,27 @@ MT_FN int mtAxisClass(
   return s->Min[k] <= center - r && center + r <= s->Max[k] ? 2 : 1;
 }
 
-/* Whether the box's own axes separate bounds [lo, hi] from the box, compared exactly: with
- * `open` set touching the box's boundary separates too (only what reaches into the box counts),
- * otherwise the box is closed. */
+/* Whether, on one of the box's own axes, bounds [lo, hi] are separate from the box's range
+ * [boxMin, boxMax], compared exactly: with `open` set touching the box's boundary separates too
+ * (only what reaches into the box counts), otherwise the box is closed. */
+MT_FN int mtRangesSeparate(mt_real lo, mt_real hi, mt_real boxMin, mt_real boxMax, int open)
+{
+  return open ? (lo >= boxMax || hi <= boxMin) : (lo > boxMax || hi < boxMin);
+}
+
+/* Whether [lo, hi] lies in the closed range [boxMin, boxMax]. */
+MT_FN int mtRangeWithin(mt_real lo, mt_real hi, mt_real boxMin, mt_real boxMax)
+{
+  return boxMin <= lo && hi <= boxMax;
+}
+
+/* mtRangesSeparate on any of the box's three axes. */
 MT_FN int mtBoxAxesSeparate(const mt_real lo[3], const mt_real hi[3], const mtBounds* box, int open)
 {
   int separate = 0;
   for (int a = 0; a < 3; ++a)
   {
-    separate |= open ? (lo[a] >= box->Max[a] || hi[a] <= box->Min[a])
-                     : (lo[a] > box->Max[a] || hi[a] < box->Min[a]);
+    separate |= mtRangesSeparate(lo[a], hi[a], box->Min[a], box->Max[a], open);
   }
   return separate;
 }
@@ -202,7 +213,7 @@ MT_FN int mtSeparatingAxesOverlap(mtSeparatingAxes* s, const mtBounds* box, mt_r
   int contained = 1;
   for (int a = 0; a < 3; ++a)
   {
-    contained &= box->Min[a] <= s->Lo[a] && s->Hi[a] <= box->Max[a];
+    contained &= mtRangeWithin(s->Lo[a], s->Hi[a], box->Min[a], box->Max[a]);
     const mt_real lo = box->Min[a] - pad - s->Origin[a];
     const mt_real hi = box->Max[a] + pad - s->Origin[a];
     c[a] = (lo + hi) * (mt_real)0.5;
