@@ -750,7 +750,8 @@ MT_FN mt_realv mtLoadLanes(MT_GLOBAL const float* p)
 #if defined(__OPENCL_C_VERSION__)
   return MT_LOAD_REALV(p);
 #else
-  typedef float Floats __attribute__((vector_size(sizeof(mt_realv) / sizeof(mt_real) * 4)));
+  typedef float Floats
+    __attribute__((vector_size(sizeof(mt_realv) / sizeof(mt_real) * sizeof(float))));
   Floats row;
   __builtin_memcpy(&row, p, sizeof(row));
   return __builtin_convertvector(row, mt_realv);
@@ -768,15 +769,15 @@ MT_FN mt_realv mtSplat(mt_real x)
 }
 
 /* Which of the MT_RAY_GROUP boxes of a quad (see mtRayGroups) the ray org + t dir, t in [tMin,
- * tMax], may meet, each grown by `pad` on every side, as a bit mask (bit l: box l), tested at
- * once in SIMD lanes (mt_realv, as many at a time as it holds): a bit is 0 only if the ray misses that box in exact arithmetic. The ray's
- * slab distances carry a relative rounding of a few ulps (the difference, the product, invDir's
- * own rounding), so the exit is stretched by it before comparing (Ize, "Robust BVH Ray
- * Traversal", JCGT 2013); `pad` covers the rounding of the ray given in this precision, of the
- * boxes' sides grown by it, and of the vertices. A ray parallel to an axis misses a box whose
- * slab there does not hold its origin: its range is emptied (exit -infinity, below any entry, as
- * tMin is not negative). invDir must be finite where dir is not 0 (mtRayCastOnPath tests no boxes
- * for a ray where it is not). */
+ * tMax], may meet, each grown by `pad` on every side, as a bit mask (bit l: box l), tested in
+ * SIMD lanes (mt_realv, as many boxes at a time as it holds): a bit is 0 only if the ray misses
+ * that box in exact arithmetic. The ray's slab distances carry a relative rounding of a few ulps
+ * (the difference, the product, invDir's own rounding), so the exit is stretched by it before
+ * comparing (Ize, "Robust BVH Ray Traversal", JCGT 2013); `pad` covers the rounding of the ray
+ * given in this precision, of the boxes' sides grown by it, and of the vertices. A ray parallel
+ * to an axis misses a box whose slab there does not hold its origin: its range is emptied (exit
+ * -infinity, below any entry, as tMin is not negative). invDir must be finite where dir is not 0
+ * (mtRayCastOnPath tests no boxes for a ray where it is not). */
 MT_FN mt_u32 mtRayMeetsQuad(const mt_real org[3], const mt_real dir[3], const mt_real invDir[3],
   MT_GLOBAL const float* quad, mt_real pad, mt_real tMin, mt_real tMax)
 {
