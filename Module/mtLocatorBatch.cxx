@@ -665,6 +665,9 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
   {
     largest *= MT_RAY_GROUP;
   }
+  // Group g's box among quads from `quads` on: its min x; coordinate c lies MT_RAY_GROUP * c on.
+  auto inQuads = [](auto* quads, mt_i32 g)
+  { return quads + 6 * MT_RAY_GROUP * (g / MT_RAY_GROUP) + g % MT_RAY_GROUP; };
   vtkSMPTools::For(0, leaves,
     [&](vtkIdType first, vtkIdType last)
     {
@@ -773,9 +776,7 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
         std::fill(quads, quads + 6 * (start[0][leaf + 1] - start[0][leaf]), infinity);
         for (mt_i32 k = 0; k < count; k += MT_RAY_GROUP)
         {
-          const mt_i32 group = k / MT_RAY_GROUP;
-          float* quad = quads + 6 * MT_RAY_GROUP * (group / MT_RAY_GROUP);
-          const int lane = group % MT_RAY_GROUP;
+          float* box = inQuads(quads, k / MT_RAY_GROUP);
           float low[3] = { infinity, infinity, infinity };
           float high[3] = { -infinity, -infinity, -infinity };
           for (mt_i32 i = k; i < std::min(k + MT_RAY_GROUP, count); ++i)
@@ -790,8 +791,8 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
           }
           for (int a = 0; a < 3; ++a)
           {
-            quad[MT_RAY_GROUP * a + lane] = std::nextafter(low[a], -infinity);
-            quad[MT_RAY_GROUP * (3 + a) + lane] = std::nextafter(high[a], infinity);
+            box[MT_RAY_GROUP * a] = std::nextafter(low[a], -infinity);
+            box[MT_RAY_GROUP * (3 + a)] = std::nextafter(high[a], infinity);
           }
         }
         // Each next level: the union of MT_RAY_GROUP boxes below, a quad's real ones.
@@ -808,13 +809,12 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
           std::fill(groups, groups + 6 * (start[level][leaf + 1] - start[level][leaf]), infinity);
           for (mt_i32 g = 0; g < below; ++g)
           {
-            const float* part = parts + 6 * MT_RAY_GROUP * (g / MT_RAY_GROUP) + g % MT_RAY_GROUP;
+            const float* part = inQuads(parts, g);
             if (part[0] == infinity)
             {
               continue; // a quad's padding
             }
-            const mt_i32 into = g / MT_RAY_GROUP;
-            float* group = groups + 6 * MT_RAY_GROUP * (into / MT_RAY_GROUP) + into % MT_RAY_GROUP;
+            float* group = inQuads(groups, g / MT_RAY_GROUP);
             for (int c = 0; c < 6; ++c)
             {
               const float value = part[MT_RAY_GROUP * c];
