@@ -333,20 +333,17 @@ MT_FN int mtMembershipWithin(mt_real lo, mt_real hi, mt_real x, const mtMembersh
   return m->Open ? (lo < x && x < hi) : (lo <= x && x <= hi);
 }
 
-/* Whether one of the primitive's n vertices lies in the box that the node of `grid` whose exact
- * box is `exact` tests primitives against (see mtMembershipWithin). */
-MT_FN int mtVertexInNode(
-  const mt_real v[4][3], int n, const mtLevel* grid, const mtBounds* exact, const mtMembership* m)
+/* Whether one of the primitive's n vertices lies in `box`, a node's membership box
+ * (mtMembershipBox; see mtMembershipWithin). */
+MT_FN int mtVertexInBox(const mt_real v[4][3], int n, const mtBounds* box, const mtMembership* m)
 {
-  mtBounds box;
-  mtMembershipBox(grid, exact, m, &box);
   int any = 0;
   for (int k = 0; k < n; ++k)
   {
     int in = 1;
     for (int a = 0; a < 3; ++a)
     {
-      in &= mtMembershipWithin(box.Min[a], box.Max[a], v[k][a], m);
+      in &= mtMembershipWithin(box->Min[a], box->Max[a], v[k][a], m);
     }
     any |= in;
   }
@@ -392,11 +389,11 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
     {
       for (ijk[0] = lo[0]; ijk[0] <= hi[0]; ++ijk[0])
       {
-        mtBounds cell;
+        mtBounds cell, box;
         mtLevelNodeBounds(&level->Grid, ijk, &cell);
-        int listed = mtBoundsMeetNode(&b, &level->Grid, &cell, &m);
-        if (listed && several &&
-          !mtVertexInNode((const mt_real(*)[3])v, n, &level->Grid, &cell, &m))
+        mtMembershipBox(&level->Grid, &cell, &m, &box);              /* once for the three tests */
+        int listed = !mtBoxAxesSeparate(b.Min, b.Max, &box, m.Open); /* mtBoundsMeetNode */
+        if (listed && several && !mtVertexInBox((const mt_real(*)[3])v, n, &box, &m))
         {
           if (!axesReady)
           {
@@ -405,7 +402,7 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
             mtSeparatingAxesInit((const mt_real(*)[3])v, n, origin, &axes);
             axesReady = 1;
           }
-          listed = mtSeparatingAxesMeetNode(&axes, &level->Grid, &cell, &m);
+          listed = mtSeparatingAxesOverlap(&axes, &box, m.Pad, m.Open); /* ...MeetNode */
         }
         if (listed)
         {
