@@ -102,10 +102,13 @@ int mtMatrixTreeBuilder::AutomaticLeafBudget(int verticesPerPrimitive)
   // count stops falling, multiplying leaves and items. With tetrahedra stored in Morton order a
   // leaf's cells are close in memory, and 64 measured best on the 1M channel (build 1.6 s,
   // 36 MiB, 5.1 M random points/s against 2.3 s, 56 MiB, 4.7 M/s for 32, and 1.4 s, 20 MiB,
-  // 3.0 M/s for 128; 2 cores). Triangles: 32 on the 1M-triangle sphere builds in 0.38 s with
-  // 2.8 leaf items per triangle and 21 MiB, against 0.87 s, 6.5 and 116 MiB for 8, at 15% fewer
-  // primary rays per second (1.31 against 1.55 M/s). (The benchmark sweeps the budget.)
-  return verticesPerPrimitive == 4 ? 64 : 32;
+  // 3.0 M/s for 128; 2 cores). Triangles: 128. A ray tests a leaf's triangles behind a 4-wide
+  // tree of boxes over them (mtRayGroups), so a larger leaf costs it few more tests, while a
+  // shallower tree saves it steps and the build levels: on the 1M-triangle sphere (octree, 2
+  // cores) 128 builds in 0.133 s with 1.7 leaf items per triangle and 8.7 MB, against 0.286 s,
+  // 2.8 and 22 MB for 32, and host primary rays gain 5-12% (tests per ray 9.8 -> 10.3). Above
+  // 128 the trees barely change (the height ends them). (BenchRays --leaf-budget sweeps it.)
+  return verticesPerPrimitive == 4 ? 64 : 128;
 }
 
 //------------------------------------------------------------------------------

@@ -118,7 +118,7 @@ public:
 
   ///@{
   /** A node is split while it holds more cells than this (0, the default: chosen from the
-   * input, 64 for tetrahedra, 32 for triangles). */
+   * input, 64 for tetrahedra, 128 for triangles). */
   vtkSetClampMacro(LeafBudget, int, 0, VTK_INT_MAX);
   vtkGetMacro(LeafBudget, int);
   ///@}

@@ -999,6 +999,7 @@ TEST(MatrixTree, KdTreesOverNeedlesTakeRootCellsPerAxisAndSplitAcross)
   {
     mtMatrixTreeSettings settings;
     settings.Kind = kind;
+    settings.LeafBudget = 32; // small enough that 2000 triangles need cells narrower than a needle
     const mtMatrixTree tree = Build(needles, settings, mtMatrixTreeBuilder::Backend::Host);
     const auto& root = tree.Levels[0].Grid;
     for (int a = 0; a < 3; ++a)
