@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <string>
@@ -514,6 +515,15 @@ void mt::locator::EnterDomain(
 namespace
 {
 
+// A float's bits as an unsigned integer of the same order (negative values flipped below the
+// positive ones; -0 just below +0).
+std::uint32_t SortableBits(float x)
+{
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof(bits));
+  return bits & 0x80000000u ? ~bits : bits | 0x80000000u;
+}
+
 // Reads N x 3 tuples of any real array into global coordinates.
 bool ReadTuples(vtkDataArray* array, const char* what, vtkObject* self,
   std::vector<double>& storage, const double*& values, vtkDataArray* output = nullptr)
@@ -674,6 +684,7 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
       std::vector<float> bounds; // per item of the leaf: its triangle's min and max corners
       std::vector<float> centres;
       std::vector<mt_i32> order;
+      std::vector<std::uint64_t> keyed;
       std::vector<std::array<mt_i32, 2>> ranges;
       for (vtkIdType leaf = first; leaf < last; ++leaf)
       {
@@ -701,6 +712,7 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
         auto centre = [&](mt_i32 i, int a) { return centres[3 * i + a]; };
         order.resize(static_cast<std::size_t>(count));
         std::iota(order.begin(), order.end(), 0);
+        keyed.resize(static_cast<std::size_t>(count));
         ranges.push_back({ 0, count });
         while (!ranges.empty())
         {
@@ -743,30 +755,18 @@ void vtkMatrixTreeLocatorInternals::PrepareRayGroups() const
           {
             axis = high[a] - low[a] > high[axis] - low[axis] ? a : axis;
           }
-          auto before = [&](mt_i32 i, mt_i32 j)
+          // Split at `middle` by (centre along the axis, item): one 64-bit key each, the
+          // centre's bits made to order as unsigned integers, so that selection compares
+          // contiguous integers (the order is total: the parts are those of a sort).
+          for (mt_i32 k = lo; k < hi; ++k)
           {
-            const float ci = centre(i, axis), cj = centre(j, axis);
-            return ci < cj || (ci == cj && i < j);
-          };
-          if (hi - lo <= 2 * MT_RAY_GROUP * MT_RAY_GROUP)
-          {
-            // Small ranges (most leaves): sorted in place by insertion, which splits them as
-            // nth_element would (the order is total) at a fraction of its cost.
-            for (mt_i32 k = lo + 1; k < hi; ++k)
-            {
-              const mt_i32 item = order[k];
-              mt_i32 at = k;
-              for (; at > lo && before(item, order[at - 1]); --at)
-              {
-                order[at] = order[at - 1];
-              }
-              order[at] = item;
-            }
+            keyed[k] = (static_cast<std::uint64_t>(SortableBits(centre(order[k], axis))) << 32) |
+              static_cast<std::uint32_t>(order[k]);
           }
-          else
+          std::nth_element(keyed.begin() + lo, keyed.begin() + middle, keyed.begin() + hi);
+          for (mt_i32 k = lo; k < hi; ++k)
           {
-            std::nth_element(
-              order.begin() + lo, order.begin() + middle, order.begin() + hi, before);
+            order[k] = static_cast<mt_i32>(keyed[k] & 0xffffffffu);
           }
           ranges.push_back({ lo, middle });
           ranges.push_back({ middle, hi });
