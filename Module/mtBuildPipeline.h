@@ -88,11 +88,12 @@ public:
     int cur = 0; // the arrays of the current level are "<name>.<cur>", of the next "<name>.<1-cur>"
     Array<mt_u32>& counts = this->X.template Get<mt_u32>("counts", primitives);
     Array<mt_u32>& offsets = this->X.template Get<mt_u32>("offsets", primitives);
+    Array<mt_u32>& cells = this->X.template Get<mt_u32>("startCells", primitives);
     time(2,
       [&]
       {
         this->X.template Run<PassCountStart>(
-          primitives, startLevel, geo, n, m, leafRanks, ranked, counts);
+          primitives, startLevel, geo, n, m, leafRanks, ranked, counts, cells);
       });
     mt_u64 pairs = 0;
     time(3, [&] { pairs = this->X.Scan(counts, offsets, primitives); });
@@ -102,8 +103,8 @@ public:
     time(6,
       [&]
       {
-        this->X.template Run<PassEmitStart>(
-          primitives, startLevel, geo, n, m, leafRanks, ranked, b, s, offsets, keys, *values);
+        this->X.template Run<PassEmitStart>(primitives, startLevel, geo, n, m, leafRanks, ranked, b,
+          s, cells, offsets, keys, *values);
       });
     time(7, [&] { this->X.Sort(keys, *values, pairs, this->KeyBits(l0)); });
     std::size_t nodes = this->MakeNodes(cur, keys, pairs);

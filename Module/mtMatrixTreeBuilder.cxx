@@ -12,7 +12,8 @@
       separating axes where they straddle cells; membership: mtMembership). Below it, per node
       being split: the children that list each of its pairs' primitive (mtPassChildMasks).
    3. Scan the counts: where each primitive, or each node's children, write their pairs.
-   6. Emit the pairs: start level (key, primitive), mtPassEmitStart; below it each node writes
+   6. Emit the pairs: start level (key, primitive), mtPassEmitStart, from the cells the count
+      pass recorded per primitive (mtEmitStartCells); below it each node writes
       its children's pairs child after child, its primitives in order (mtPassEmitChildren).
    7. Start level only: sort the pairs by key, a stable radix sort over the significant bits,
       so a leaf lists its primitives in leaf order. Below it the pairs come out grouped by

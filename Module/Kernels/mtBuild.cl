@@ -13,19 +13,20 @@
 
 __kernel void mtPassCountStartKernel(mtTreeLevel level, __global const mt_real* geometry,
   int vertices, mtMembership m, __global const uint* ranks, int ranked, __global uint* counts,
-  long n)
+  __global uint* cells, long n)
 {
   MT_ITEM
-  mtPassCountStart(i, level, geometry, vertices, m, ranks, ranked, counts);
+  mtPassCountStart(i, level, geometry, vertices, m, ranks, ranked, counts, cells);
 }
 
 __kernel void mtPassEmitStartKernel(mtTreeLevel level, __global const mt_real* geometry,
   int vertices, mtMembership m, __global const uint* ranks, int ranked, int blockBits,
-  int superBits, __global const uint* offsets, __global ulong* keys, __global uint* values, long n)
+  int superBits, __global const uint* cells, __global const uint* offsets, __global ulong* keys,
+  __global uint* values, long n)
 {
   MT_ITEM
-  mtPassEmitStart(
-    i, level, geometry, vertices, m, ranks, ranked, blockBits, superBits, offsets, keys, values);
+  mtPassEmitStart(i, level, geometry, vertices, m, ranks, ranked, blockBits, superBits, cells,
+    offsets, keys, values);
 }
 
 __kernel void mtPassSegmentFlagsKernel(

@@ -350,12 +350,19 @@ MT_FN int mtVertexInBox(const mt_real v[4][3], int n, const mtBounds* box, const
   return any;
 }
 
+/* The cells a primitive's bounds meet at the start level, in the order mtVisitStartCells visits
+ * them (x fastest), recorded by the count pass for the emit pass: bit c says whether the c-th
+ * cell lists the primitive, for ranges of at most 31 cells; larger ranges are not recorded and
+ * the emit pass visits them again. */
+#define MT_START_CELLS_UNRECORDED 0x80000000u
+
 /* The start level, per primitive: visits the cells of `level` that list it: counts them, or,
  * when `keys` is not null, writes their (key, primitive) pairs from `offset` on. The separating
- * axes are set up only when the bounds meet several cells. */
+ * axes are set up only when the bounds meet several cells. `record` (may be null): where the
+ * listed cells are recorded (see MT_START_CELLS_UNRECORDED). */
 MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real* geometry, int n,
   mt_i64 primitive, mtMembership m, int blockBits, int superBits, mt_u64 offset,
-  MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
+  MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values, MT_GLOBAL mt_u32* record)
 {
   mt_real v[4][3];
   mtLoadPrimitive(geometry, n, primitive, v);
@@ -383,6 +390,9 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
   mtSeparatingAxes axes;
   int axesReady = 0;
   mt_u32 count = 0;
+  const int recordable = (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) <= 31;
+  mt_u32 listedCells = 0;
+  int c = 0; /* the cell's place in the visit */
   for (ijk[2] = lo[2]; ijk[2] <= hi[2]; ++ijk[2])
   {
     for (ijk[1] = lo[1]; ijk[1] <= hi[1]; ++ijk[1])
@@ -412,11 +422,56 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
             values[offset + count] = (mt_u32)primitive;
           }
           ++count;
+          listedCells |= recordable ? 1u << c : 0u;
+        }
+        ++c;
+      }
+    }
+  }
+  if (record)
+  {
+    *record = recordable ? listedCells : MT_START_CELLS_UNRECORDED;
+  }
+  return count;
+}
+
+/* The start level, per primitive: writes the (key, primitive) pairs of the cells that list it
+ * from `offset` on, from the cells the count pass recorded (`cells`, see
+ * MT_START_CELLS_UNRECORDED) without testing them again; the same pairs as mtVisitStartCells. */
+MT_FN void mtEmitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real* geometry, int n,
+  mt_i64 primitive, mtMembership m, int blockBits, int superBits, mt_u64 offset, mt_u32 cells,
+  MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
+{
+  if (cells == MT_START_CELLS_UNRECORDED)
+  {
+    mtVisitStartCells(
+      level, geometry, n, primitive, m, blockBits, superBits, offset, keys, values, 0);
+    return;
+  }
+  mt_real v[4][3];
+  mtLoadPrimitive(geometry, n, primitive, v);
+  mtBounds b;
+  mtPrimitiveBounds(v, n, &b);
+  mt_i32 lo[3], hi[3];
+  mtLevelCellRange(&level->Grid, &b, &m, lo, hi);
+  mt_u32 count = 0;
+  int c = 0;
+  mt_i32 ijk[3];
+  for (ijk[2] = lo[2]; ijk[2] <= hi[2]; ++ijk[2])
+  {
+    for (ijk[1] = lo[1]; ijk[1] <= hi[1]; ++ijk[1])
+    {
+      for (ijk[0] = lo[0]; ijk[0] <= hi[0]; ++ijk[0], ++c)
+      {
+        if ((cells >> c) & 1u)
+        {
+          keys[offset + count] = mtNodeKey(level, ijk, blockBits, superBits);
+          values[offset + count] = (mt_u32)primitive;
+          ++count;
         }
       }
     }
   }
-  return count;
 }
 
 /* mtChildBoxes Definition: the boxes that the children of a node being split test its
@@ -592,20 +647,22 @@ MT_FN mt_u32 mtChildOverlapMask(const mtChildBoxes* boxes, MT_GLOBAL const mt_re
  * order (ranks[i] when `ranked`: the geometry may be stored in another order than the one
  * leaves list it in, e.g. spatially sorted; reading it in its own order keeps the reads close). */
 MT_FN void mtPassCountStart(mt_i64 i, mtTreeLevel level, MT_GLOBAL const mt_real* geometry, int n,
-  mtMembership m, MT_GLOBAL const mt_u32* ranks, int ranked, MT_GLOBAL mt_u32* counts)
+  mtMembership m, MT_GLOBAL const mt_u32* ranks, int ranked, MT_GLOBAL mt_u32* counts,
+  MT_GLOBAL mt_u32* cells)
 {
   counts[ranked ? (mt_i64)ranks[i] : i] =
-    mtVisitStartCells(&level, geometry, n, i, m, 0, 0, 0, 0, 0);
+    mtVisitStartCells(&level, geometry, n, i, m, 0, 0, 0, 0, 0, cells + i);
 }
 
 /* Start level, per primitive: its (key, primitive) pairs at the offset of its place in leaf
- * order. */
+ * order, from the cells the count pass recorded (`cells`, per primitive). */
 MT_FN void mtPassEmitStart(mt_i64 i, mtTreeLevel level, MT_GLOBAL const mt_real* geometry, int n,
   mtMembership m, MT_GLOBAL const mt_u32* ranks, int ranked, int blockBits, int superBits,
-  MT_GLOBAL const mt_u32* offsets, MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values)
+  MT_GLOBAL const mt_u32* cells, MT_GLOBAL const mt_u32* offsets, MT_GLOBAL mt_u64* keys,
+  MT_GLOBAL mt_u32* values)
 {
   const mt_u32 at = offsets[ranked ? (mt_i64)ranks[i] : i];
-  mtVisitStartCells(&level, geometry, n, i, m, blockBits, superBits, at, keys, values);
+  mtEmitStartCells(&level, geometry, n, i, m, blockBits, superBits, at, cells[i], keys, values);
 }
 
 /* Sorted keys: 1 where key >> shift differs from the previous key's (the start of a node when

@@ -280,10 +280,10 @@ ReferenceTree BuildReferenceTree(const std::vector<double>& vertices, int vertic
   for (std::size_t p = 0; p < primitives; ++p)
   {
     std::vector<mt_u64> keys(mt::f64::mtVisitStartCells(&level, local.data(), verticesPerPrimitive,
-      static_cast<mt_i64>(p), m, 0, 0, 0, nullptr, nullptr));
+      static_cast<mt_i64>(p), m, 0, 0, 0, nullptr, nullptr, nullptr));
     std::vector<mt_u32> values(keys.size());
     mt::f64::mtVisitStartCells(&level, local.data(), verticesPerPrimitive, static_cast<mt_i64>(p),
-      m, built.BlockBits, built.SuperBits, 0, keys.data(), values.data());
+      m, built.BlockBits, built.SuperBits, 0, keys.data(), values.data(), nullptr);
     for (mt_u64 key : keys)
     {
       std::array<mt_i32, 3> ijk;
