@@ -388,9 +388,37 @@ struct RayQuery
   {
     this->RunOnDevice(1, begin, count, index, false, counts);
   }
+  // The ray groups on the device, uploaded once after a build (made on the host first, where
+  // the first host ray batch would make them; an OpenCL-built tree is downloaded for it).
+  void PrepareDeviceRayGroups()
+  {
+    vtkMatrixTreeLocatorInternals::Device& d = *this->D;
+    std::lock_guard<std::mutex> lock(d.RayGroupsMutex);
+    if (d.RayGroupsReady)
+    {
+      return;
+    }
+    mtOpenCLDevice& cl = *d.CL;
+    d.UseRayGroups = this->In.FloatCertifies;
+    if (d.UseRayGroups)
+    {
+      this->In.PrepareRayGroups();
+    }
+    const auto& groups = this->In.RayGroups;
+    d.RayGroupItems = UploadOrDummy(cl, d.UseRayGroups ? groups.Items : std::vector<mt_i32>());
+    for (int level = 0; level < MT_RAY_GROUP_LEVELS; ++level)
+    {
+      d.RayGroupStart[level] =
+        UploadOrDummy(cl, d.UseRayGroups ? groups.Start[level] : std::vector<mt_i32>());
+      d.RayGroupBoxes[level] =
+        UploadOrDummy(cl, d.UseRayGroups ? groups.Boxes[level] : std::vector<float>());
+    }
+    d.RayGroupsReady = true;
+  }
   void RunOnDevice(int p, vtkIdType begin, vtkIdType count, const std::vector<cl_int>* index,
     bool certify, BatchCounts& counts)
   {
+    this->PrepareDeviceRayGroups();
     Launch run(*this->D, p, "mtIntersectRaysKernel");
     mtOpenCLDevice& cl = run.Device();
     const std::size_t items = index ? index->size() : static_cast<std::size_t>(count);
@@ -418,6 +446,16 @@ struct RayQuery
     else
     {
       run.Add(mt::RayEdgeMargin);
+    }
+    run.Add(this->D->UseRayGroups ? 1 : 0);
+    run.Add(this->D->RayGroupItems);
+    for (int level = 0; level < MT_RAY_GROUP_LEVELS; ++level)
+    {
+      run.Add(this->D->RayGroupStart[level]);
+    }
+    for (int level = 0; level < MT_RAY_GROUP_LEVELS; ++level)
+    {
+      run.Add(this->D->RayGroupBoxes[level]);
     }
     run.Add(resultBuffer);
     run.Add(tBuffer);

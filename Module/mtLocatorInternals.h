@@ -175,6 +175,13 @@ struct vtkMatrixTreeLocatorInternals
     cl::Buffer Geometry[2];
     cl::Buffer Planes; // float face planes of tetrahedra
     cl::Program Programs[2];
+    // The ray groups (RayGroups), uploaded by the first ray batch on the device that tests them
+    // (UseRayGroups false: none, the domain's coordinates do not fit float).
+    std::mutex RayGroupsMutex;
+    bool RayGroupsReady = false;
+    bool UseRayGroups = false;
+    cl::Buffer RayGroupItems;
+    std::array<cl::Buffer, MT_RAY_GROUP_LEVELS> RayGroupStart, RayGroupBoxes;
   };
   std::unique_ptr<Device> OnDevice;
   std::mutex DeviceMutex; // the first batches on several threads fill OnDevice once

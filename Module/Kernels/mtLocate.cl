@@ -55,9 +55,16 @@ __kernel void mtLocatePointsPlanesKernel(MT_TREE_ARGUMENTS, __global const mt_re
  * for (mtRayCastUncertain: a near miss, a hit closer to an edge of its triangle than
  * `edgeMargin` in barycentric terms or than rounding resolves) is reported as -2: the caller
  * decides it again in double. */
+#if MT_RAY_GROUP_LEVELS != 4
+#error "mtIntersectRaysKernel takes four levels of ray groups"
+#endif
 __kernel void mtIntersectRaysKernel(MT_TREE_ARGUMENTS, __global const mt_real* geometry,
   __global const mt_real* rays, __global const int* index, int indexed, int flags, int certify,
-  mt_real edgeMargin, __global int* result, __global mt_real* t, __global int* totals, long n)
+  mt_real edgeMargin, int grouped, __global const int* groupItems, __global const int* start0,
+  __global const int* start1, __global const int* start2, __global const int* start3,
+  __global const float* boxes0, __global const float* boxes1, __global const float* boxes2,
+  __global const float* boxes3, __global int* result, __global mt_real* t, __global int* totals,
+  long n)
 {
   const long i = (long)get_global_id(0);
   if (i >= n)
@@ -73,7 +80,19 @@ __kernel void mtIntersectRaysKernel(MT_TREE_ARGUMENTS, __global const mt_real* g
   const int cast = flags | (certify ? MT_RAY_NEAR_MISSES : 0);
   mtTraversalCounters c = { 0, 0, 0, 0 };
   mtRayHit hit;
-  mtRayCast(&tree, 0, geometry, org, dir, inv, (mt_real)0, r[9], cast, &hit, &c);
+  /* The boxes over each leaf's triangles (mtRayGroups), when the host made them. */
+  mtRayGroups groups;
+  groups.Items = groupItems;
+  groups.Start[0] = start0;
+  groups.Start[1] = start1;
+  groups.Start[2] = start2;
+  groups.Start[3] = start3;
+  groups.Boxes[0] = boxes0;
+  groups.Boxes[1] = boxes1;
+  groups.Boxes[2] = boxes2;
+  groups.Boxes[3] = boxes3;
+  mtRayCast(&tree, grouped ? &groups : 0, geometry, org, dir, inv, (mt_real)0, r[9], cast, &hit,
+    &c);
   int primitive = hit.Primitive;
   if (certify && mtRayCastUncertain(geometry, org, &hit, cast, edgeMargin))
   {

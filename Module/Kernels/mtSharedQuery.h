@@ -722,7 +722,7 @@ MT_FN int mtMailboxTested(mt_i32 mailbox[MT_MAILBOX], mt_i32 primitive)
 }
 
 /* mtRayGroups Definition: boxes over the triangles of each leaf, in leaf order, which a ray
- * tests before the triangles (host rays; kernels pass none), on MT_RAY_GROUP_LEVELS levels: a
+ * tests before the triangles (host rays and kernels alike), on MT_RAY_GROUP_LEVELS levels: a
  * box over each MT_RAY_GROUP items, one over each MT_RAY_GROUP of those, and so on (an octree's
  * leaf on a needle holds thousands of triangles): a fixed 4-wide tree over the leaf's items. At
  * level l a group holds S = MT_RAY_GROUP^(l+1) items: group g of leaf L holds items

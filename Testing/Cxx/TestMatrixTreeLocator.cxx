@@ -1846,8 +1846,10 @@ TEST(MatrixTreeLocator, StatisticsDescribeTheStructure)
 
 //------------------------------------------------------------------------------
 // First hits against an independent reference (a uniform grid walk, double watertight test):
-// the same cells, the same distances, for every tree kind. On the needles (triangles spanning the
-// domain's length) the kd-trees split across them and test a fraction of the octree's triangles.
+// the same cells, the same distances, for every tree kind and backend. On the needles (triangles
+// spanning the domain's length) the kd-trees split across them, into leaves of a fraction of the
+// octree's items, and behind the boxes over a leaf's triangles (mtRayGroups, host and kernels)
+// a ray tests few triangles in every tree, even in the octree's leaves of thousands.
 TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
 {
   for (int scene : { vtkMatrixTreeSurfaceSceneSource::SPHERE,
@@ -1884,7 +1886,8 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
       const double d[3] = { target[0] - o[0], target[1] - o[1], target[2] - o[2] };
       directions->InsertNextTuple(d);
     }
-    double testsPerRay[3] = { 0, 0, 0 };
+    double testsPerRay[3][2] = {}; // per kind, on the host and in the kernels
+    double itemsPerLeaf[3] = {};
     ForEachKindAndBackend(surface,
       [&](vtkMatrixTreeLocator* locator, int kind, int backend)
       {
@@ -1892,7 +1895,10 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
         vtkNew<vtkIdTypeArray> ids;
         vtkNew<vtkDoubleArray> t;
         locator->IntersectRays(origins, directions, 3.0, ids, t);
-        testsPerRay[kind] = static_cast<double>(locator->GetLastPrimitiveTests()) / n;
+        testsPerRay[kind][backend == vtkMatrixTreeLocator::HOST ? 0 : 1] =
+          static_cast<double>(locator->GetLastPrimitiveTests()) / n;
+        itemsPerLeaf[kind] = static_cast<double>(locator->GetNumberOfLeafItems()) /
+          static_cast<double>(locator->GetNumberOfLeaves());
         int wrong = 0, hits = 0;
         double worst = 0.0;
         for (int r = 0; r < n; ++r)
@@ -1912,13 +1918,21 @@ TEST(MatrixTreeLocator, FirstHitsEqualAnIndependentGridWalk)
         EXPECT_EQ(0, wrong) << "scene " << scene << " tree " << kind << " backend " << backend;
         EXPECT_LT(worst, 1e-12 * radius); // ADAPTIVE: the hit's distance again in double
       });
-    std::cout << "[ first hits ] scene " << scene << ": triangle tests per ray, octree "
-              << testsPerRay[0] << ", kd-tree " << testsPerRay[1] << ", general kd-tree "
-              << testsPerRay[2] << "\n";
+    std::cout << "[ first hits ] scene " << scene
+              << ": triangle tests per ray (host, kernels) and items per leaf, octree "
+              << testsPerRay[0][0] << ", " << testsPerRay[0][1] << ", " << itemsPerLeaf[0]
+              << "; kd-tree " << testsPerRay[1][0] << ", " << testsPerRay[1][1] << ", "
+              << itemsPerLeaf[1] << "; general kd-tree " << testsPerRay[2][0] << ", "
+              << testsPerRay[2][1] << ", " << itemsPerLeaf[2] << "\n";
     if (scene == vtkMatrixTreeSurfaceSceneSource::NEEDLES)
     {
-      EXPECT_LT(testsPerRay[1], testsPerRay[0] / 10.0);
-      EXPECT_LT(testsPerRay[2], testsPerRay[0] / 10.0);
+      EXPECT_LT(itemsPerLeaf[1], itemsPerLeaf[0] / 10.0);
+      EXPECT_LT(itemsPerLeaf[2], itemsPerLeaf[0] / 10.0);
+      for (int kind = 0; kind < 3; ++kind)
+      {
+        EXPECT_LT(testsPerRay[kind][0], 2.0) << kind;
+        EXPECT_LT(testsPerRay[kind][1], 2.0) << kind;
+      }
     }
   }
 }
