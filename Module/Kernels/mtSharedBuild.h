@@ -356,6 +356,15 @@ MT_FN int mtVertexInBox(const mt_real v[4][3], int n, const mtBounds* box, const
  * the emit pass visits them again. */
 #define MT_START_CELLS_UNRECORDED 0x80000000u
 
+/* A primitive's vertices and bounds, and the range of cells of `level` its bounds meet. */
+MT_FN void mtStartCellRange(const mtTreeLevel* level, MT_GLOBAL const mt_real* geometry, int n,
+  mt_i64 primitive, const mtMembership* m, mt_real v[4][3], mtBounds* b, mt_i32 lo[3], mt_i32 hi[3])
+{
+  mtLoadPrimitive(geometry, n, primitive, v);
+  mtPrimitiveBounds(v, n, b);
+  mtLevelCellRange(&level->Grid, b, m, lo, hi);
+}
+
 /* The start level, per primitive: visits the cells of `level` that list it: counts them, or,
  * when `keys` is not null, writes their (key, primitive) pairs from `offset` on. The separating
  * axes are set up only when the bounds meet several cells. `record` (may be null): where the
@@ -365,11 +374,9 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
   MT_GLOBAL mt_u64* keys, MT_GLOBAL mt_u32* values, MT_GLOBAL mt_u32* record)
 {
   mt_real v[4][3];
-  mtLoadPrimitive(geometry, n, primitive, v);
   mtBounds b;
-  mtPrimitiveBounds(v, n, &b);
   mt_i32 lo[3], hi[3];
-  mtLevelCellRange(&level->Grid, &b, &m, lo, hi);
+  mtStartCellRange(level, geometry, n, primitive, &m, v, &b, lo, hi);
   int candidates = 0;
   mt_i32 ijk[3];
   for (ijk[2] = lo[2]; ijk[2] <= hi[2] && candidates < 2; ++ijk[2])
@@ -449,11 +456,9 @@ MT_FN void mtEmitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real* g
     return;
   }
   mt_real v[4][3];
-  mtLoadPrimitive(geometry, n, primitive, v);
   mtBounds b;
-  mtPrimitiveBounds(v, n, &b);
   mt_i32 lo[3], hi[3];
-  mtLevelCellRange(&level->Grid, &b, &m, lo, hi);
+  mtStartCellRange(level, geometry, n, primitive, &m, v, &b, lo, hi);
   mt_u32 count = 0;
   int c = 0;
   mt_i32 ijk[3];
