@@ -258,7 +258,8 @@ struct RayQuery
   {
   }
   // Before the first host stage: the host views of the tree (a batch decided on the device
-  // needs none, and an OpenCL-built tree is then never downloaded).
+  // needs none; its groups, PrepareDeviceRayGroups, are made from the host's copy, downloaded
+  // once after an OpenCL build).
   void PrepareHost()
   {
     this->View = this->In.Tree.View();
