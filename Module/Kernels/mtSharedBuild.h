@@ -397,7 +397,10 @@ MT_FN mt_u32 mtVisitStartCells(const mtTreeLevel* level, MT_GLOBAL const mt_real
   mtSeparatingAxes axes;
   int axesReady = 0;
   mt_u32 count = 0;
-  const int recordable = (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) <= 31;
+  /* At most 31 cells; each axis's count bounded first, so that the product cannot overflow for a
+   * primitive spanning much of a fine start level. */
+  const mt_i32 nx = hi[0] - lo[0] + 1, ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
+  const int recordable = nx <= 31 && ny <= 31 && nz <= 31 && nx * ny * nz <= 31;
   mt_u32 listedCells = 0;
   int c = 0; /* the cell's place in the visit */
   for (ijk[2] = lo[2]; ijk[2] <= hi[2]; ++ijk[2])
