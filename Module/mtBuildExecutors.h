@@ -99,12 +99,7 @@ public:
   Array<T>& Get(const std::string& name, std::size_t n)
   {
     auto& slot = this->Pool<T>()[name];
-    if (slot.capacity() < n)
-    {
-      ++this->Allocations;
-      slot.reserve(mtMatrixTreeBuilder::GrownCapacity(n));
-    }
-    slot.resize(n);
+    this->Allocations += mtMatrixTreeBuilder::Fit(slot, n);
     return slot;
   }
 
@@ -182,8 +177,15 @@ public:
     if (this->ScratchKeys.size() < n)
     {
       ++this->Allocations;
-      this->ScratchKeys.resize(mtMatrixTreeBuilder::GrownCapacity(n));
-      this->ScratchValues.resize(mtMatrixTreeBuilder::GrownCapacity(n));
+      const std::size_t size = mtMatrixTreeBuilder::GrownCapacity(n);
+      this->ScratchKeys = Array<mt_u64>();
+      this->ScratchKeys.reserve(size);
+      mtMatrixTreeBuilder::TouchInParallel(this->ScratchKeys.data(), sizeof(mt_u64) * size);
+      this->ScratchKeys.resize(size);
+      this->ScratchValues = Array<mt_u32>();
+      this->ScratchValues.reserve(size);
+      mtMatrixTreeBuilder::TouchInParallel(this->ScratchValues.data(), sizeof(mt_u32) * size);
+      this->ScratchValues.resize(size);
     }
     mtHostRadixSort(
       keys.data(), values.data(), this->ScratchKeys.data(), this->ScratchValues.data(), n, bits);

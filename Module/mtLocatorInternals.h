@@ -139,12 +139,7 @@ struct vtkMatrixTreeLocatorInternals
   template <typename T>
   std::vector<T>& Fit(std::vector<T>& v, std::size_t n)
   {
-    if (v.capacity() < n)
-    {
-      ++this->Allocations;
-      v.reserve(mtMatrixTreeBuilder::GrownCapacity(n));
-    }
-    v.resize(n);
+    this->Allocations += mtMatrixTreeBuilder::Fit(v, n);
     return v;
   }
   std::vector<double> Global; // primitive points, global, tetrahedra positive

@@ -49,6 +49,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -394,7 +395,7 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
   // when it asks for them.
   std::vector<double> ownLocal;
   std::vector<double>& local = localOut ? *localOut : ownLocal;
-  local.resize(3 * points);
+  Fit(local, 3 * points);
   vtkSMPTools::For(0, static_cast<vtkIdType>(points),
     [&](vtkIdType begin, vtkIdType end)
     {
@@ -449,6 +450,26 @@ void mtMatrixTreeBuilder::Build(const double* vertices, std::size_t numberOfPrim
     throw mtOpenCLError(std::string("matrix tree build: ") + e.what() + " failed", e.err());
   }
   this->Impl->Allocations = executor.Allocations;
+}
+
+//------------------------------------------------------------------------------
+void mtMatrixTreeBuilder::TouchInParallel(void* data, std::size_t bytes)
+{
+  constexpr std::size_t page = 4096;
+  constexpr std::size_t chunk = 256 * page; // a thread's share at least: 1 MiB
+  if (bytes < 8 * chunk)
+  {
+    return;
+  }
+  char* begin = static_cast<char*>(data);
+  const vtkIdType chunks = static_cast<vtkIdType>((bytes + chunk - 1) / chunk);
+  vtkSMPTools::For(0, chunks,
+    [&](vtkIdType first, vtkIdType last)
+    {
+      char* from = begin + static_cast<std::size_t>(first) * chunk;
+      char* to = begin + std::min(bytes, static_cast<std::size_t>(last) * chunk);
+      std::memset(from, 0, static_cast<std::size_t>(to - from));
+    });
 }
 
 //------------------------------------------------------------------------------

@@ -68,6 +68,31 @@ public:
    * builder's working arrays, and the locator's): rebuilding a deforming mesh then reuses it. */
   static std::size_t GrownCapacity(std::size_t n);
 
+  /** Sizes a working array to n items, growing it to GrownCapacity(n) when it must (returns
+   * whether it did). Fresh memory is touched first by all threads (TouchInParallel), then
+   * value-initialized. */
+  template <typename T>
+  static bool Fit(std::vector<T>& v, std::size_t n)
+  {
+    const bool grows = v.capacity() < n;
+    if (grows)
+    {
+      v.reserve(GrownCapacity(n));
+    }
+    if (n > v.size())
+    {
+      TouchInParallel(v.data() + v.size(), (n - v.size()) * sizeof(T));
+    }
+    v.resize(n);
+    return grows;
+  }
+
+  /** Writes zeros over the raw memory [data, data + bytes), its pages split among the threads
+   * (nothing below a few MiB). A fresh array's first touch faults in every page of it, one
+   * thread at a time in std::vector's own initialization: on a million triangles' vertices
+   * (three arrays of 36-72 MB) those faults cost a fresh build as much as the build. */
+  static void TouchInParallel(void* data, std::size_t bytes);
+
   /** Frees the working arrays. */
   void ReleaseWorkingMemory();
 

@@ -973,6 +973,35 @@ TEST(MatrixTree, RebuildWithMovedPointsReusesEveryAllocation)
   }
 }
 
+TEST(MatrixTree, FitKeepsItemsAndZeroesNewOnesTouchedInParallel)
+{
+  // Large enough for the parallel first touch (8 MiB and more), with items to keep.
+  std::vector<double> v(std::size_t(1) << 20);
+  for (std::size_t i = 0; i < v.size(); ++i)
+  {
+    v[i] = 1.0 + static_cast<double>(i);
+  }
+  const std::size_t n = std::size_t(3) << 20;
+  EXPECT_TRUE(mtMatrixTreeBuilder::Fit(v, n)); // it had to grow
+  ASSERT_EQ(n, v.size());
+  EXPECT_EQ(mtMatrixTreeBuilder::GrownCapacity(n), v.capacity());
+  std::size_t kept = 0, zeroed = 0;
+  for (std::size_t i = 0; i < v.size(); ++i)
+  {
+    kept += i < (std::size_t(1) << 20) && v[i] == 1.0 + static_cast<double>(i);
+    zeroed += i >= (std::size_t(1) << 20) && v[i] == 0.0;
+  }
+  EXPECT_EQ(std::size_t(1) << 20, kept);
+  EXPECT_EQ(n - (std::size_t(1) << 20), zeroed);
+  // Within its capacity it does not grow, and items past the old size come out zero again.
+  v.resize(10);
+  EXPECT_FALSE(mtMatrixTreeBuilder::Fit(v, n + 5));
+  EXPECT_EQ(1.0, v[0]);
+  EXPECT_EQ(10.0, v[9]);
+  EXPECT_EQ(0.0, v[10]);
+  EXPECT_EQ(0.0, v[n + 4]);
+}
+
 TEST(MatrixTree, LongThinDomainStartsFromSeveralCubicRootCells)
 {
   const Scene needles = SurfaceScene(vtkMatrixTreeSurfaceSceneSource::NEEDLES, 2000);
