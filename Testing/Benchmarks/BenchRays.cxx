@@ -7,7 +7,8 @@
 // For each scene: side x side rays from a pinhole camera on the diagonal (the per-frame
 // section's camera of matrixtree-bench), traced by vtkMatrixTreeLocator::IntersectRays (host,
 // each tree kind, ADAPTIVE and FLOAT32, over all cores) and by Embree 3's rtcIntersect1 over all
-// cores (when the benchmark was built with libembree-dev). Prints build and trace seconds (best
+// cores (when the benchmark was built with libembree-dev). Prints build seconds (a fresh
+// locator's BuildLocator and first ray, or a fresh Embree scene's build) and trace seconds (best
 // of --repeat), Mrays/s, the ratio to Embree's trace, node lookups and triangle tests per ray,
 // and how many first hits differ from ADAPTIVE octree's. Then shadow rays: from each primary hit
 // (a hair off its triangle, on the camera's side) to a point light, first hits
@@ -329,25 +330,35 @@ int main(int argc, char* argv[])
       for (int precision : { vtkMatrixTreeLocator::ADAPTIVE, vtkMatrixTreeLocator::FLOAT32 })
       {
         double build = 1e30, trace = 1e30;
-        vtkNew<vtkMatrixTreeLocator> locator;
-        locator->SetDataSet(surface);
-        locator->SetBackend(vtkMatrixTreeLocator::HOST);
-        locator->SetTreeType(kind);
-        locator->SetPrecision(precision);
-        locator->SetLeafBudget(leafBudget);
-        locator->SetMaxHeight(maxHeight);
+        auto configure = [&](vtkMatrixTreeLocator* locator)
+        {
+          locator->SetDataSet(surface);
+          locator->SetBackend(vtkMatrixTreeLocator::HOST);
+          locator->SetTreeType(kind);
+          locator->SetPrecision(precision);
+          locator->SetLeafBudget(leafBudget);
+          locator->SetMaxHeight(maxHeight);
+        };
         vtkNew<vtkIdTypeArray> oneCell;
         vtkNew<vtkDoubleArray> oneT;
         for (int r = 0; r < repeat; ++r)
         {
-          locator->Modified();
+          // A fresh locator each time, as Embree's fresh scene above: a rebuild of the same one
+          // reuses its arrays and skips their page faults (the per-frame case of
+          // matrixtree-bench), which a one-shot pipeline pays.
+          vtkNew<vtkMatrixTreeLocator> fresh;
+          configure(fresh);
           const auto start = Clock::now();
-          locator->BuildLocator();
+          fresh->BuildLocator();
           // The first host rays after a build make the boxes over each leaf's triangles: one
           // ray here counts them in the build.
-          locator->IntersectRays(oneOrigin, oneDirection, 1.0, oneCell, oneT);
+          fresh->IntersectRays(oneOrigin, oneDirection, 1.0, oneCell, oneT);
           build = std::min(build, Since(start));
         }
+        vtkNew<vtkMatrixTreeLocator> locator;
+        configure(locator);
+        locator->BuildLocator();
+        locator->IntersectRays(oneOrigin, oneDirection, 1.0, oneCell, oneT);
         vtkNew<vtkIdTypeArray> cells;
         vtkNew<vtkDoubleArray> t;
         for (int r = 0; r < repeat; ++r)
