@@ -36,8 +36,8 @@ find_package(TetGen REQUIRED) # cmake/FindTetGen.cmake
 # Compile every file that includes the shared host/device headers without contracting a*b+c into
 # fma: the OpenCL side disables contraction too, so both sides round the same way (docs/design.md section 4).
 # No trapping math either: nothing here enables floating-point traps, and without the flag GCC
-# keeps a branch around every comparison of a branch-free test (mtWatertightLane), so the lanes
-# of mtRayTestLanes are never vectorized. Rounding is unchanged.
+# keeps a branch around every comparison of a branch-free test (mtWatertightLane, the quads of
+# mtRayMeetsQuad), which then never becomes selects or vector instructions. Rounding is unchanged.
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off> $<$<COMPILE_LANGUAGE:CXX>:-fno-trapping-math>)
 
 # Sanitized builds (./quickstart.sh test builds build-asan and build-tsan with these): every

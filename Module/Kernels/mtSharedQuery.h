@@ -382,9 +382,29 @@ MT_FN int mtWatertightEdgeBounds(const mtWatertightRay* r, mt_real Ax, mt_real A
   return mixed;
 }
 
-/* The watertight test of one triangle, branch-free (docs/design.md section 4): the scalar test
- * below and the lanes of mtRayTestLanes expand this one function, so the host's compiler runs
- * several triangles per instruction and every caller rounds alike. The vertices come relative to
+/* Whether the ray misses the triangle in exact arithmetic too, and nearly misses it in no
+ * precision: its edge functions (mtWatertightEdgeFunctions) differ in sign, one of them more
+ * negative and one more positive than a bound on every edge function's rounding. That bound is
+ * mtWatertightEdgeBounds' bound with the largest sheared vertex magnitude in every product,
+ * raised by 2^-10 to cover its own rounding, so a triangle that passes this test is one the
+ * certified test (mtWatertightLane) finds missed, and not nearly missed, too; it costs the
+ * uncertified test and a few operations. */
+MT_FN int mtWatertightClearMiss(const mtWatertightRay* r, mt_real Ax, mt_real Ay, mt_real Az,
+  mt_real Bx, mt_real By, mt_real Bz, mt_real Cx, mt_real Cy, mt_real Cz)
+{
+  mt_real ax, ay, bx, by, cx, cy, U, V, W;
+  mtWatertightEdgeFunctions(
+    r, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz, &ax, &ay, &bx, &by, &cx, &cy, &U, &V, &W);
+  const mt_real m =
+    MT_MAX(MT_MAX(MT_FABS(ax) + MT_FABS(ay), MT_FABS(bx) + MT_FABS(by)), MT_FABS(cx) + MT_FABS(cy));
+  const mt_real bound = m * ((mt_real)16 * mtMachineEpsilon() * m + (mt_real)4 * r->InputError) *
+    ((mt_real)1 + (mt_real)0.0009765625);
+  return (MT_MIN(MT_MIN(U, V), W) < -bound) & (MT_MAX(MT_MAX(U, V), W) > bound);
+}
+
+/* The watertight test of one triangle, branch-free (docs/design.md section 4): every caller
+ * (mtIntersectTriangleChecked, the certified casts) expands this one function, so all round
+ * alike. The vertices come relative to
  * the ray's origin, permuted to (kx, ky, kz). Returns whether the ray hits the triangle at t in
  * [tMin, tMax]. Out come the numerators of t and of the barycentric weights of b and c (u, v)
  * and their denominator (mtWatertightHitPoint divides, for hits only), and, when `certified`, a
@@ -508,64 +528,6 @@ MT_FN int mtIntersectTriangleChecked(const mtWatertightRay* r, const mt_real a[3
     mtWatertightHitPoint(th, uh, vh, dh, t, u, v);
   }
   return hit;
-}
-
-/* How many triangles one call of mtRayTestLanes tests: four fill an SSE register with floats. */
-#define MT_RAY_LANES 4
-
-/* mtRayLanes Definition: what mtRayTestLanes says of each lane's triangle. */
-typedef struct mtRayLanes
-{
-  /* mtWatertightLane's numerators of t, u and v and their denominator */
-  mt_real T[MT_RAY_LANES], U[MT_RAY_LANES], V[MT_RAY_LANES], Det[MT_RAY_LANES];
-  mt_real TError[MT_RAY_LANES];
-  mt_i32 Hit[MT_RAY_LANES], NearMiss[MT_RAY_LANES];
-} mtRayLanes;
-
-/* The certified watertight test (mtWatertightLane) of MT_RAY_LANES triangles at once: their
- * vertices gathered lane by lane, then every lane's test in one branch-free loop, which the
- * host's compiler turns into vector instructions. The error bounds make a certified test long,
- * hit or miss; an uncertified one mostly ends at the edge functions, and runs alone. */
-MT_FN void mtRayTestLanes(const mtWatertightRay* r, MT_GLOBAL const mt_real* geometry,
-  const mt_i32 primitive[MT_RAY_LANES], mt_real tMin, mt_real tMax, mtRayLanes* out)
-{
-  mt_real x[3][MT_RAY_LANES], y[3][MT_RAY_LANES], z[3][MT_RAY_LANES];
-  for (int l = 0; l < MT_RAY_LANES; ++l)
-  {
-    mt_real v[4][3];
-    mtLoadPrimitive(geometry, 3, primitive[l], v);
-    for (int k = 0; k < 3; ++k)
-    {
-      mtWatertightRelative(r, v[k], &x[k][l], &y[k][l], &z[k][l]);
-    }
-  }
-  /* Most lanes' edge functions differ in sign by more than their rounding: when all do, no lane
-   * is hit or nearly hit, and the rest of the test (t, its bound, a division) is not needed. */
-  int open = 0;
-  for (int l = 0; l < MT_RAY_LANES; ++l)
-  {
-    mt_real U, V, W, errorU, errorV, errorW;
-    int nearPositive, nearNegative;
-    const int mixed =
-      mtWatertightEdgeBounds(r, x[0][l], y[0][l], z[0][l], x[1][l], y[1][l], z[1][l], x[2][l],
-        y[2][l], z[2][l], &U, &V, &W, &errorU, &errorV, &errorW, &nearPositive, &nearNegative);
-    open |= !mixed | nearPositive | nearNegative;
-  }
-  if (!open)
-  {
-    for (int l = 0; l < MT_RAY_LANES; ++l)
-    {
-      out->Hit[l] = 0;
-      out->NearMiss[l] = 0;
-    }
-    return;
-  }
-  for (int l = 0; l < MT_RAY_LANES; ++l)
-  {
-    out->Hit[l] = mtWatertightLane(r, x[0][l], y[0][l], z[0][l], x[1][l], y[1][l], z[1][l], x[2][l],
-      y[2][l], z[2][l], tMin, tMax, 1, &out->T[l], &out->U[l], &out->V[l], &out->Det[l],
-      &out->TError[l], &out->NearMiss[l]);
-  }
 }
 
 MT_FN int mtIntersectTriangle(const mtWatertightRay* r, const mt_real a[3], const mt_real b[3],
@@ -978,70 +940,60 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
     }
     else
     {
-      /* The leaf's untested triangles go to the lanes; a full set of lanes, and the last one
-       * (padded with its first triangle), is tested at once against the range as it stood. */
-      mt_i32 lanes[MT_RAY_LANES];
-      int filled = 0;
-      for (mt_i32 k = begin; k <= end; ++k)
+      /* Each triangle at once as well: most are missed by more than a bound on the rounding
+       * (mtWatertightClearMiss), and only the rest take the certified test, against the range up
+       * to the best hit and its rounding (a triangle hit within the rounding of the best one,
+       * either side, may come first, and says so: NearMiss). */
+      for (mt_i32 k = begin; k < end; ++k)
       {
-        if (k < end)
+        const mt_i32 range = hit->Primitive >= 0; /* a best hit bounds the range */
+        const mt_real tEnd = range ? hit->T + hit->TError : tMax;
+        const mt_i32 skip = testGroups && ((k - begin) & (MT_RAY_GROUP - 1)) == 0
+          ? mtRayGroupsSkip(&leafGroups, k - begin, org, dir, invDir, pad, tMin, tEnd)
+          : 0;
+        if (skip)
         {
-          const mt_i32 skip = testGroups && ((k - begin) & (MT_RAY_GROUP - 1)) == 0
-            ? mtRayGroupsSkip(&leafGroups, k - begin, org, dir, invDir, pad, tMin,
-                hit->Primitive >= 0 ? hit->T + hit->TError : tMax)
-            : 0;
-          if (skip)
-          {
-            k = MT_MIN(k + skip, end) - 1; /* missed; the lanes are flushed at `end` */
-            continue;
-          }
-          const mt_i32 primitive = items[k];
-          if (mtMailboxTested(mailbox, primitive))
-          {
-            continue;
-          }
-          lanes[filled++] = primitive;
-          if (filled < MT_RAY_LANES)
-          {
-            continue;
-          }
+          k = MT_MIN(k + skip, end) - 1; /* the ray misses their box */
+          continue;
         }
-        else if (filled == 0)
+        const mt_i32 primitive = items[k];
+        if (mtMailboxTested(mailbox, primitive))
         {
-          break;
+          continue;
         }
-        for (int l = filled; l < MT_RAY_LANES; ++l)
+        c->PrimitiveTests += 1;
+        mt_real v[4][3];
+        mtLoadPrimitive(geometry, 3, primitive, v);
+        mt_real Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz;
+        mtWatertightRelative(&w, v[0], &Ax, &Ay, &Az);
+        mtWatertightRelative(&w, v[1], &Bx, &By, &Bz);
+        mtWatertightRelative(&w, v[2], &Cx, &Cy, &Cz);
+        if (mtWatertightClearMiss(&w, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz))
         {
-          lanes[l] = lanes[0];
+          continue;
         }
-        c->PrimitiveTests += filled;
-        mtRayLanes result;
-        /* Up to the best hit and its rounding: a triangle hit within the rounding of the best
-         * one (either side) may come first, and says so (NearMiss). */
-        mtRayTestLanes(
-          &w, geometry, lanes, tMin, hit->Primitive >= 0 ? hit->T + hit->TError : tMax, &result);
-        for (int l = 0; l < filled; ++l)
+        mt_real T, U, V, det, tError;
+        mt_i32 nearMiss;
+        const int found = mtWatertightLane(&w, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz, tMin, tEnd, 1,
+          &T, &U, &V, &det, &tError, &nearMiss);
+        if (nearMiss | found)
         {
-          if (result.NearMiss[l] | result.Hit[l])
-          {
-            mtRayHitAddCandidate(hit, lanes[l], result.Hit[l]);
-          }
-          if (result.NearMiss[l])
-          {
-            hit->NearMiss = 1;
-          }
-          if (!result.Hit[l])
-          {
-            continue;
-          }
-          mt_real t, u, v;
-          mtWatertightHitPoint(result.T[l], result.U[l], result.V[l], result.Det[l], &t, &u, &v);
-          if (mtRayHitOffer(hit, lanes[l], t, u, v, result.TError[l], 1) && anyHit)
-          {
-            return;
-          }
+          mtRayHitAddCandidate(hit, primitive, found);
         }
-        filled = 0;
+        if (nearMiss)
+        {
+          hit->NearMiss = 1;
+        }
+        if (!found)
+        {
+          continue;
+        }
+        mt_real t, u, vv;
+        mtWatertightHitPoint(T, U, V, det, &t, &u, &vv);
+        if (mtRayHitOffer(hit, primitive, t, u, vv, tError, 1) && anyHit)
+        {
+          return;
+        }
       }
     }
     if (hit->Primitive >= 0 && hit->T + hit->TError <= t1)

@@ -565,3 +565,89 @@ TEST(SharedHeaders, ConservativeBoxCoversTheCell)
     EXPECT_DOUBLE_EQ(wide.Max[a] - exact.Max[a], 0.25 * level.CellSize[a]);
   }
 }
+
+// mtWatertightClearMiss lets a certified cast skip the certified test of a triangle: it must
+// say so only of triangles that test finds missed and not nearly missed. Rays aimed a hair off
+// a random triangle's edges and vertices (the near misses) and rays at random (most of them
+// clear misses), in both precisions.
+template <typename Real, typename Ray, typename Setup, typename InputScale, typename Relative,
+  typename ClearMiss, typename Lane>
+void CheckClearMisses(
+  Setup setup, InputScale inputScale, Relative relative, ClearMiss clearMiss, Lane lane)
+{
+  std::mt19937_64 random(20261225);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int clear = 0, certifiedNear = 0, misses = 0;
+  for (int n = 0; n < NumberOfCases; ++n)
+  {
+    Real v[3][3], org[3], dir[3];
+    const double size = std::pow(10.0, -3.0 * unit(random)); // triangles of 1 to 1e-3
+    for (int k = 0; k < 3; ++k)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        v[k][a] = static_cast<Real>(0.5 + size * (unit(random) - 0.5));
+      }
+    }
+    // The target: a point on an edge or a vertex, moved off it by 1e-16 to 1e-2 of the size, or
+    // anywhere in the unit box.
+    double target[3];
+    const double w1 = unit(random), offset = size * std::pow(10.0, -2.0 - 14.0 * unit(random));
+    const int edge = n % 4;
+    for (int a = 0; a < 3; ++a)
+    {
+      target[a] = edge == 3
+        ? unit(random)
+        : (1.0 - w1) * v[edge][a] + w1 * v[(edge + 1) % 3][a] + offset * (unit(random) - 0.5);
+    }
+    double length = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      org[a] = static_cast<Real>(unit(random) * 2.0 - 0.5);
+      dir[a] = static_cast<Real>(target[a] - org[a]);
+      length = std::max(length, std::fabs(static_cast<double>(dir[a])));
+    }
+    if (length == 0.0)
+    {
+      continue;
+    }
+    Ray ray;
+    setup(org, dir, &ray);
+    inputScale(&ray, static_cast<Real>(2.0));
+    Real x[3][3];
+    for (int k = 0; k < 3; ++k)
+    {
+      relative(&ray, v[k], &x[k][0], &x[k][1], &x[k][2]);
+    }
+    Real t, u, w, det, tError;
+    mt_i32 nearMiss = 0;
+    const int hit = lane(&ray, x[0][0], x[0][1], x[0][2], x[1][0], x[1][1], x[1][2], x[2][0],
+      x[2][1], x[2][2], Real(0), Real(10), 1, &t, &u, &w, &det, &tError, &nearMiss);
+    const int isClear = clearMiss(
+      &ray, x[0][0], x[0][1], x[0][2], x[1][0], x[1][1], x[1][2], x[2][0], x[2][1], x[2][2]);
+    misses += !hit;
+    certifiedNear += nearMiss != 0;
+    clear += isClear;
+    if (isClear)
+    {
+      ASSERT_FALSE(hit) << "case " << n;
+      ASSERT_EQ(0, nearMiss) << "case " << n;
+    }
+  }
+  std::printf("%d cases: %d missed, %d nearly missed, %d clear misses\n", NumberOfCases, misses,
+    certifiedNear, clear);
+  // Not vacuous: near misses occur, and the bound is nearly as tight as the certified test's (it
+  // finds most of the misses that test finds clear).
+  EXPECT_GT(certifiedNear, 100);
+  EXPECT_GT(clear, 0.9 * (misses - certifiedNear));
+}
+
+TEST(SharedHeaders, ClearMissesAreMissedAndNotNearlyMissedByTheCertifiedTest)
+{
+  CheckClearMisses<float, mt::f32::mtWatertightRay>(&mt::f32::mtWatertightSetup,
+    &mt::f32::mtWatertightSetInputScale, &mt::f32::mtWatertightRelative,
+    &mt::f32::mtWatertightClearMiss, &mt::f32::mtWatertightLane);
+  CheckClearMisses<double, mt::f64::mtWatertightRay>(&mt::f64::mtWatertightSetup,
+    &mt::f64::mtWatertightSetInputScale, &mt::f64::mtWatertightRelative,
+    &mt::f64::mtWatertightClearMiss, &mt::f64::mtWatertightLane);
+}
