@@ -836,6 +836,81 @@ MT_FN mt_i32 mtRayGroupsSkip(mtRayLeafGroups* leaf, mt_i32 offset, const mt_real
   return 0;
 }
 
+/* The triangles items[begin, end) of a leaf, for mtRayCastOnPath: 1 when an any-hit cast has
+ * its hit. Each on its own, against the range up to the best hit and its rounding (TError: 0 in
+ * a plain cast). A plain test mostly ends at the edge functions. A certified one first asks
+ * whether the ray misses by more than a bound on the rounding (mtWatertightClearMiss), as most
+ * do; only the rest take the certified test, where a triangle hit within the rounding of the
+ * best one, either side, may come first, and says so (NearMiss). The caller passes
+ * trackNearMisses as a constant on each side of one branch, so that each cast gets a loop of its
+ * own. */
+MT_FN int mtRayLeafTriangles(MT_GLOBAL const mt_i32* items, mt_i32 begin, mt_i32 end,
+  int testGroups, mtRayLeafGroups* leafGroups, MT_GLOBAL const mt_real* geometry,
+  const mtWatertightRay* w, const mt_real org[3], const mt_real dir[3], const mt_real invDir[3],
+  mt_real pad, mt_real tMin, const int trackNearMisses, int anyHit, mt_i32 mailbox[MT_MAILBOX],
+  mtRayHit* hit, mtTraversalCounters* c)
+{
+  for (mt_i32 k = begin; k < end; ++k)
+  {
+    const mt_real tEnd = trackNearMisses ? hit->T + hit->TError : hit->T;
+    const mt_i32 skip = testGroups && ((k - begin) & (MT_RAY_GROUP - 1)) == 0
+      ? mtRayGroupsSkip(leafGroups, k - begin, org, dir, invDir, pad, tMin, tEnd)
+      : 0;
+    if (skip)
+    {
+      k = MT_MIN(k + skip, end) - 1; /* the ray misses their box */
+      continue;
+    }
+    const mt_i32 primitive = items[k];
+    if (mtMailboxTested(mailbox, primitive))
+    {
+      continue;
+    }
+    c->PrimitiveTests += 1;
+    mt_real v[4][3];
+    mtLoadPrimitive(geometry, 3, primitive, v);
+    mt_real t, u, vv;
+    if (!trackNearMisses)
+    {
+      if (mtIntersectTriangle(w, v[0], v[1], v[2], tMin, tEnd, &t, &u, &vv) &&
+        mtRayHitOffer(hit, primitive, t, u, vv, (mt_real)0, 0) && anyHit)
+      {
+        return 1;
+      }
+      continue;
+    }
+    mt_real Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz;
+    mtWatertightRelative(w, v[0], &Ax, &Ay, &Az);
+    mtWatertightRelative(w, v[1], &Bx, &By, &Bz);
+    mtWatertightRelative(w, v[2], &Cx, &Cy, &Cz);
+    if (mtWatertightClearMiss(w, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz))
+    {
+      continue;
+    }
+    mt_real T, U, V, det, tError;
+    mt_i32 nearMiss;
+    const int found = mtWatertightLane(
+      w, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz, tMin, tEnd, 1, &T, &U, &V, &det, &tError, &nearMiss);
+    if (nearMiss | found)
+    {
+      mtRayHitAddCandidate(hit, primitive, found);
+    }
+    if (nearMiss)
+    {
+      hit->NearMiss = 1;
+    }
+    if (found)
+    {
+      mtWatertightHitPoint(T, U, V, det, &t, &u, &vv);
+      if (mtRayHitOffer(hit, primitive, t, u, vv, tError, 1) && anyHit)
+      {
+        return 1;
+      }
+    }
+  }
+  return 0;
+}
+
 /* The first triangle the ray (local coordinates; invDir per axis, any value where dir is 0)
  * hits in [tMin, tMax]: leaves in order of t, each triangle tested once per ray (a small hashed
  * mailbox of tested ids; a straddling triangle found again later is skipped), the
@@ -909,92 +984,14 @@ MT_FN void mtRayCastOnPath(const mtTreeView* tree, const mtRayGroups* groups,
     {
       mtRayLeafGroupsInit(groups, node.Entry, end - begin, &leafGroups);
     }
-    if (!trackNearMisses)
+    const int anyHitDone = trackNearMisses
+      ? mtRayLeafTriangles(items, begin, end, testGroups, &leafGroups, geometry, &w, org, dir,
+          invDir, pad, tMin, 1, anyHit, mailbox, hit, c)
+      : mtRayLeafTriangles(items, begin, end, testGroups, &leafGroups, geometry, &w, org, dir,
+          invDir, pad, tMin, 0, anyHit, mailbox, hit, c);
+    if (anyHitDone)
     {
-      /* Each triangle at once: most uncertified tests end at the edge functions. */
-      for (mt_i32 k = begin; k < end; ++k)
-      {
-        const mt_i32 skip = testGroups && ((k - begin) & (MT_RAY_GROUP - 1)) == 0
-          ? mtRayGroupsSkip(&leafGroups, k - begin, org, dir, invDir, pad, tMin, hit->T)
-          : 0;
-        if (skip)
-        {
-          k = MT_MIN(k + skip, end) - 1; /* the ray misses their box */
-          continue;
-        }
-        const mt_i32 primitive = items[k];
-        if (mtMailboxTested(mailbox, primitive))
-        {
-          continue;
-        }
-        c->PrimitiveTests += 1;
-        mt_real v[4][3];
-        mtLoadPrimitive(geometry, 3, primitive, v);
-        mt_real t, u, vv;
-        if (mtIntersectTriangle(&w, v[0], v[1], v[2], tMin, hit->T, &t, &u, &vv) &&
-          mtRayHitOffer(hit, primitive, t, u, vv, (mt_real)0, 0) && anyHit)
-        {
-          return;
-        }
-      }
-    }
-    else
-    {
-      /* Each triangle at once as well: most are missed by more than a bound on the rounding
-       * (mtWatertightClearMiss), and only the rest take the certified test, against the range up
-       * to the best hit and its rounding (a triangle hit within the rounding of the best one,
-       * either side, may come first, and says so: NearMiss). */
-      for (mt_i32 k = begin; k < end; ++k)
-      {
-        const mt_i32 range = hit->Primitive >= 0; /* a best hit bounds the range */
-        const mt_real tEnd = range ? hit->T + hit->TError : tMax;
-        const mt_i32 skip = testGroups && ((k - begin) & (MT_RAY_GROUP - 1)) == 0
-          ? mtRayGroupsSkip(&leafGroups, k - begin, org, dir, invDir, pad, tMin, tEnd)
-          : 0;
-        if (skip)
-        {
-          k = MT_MIN(k + skip, end) - 1; /* the ray misses their box */
-          continue;
-        }
-        const mt_i32 primitive = items[k];
-        if (mtMailboxTested(mailbox, primitive))
-        {
-          continue;
-        }
-        c->PrimitiveTests += 1;
-        mt_real v[4][3];
-        mtLoadPrimitive(geometry, 3, primitive, v);
-        mt_real Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz;
-        mtWatertightRelative(&w, v[0], &Ax, &Ay, &Az);
-        mtWatertightRelative(&w, v[1], &Bx, &By, &Bz);
-        mtWatertightRelative(&w, v[2], &Cx, &Cy, &Cz);
-        if (mtWatertightClearMiss(&w, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz))
-        {
-          continue;
-        }
-        mt_real T, U, V, det, tError;
-        mt_i32 nearMiss;
-        const int found = mtWatertightLane(&w, Ax, Ay, Az, Bx, By, Bz, Cx, Cy, Cz, tMin, tEnd, 1,
-          &T, &U, &V, &det, &tError, &nearMiss);
-        if (nearMiss | found)
-        {
-          mtRayHitAddCandidate(hit, primitive, found);
-        }
-        if (nearMiss)
-        {
-          hit->NearMiss = 1;
-        }
-        if (!found)
-        {
-          continue;
-        }
-        mt_real t, u, vv;
-        mtWatertightHitPoint(T, U, V, det, &t, &u, &vv);
-        if (mtRayHitOffer(hit, primitive, t, u, vv, tError, 1) && anyHit)
-        {
-          return;
-        }
-      }
+      return;
     }
     if (hit->Primitive >= 0 && hit->T + hit->TError <= t1)
     {
